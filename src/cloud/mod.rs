@@ -1,0 +1,1 @@
+//! Point clouds: PCD and PLY readers for labelled (segmented) clouds.

@@ -1,0 +1,12 @@
+//! secc: tells a robot what it can do with an object in a scene, and how.
+//!
+//! The pipeline, one module a stage (see `docs/architecture.md`):
+//! `syntax` (DSL -> AST) -> `check` (diagnostics) -> [`ontology`] (compiled tables) ->
+//! [`scene`] (touch graph) -> `afford` (matching) -> [`geometry`] (free directions) -> `plan`.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod cloud;
+pub mod geometry;
+pub mod ontology;
+pub mod scene;

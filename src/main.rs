@@ -1,0 +1,2 @@
+//! The `secc` command line.
+fn main() {}

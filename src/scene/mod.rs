@@ -1,0 +1,1 @@
+//! Scenes: objects, supports and contacts, read from scene files; the touch graph.
