@@ -6,7 +6,9 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod afford;
 pub mod cloud;
 pub mod geometry;
 pub mod ontology;
+pub mod plan;
 pub mod scene;
