@@ -12,3 +12,5 @@ pub mod geometry;
 pub mod ontology;
 pub mod plan;
 pub mod scene;
+#[cfg(feature = "compiler")]
+pub mod syntax;

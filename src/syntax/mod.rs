@@ -1,0 +1,584 @@
+//! Text -> syntax tree. pest stays inside this module: its pairs become the owned, spanned
+//! [`ast`] at once, and its errors become a [`SyntaxError`] in human words.
+
+pub mod ast;
+
+use ast::*;
+use grammar::{Rule, SecParser};
+use pest::Parser as _;
+use pest::iterators::{Pair, Pairs};
+
+mod grammar {
+    #![allow(
+        missing_docs,
+        reason = "pest_derive generates the items; the grammar file documents them"
+    )]
+    #[derive(pest_derive::Parser)]
+    #[grammar = "../grammar/sec.pest"]
+    pub(super) struct SecParser;
+}
+
+/// A file that does not follow the grammar.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SyntaxError {
+    /// Where the parser stopped.
+    pub span: Span,
+    /// What it expected there, in human words.
+    pub expected: Vec<String>,
+    /// What it found there.
+    pub found: String,
+}
+
+impl SyntaxError {
+    /// The message: `expected a SEC cell (T, N or A) or `}`, found `X``.
+    pub fn message(&self) -> String {
+        let expected = match self.expected.as_slice() {
+            [] => "something else".to_string(),
+            [one] => one.clone(),
+            [init @ .., last] => format!("{} or {}", init.join(", "), last),
+        };
+        format!("expected {expected}, found {}", self.found)
+    }
+}
+
+/// Parses a whole ontology file.
+pub fn parse(source: &str) -> Result<File, SyntaxError> {
+    pest::set_error_detail(true);
+    let mut pairs = SecParser::parse(Rule::file, source).map_err(|e| syntax_error(source, &e))?;
+    let file = pairs.next().ok_or_else(|| internal(source, 0, "file"))?;
+    build_file(source, file)
+}
+
+/// The human name of a grammar rule, for "expected ..." messages.
+fn rule_name(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::ident | Rule::ident_line => "a name",
+        Rule::word | Rule::word_line => "a word",
+        Rule::string | Rule::string_text => "a display name in double quotes",
+        Rule::doc | Rule::file_doc | Rule::doc_text => "a doc comment",
+        Rule::include => "`include`",
+        Rule::role_decl => "`role`",
+        Rule::property_decl => "`property`",
+        Rule::category_decl => "`category`",
+        Rule::action_decl => "`action`",
+        Rule::role_param => "a parameter `(name)`",
+        Rule::robot => "`robot`",
+        Rule::role_body => "a rule block `{ ... }`",
+        Rule::row_rule => "a row rule (`hand main : starts N`)",
+        Rule::term | Rule::role_ref => "a role",
+        Rule::any => "`*`",
+        Rule::pattern => "a pattern (`starts T`, `once N`, `changes`, ...)",
+        Rule::subcategory => "a sub-category name",
+        Rule::category_clause
+        | Rule::roles_clause
+        | Rule::sec_clause
+        | Rule::require_clause
+        | Rule::topology_clause
+        | Rule::needs_clause
+        | Rule::primitives_clause => {
+            "a clause (`category`, `roles`, `sec`, `require`, `topology`, `needs`, `primitives`)"
+        }
+        Rule::sec_row => "a SEC row (`main primary : T T N`)",
+        Rule::cells => "the row's cells (T, N or A)",
+        Rule::constraint | Rule::call | Rule::comparison => {
+            "a constraint (`touching(a, b)`, `same_support(a, b)`, `a == b`, `a != b`)"
+        }
+        Rule::not => "`not`",
+        Rule::comparator => "`==` or `!=`",
+        Rule::need => "a need (`liquid(main)`)",
+        Rule::primitive => "a primitive (`move(main, approach)`, `grasp(main)`, ...)",
+        Rule::EOI => "the end of the file",
+        Rule::item
+        | Rule::clause
+        | Rule::file
+        | Rule::WHITESPACE
+        | Rule::COMMENT
+        | Rule::inline => return None,
+    })
+}
+
+fn syntax_error(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
+    let position = match error.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((s, _)) => s,
+    };
+    let mut expected: Vec<String> = Vec::new();
+    if let pest::error::ErrorVariant::ParsingError { positives, .. } = &error.variant {
+        expected.extend(
+            positives
+                .iter()
+                .filter_map(|&r| rule_name(r))
+                .map(String::from),
+        );
+    }
+    if let Some(attempts) = error.parse_attempts() {
+        for token in attempts.expected_tokens() {
+            // pest does not export the token type; its Display is the literal itself, and
+            // character ranges (`a..z`) and built-in rules are covered by the rule names.
+            let token = token.to_string();
+            let is_range = token.chars().count() == 4 && token.contains("..");
+            if token != "BUILTIN_RULE" && !is_range && !token.trim().is_empty() {
+                expected.push(format!("`{token}`"));
+            }
+        }
+    }
+    // Clause keywords come both as a rule and as literals: keep the rule's summary only.
+    let clause = rule_name(Rule::sec_clause).unwrap_or_default();
+    if expected.iter().any(|e| e == clause) {
+        const KEYWORDS: [&str; 7] = [
+            "`category`",
+            "`roles`",
+            "`sec`",
+            "`require`",
+            "`topology`",
+            "`needs`",
+            "`primitives`",
+        ];
+        expected.retain(|e| !KEYWORDS.contains(&e.as_str()));
+    }
+    expected.sort();
+    expected.dedup();
+    let (found, len) = found_at(source, position);
+    SyntaxError {
+        span: Span {
+            start: position,
+            end: position + len,
+        },
+        expected,
+        found,
+    }
+}
+
+/// Describes the token at a byte position: `` `word` ``, `the end of the file`, `a new line`.
+fn found_at(source: &str, position: usize) -> (String, usize) {
+    let rest = source.get(position..).unwrap_or("");
+    let Some(first) = rest.chars().next() else {
+        return ("the end of the file".to_string(), 0);
+    };
+    if first == '\n' || first == '\r' {
+        return ("the end of the line".to_string(), 1);
+    }
+    let is_word = |c: char| c.is_alphanumeric() || c == '_';
+    let len = if is_word(first) {
+        rest.find(|c: char| !is_word(c)).unwrap_or(rest.len())
+    } else {
+        first.len_utf8()
+    };
+    (format!("`{}`", &rest[..len]), len)
+}
+
+fn internal(source: &str, position: usize, rule: &str) -> SyntaxError {
+    // The grammar guarantees the shape of every pair; reaching this is a bug in this module,
+    // reported as a syntax error rather than a panic.
+    let (found, len) = found_at(source, position);
+    SyntaxError {
+        span: Span {
+            start: position,
+            end: position + len,
+        },
+        expected: vec![format!("{rule} (internal error in secc: please report)")],
+        found,
+    }
+}
+
+fn span_of(pair: &Pair<'_, Rule>) -> Span {
+    let s = pair.as_span();
+    Span {
+        start: s.start(),
+        end: s.end(),
+    }
+}
+
+/// The children of a pair, taken one rule at a time.
+struct Children<'i> {
+    source: &'i str,
+    end: usize,
+    pairs: Pairs<'i, Rule>,
+}
+
+impl<'i> Children<'i> {
+    fn of(source: &'i str, pair: Pair<'i, Rule>) -> Self {
+        let end = pair.as_span().end();
+        Children {
+            source,
+            end,
+            pairs: pair.into_inner(),
+        }
+    }
+
+    /// The next child, which must be `rule`.
+    fn expect(&mut self, rule: Rule) -> Result<Pair<'i, Rule>, SyntaxError> {
+        match self.pairs.next() {
+            Some(p) if p.as_rule() == rule => Ok(p),
+            Some(p) => Err(internal(
+                self.source,
+                p.as_span().start(),
+                &format!("{rule:?}"),
+            )),
+            None => Err(internal(self.source, self.end, &format!("{rule:?}"))),
+        }
+    }
+
+    /// The next child if it is `rule`.
+    fn optional(&mut self, rule: Rule) -> Option<Pair<'i, Rule>> {
+        match self.pairs.peek() {
+            Some(p) if p.as_rule() == rule => self.pairs.next(),
+            _ => None,
+        }
+    }
+
+    /// All following children that are `rule`.
+    fn many(&mut self, rule: Rule) -> Vec<Pair<'i, Rule>> {
+        let mut out = Vec::new();
+        while let Some(p) = self.optional(rule) {
+            out.push(p);
+        }
+        out
+    }
+
+    fn rest(self) -> Pairs<'i, Rule> {
+        self.pairs
+    }
+}
+
+fn ident(pair: Pair<'_, Rule>) -> Ident {
+    Ident {
+        name: pair.as_str().to_string(),
+        span: span_of(&pair),
+    }
+}
+
+fn docs(pairs: Vec<Pair<'_, Rule>>) -> Vec<String> {
+    pairs
+        .into_iter()
+        .map(|p| {
+            let text = p.into_inner().next().map(|t| t.as_str()).unwrap_or("");
+            // `/// text` documents "text": drop the one space after the slashes.
+            text.strip_prefix(' ')
+                .unwrap_or(text)
+                .trim_end()
+                .to_string()
+        })
+        .collect()
+}
+
+fn build_file(source: &str, file: Pair<'_, Rule>) -> Result<File, SyntaxError> {
+    let mut c = Children::of(source, file);
+    let doc = docs(c.many(Rule::file_doc));
+    let mut includes = Vec::new();
+    for inc in c.many(Rule::include) {
+        let string = Children::of(source, inc).expect(Rule::string)?;
+        let text = string_text(source, string.clone())?;
+        includes.push(Include {
+            path: text.name,
+            span: span_of(&string),
+        });
+    }
+    let mut items = Vec::new();
+    for pair in c.rest() {
+        let item = match pair.as_rule() {
+            Rule::role_decl => Item::Role(build_role(source, pair)?),
+            Rule::property_decl => {
+                let mut c = Children::of(source, pair);
+                let doc = docs(c.many(Rule::doc));
+                Item::Property(PropertyDecl {
+                    doc,
+                    name: ident(c.expect(Rule::ident)?),
+                })
+            }
+            Rule::category_decl => Item::Category(build_category(source, pair)?),
+            Rule::action_decl => Item::Action(build_action(source, pair)?),
+            Rule::EOI => break,
+            _ => return Err(internal(source, pair.as_span().start(), "item")),
+        };
+        items.push(item);
+    }
+    Ok(File {
+        doc,
+        includes,
+        items,
+    })
+}
+
+fn string_text(source: &str, string: Pair<'_, Rule>) -> Result<Ident, SyntaxError> {
+    let span = span_of(&string);
+    let raw = Children::of(source, string).expect(Rule::string_text)?;
+    Ok(Ident {
+        name: raw.as_str().replace("\\\"", "\"").replace("\\\\", "\\"),
+        span,
+    })
+}
+
+fn build_role(source: &str, pair: Pair<'_, Rule>) -> Result<RoleDecl, SyntaxError> {
+    let mut c = Children::of(source, pair);
+    let doc = docs(c.many(Rule::doc));
+    let name = ident(c.expect(Rule::ident)?);
+    let param = match c.optional(Rule::role_param) {
+        Some(p) => Some(ident(Children::of(source, p).expect(Rule::ident)?)),
+        None => None,
+    };
+    let robot = c.optional(Rule::robot).is_some();
+    let mut rules = Vec::new();
+    if let Some(body) = c.optional(Rule::role_body) {
+        for rule in Children::of(source, body).many(Rule::row_rule) {
+            rules.push(build_rule(source, rule)?);
+        }
+    }
+    Ok(RoleDecl {
+        doc,
+        name,
+        param,
+        robot,
+        rules,
+    })
+}
+
+fn build_rule(source: &str, pair: Pair<'_, Rule>) -> Result<Rule_, SyntaxError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(source, pair);
+    let a = build_term(source, c.expect(Rule::term)?)?;
+    let b = build_term(source, c.expect(Rule::term)?)?;
+    let mut patterns = Vec::new();
+    for p in c.many(Rule::pattern) {
+        let span = span_of(&p);
+        let mut pc = Children::of(source, p);
+        let keyword = ident(pc.expect(Rule::ident)?);
+        let operand = pc.optional(Rule::word).map(ident);
+        patterns.push(PatternAst {
+            keyword,
+            operand,
+            span,
+        });
+    }
+    Ok(Rule_ {
+        a,
+        b,
+        patterns,
+        span,
+    })
+}
+
+/// `ast::Rule`, renamed here because pest's generated enum is also called `Rule`.
+type Rule_ = ast::Rule;
+
+fn build_term(source: &str, pair: Pair<'_, Rule>) -> Result<TermAst, SyntaxError> {
+    let mut c = Children::of(source, pair);
+    if let Some(any) = c.optional(Rule::any) {
+        return Ok(TermAst::Any(span_of(&any)));
+    }
+    Ok(TermAst::Ref(build_role_ref(
+        source,
+        c.expect(Rule::role_ref)?,
+    )?))
+}
+
+fn build_role_ref(source: &str, pair: Pair<'_, Rule>) -> Result<RoleRefAst, SyntaxError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(source, pair);
+    let first = ident(c.expect(Rule::ident)?);
+    Ok(match c.optional(Rule::ident) {
+        Some(inner) => RoleRefAst {
+            function: Some(first),
+            role: ident(inner),
+            span,
+        },
+        None => RoleRefAst {
+            function: None,
+            role: first,
+            span,
+        },
+    })
+}
+
+fn build_category(source: &str, pair: Pair<'_, Rule>) -> Result<CategoryDecl, SyntaxError> {
+    let mut c = Children::of(source, pair);
+    let doc = docs(c.many(Rule::doc));
+    let name = ident(c.expect(Rule::ident)?);
+    let mut subcategories = Vec::new();
+    for sub in c.many(Rule::subcategory) {
+        let mut sc = Children::of(source, sub);
+        let doc = docs(sc.many(Rule::doc));
+        subcategories.push((doc, ident(sc.expect(Rule::ident)?)));
+    }
+    Ok(CategoryDecl {
+        doc,
+        name,
+        subcategories,
+    })
+}
+
+fn build_action(source: &str, pair: Pair<'_, Rule>) -> Result<ActionDecl, SyntaxError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(source, pair);
+    let doc = docs(c.many(Rule::doc));
+    let id = ident(c.expect(Rule::ident)?);
+    let name = string_text(source, c.expect(Rule::string)?)?;
+    let mut clauses = Vec::new();
+    for clause in c.rest() {
+        clauses.push(build_clause(source, clause)?);
+    }
+    Ok(ActionDecl {
+        doc,
+        ident: id,
+        name,
+        clauses,
+        span,
+    })
+}
+
+fn build_clause(source: &str, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxError> {
+    let span = span_of(&pair);
+    let rule = pair.as_rule();
+    let mut c = Children::of(source, pair);
+    Ok(match rule {
+        Rule::category_clause => Clause::Category {
+            category: ident(c.expect(Rule::ident)?),
+            subcategory: ident(c.expect(Rule::ident)?),
+            span,
+        },
+        Rule::roles_clause => {
+            let line = c.expect(Rule::ident_line)?;
+            Clause::Roles {
+                roles: line.into_inner().map(ident).collect(),
+                span,
+            }
+        }
+        Rule::sec_clause => {
+            let mut rows = Vec::new();
+            for row in c.many(Rule::sec_row) {
+                let span = span_of(&row);
+                let mut rc = Children::of(source, row);
+                let a = build_role_ref(source, rc.expect(Rule::role_ref)?)?;
+                let b = build_role_ref(source, rc.expect(Rule::role_ref)?)?;
+                let cells = rc.expect(Rule::cells)?.into_inner().map(ident).collect();
+                rows.push(SecRowAst { a, b, cells, span });
+            }
+            Clause::Sec { rows, span }
+        }
+        Rule::require_clause => {
+            let mut constraints = Vec::new();
+            for constraint in c.many(Rule::constraint) {
+                constraints.push(build_constraint(source, constraint)?);
+            }
+            Clause::Require { constraints, span }
+        }
+        Rule::topology_clause => {
+            let role = build_role_ref(source, c.expect(Rule::role_ref)?)?;
+            let cases = c.expect(Rule::word_line)?.into_inner().map(ident).collect();
+            Clause::Topology { role, cases, span }
+        }
+        Rule::needs_clause => {
+            let mut needs = Vec::new();
+            for need in c.many(Rule::need) {
+                let span = span_of(&need);
+                let mut nc = Children::of(source, need);
+                let property = ident(nc.expect(Rule::ident)?);
+                let role = build_role_ref(source, nc.expect(Rule::role_ref)?)?;
+                needs.push(NeedAst {
+                    property,
+                    role,
+                    span,
+                });
+            }
+            Clause::Needs { needs, span }
+        }
+        Rule::primitives_clause => {
+            let mut primitives = Vec::new();
+            for prim in c.many(Rule::primitive) {
+                let span = span_of(&prim);
+                let mut pc = Children::of(source, prim);
+                let name = ident(pc.expect(Rule::ident)?);
+                let object = build_role_ref(source, pc.expect(Rule::role_ref)?)?;
+                let transform = pc.optional(Rule::ident).map(ident);
+                primitives.push(PrimitiveAst {
+                    name,
+                    object,
+                    transform,
+                    span,
+                });
+            }
+            Clause::Primitives { primitives, span }
+        }
+        _ => return Err(internal(source, span.start, "clause")),
+    })
+}
+
+fn build_constraint(source: &str, pair: Pair<'_, Rule>) -> Result<ConstraintAst, SyntaxError> {
+    let span = span_of(&pair);
+    let mut c = Children::of(source, pair);
+    let negated = c.optional(Rule::not).is_some();
+    if let Some(call) = c.optional(Rule::call) {
+        let mut cc = Children::of(source, call);
+        let name = ident(cc.expect(Rule::ident)?);
+        let a = build_role_ref(source, cc.expect(Rule::role_ref)?)?;
+        let b = build_role_ref(source, cc.expect(Rule::role_ref)?)?;
+        return Ok(ConstraintAst {
+            kind: ConstraintKind::Call { name, negated },
+            a,
+            b,
+            span,
+        });
+    }
+    let mut cc = Children::of(source, c.expect(Rule::comparison)?);
+    let a = build_role_ref(source, cc.expect(Rule::role_ref)?)?;
+    let equal = cc.expect(Rule::comparator)?.as_str() == "==";
+    let b = build_role_ref(source, cc.expect(Rule::role_ref)?)?;
+    Ok(ConstraintAst {
+        kind: ConstraintKind::Compare { equal },
+        a,
+        b,
+        span,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_sketch_of_an_action() {
+        let src = r#"
+/// Lift the main off the primary.
+action put_on_top "put on top" {
+    category without_main_support / primary_is_secondary_support
+    roles hand main primary secondary
+    sec {
+        hand main      : N T T T N
+        main primary   : T T N N N // it leaves the primary
+        main secondary : N N N T T
+    }
+    require touching(main, primary), not touching(main, secondary), primary != support(main)
+    topology main: single neighbour
+    primitives { move(main, approach) grasp(main) move(home) }
+}
+"#;
+        let file = parse(src).expect("parses");
+        let Item::Action(action) = &file.items[0] else {
+            panic!("not an action")
+        };
+        assert_eq!(action.name.name, "put on top");
+        assert_eq!(action.doc, vec!["Lift the main off the primary."]);
+        let Clause::Sec { rows, .. } = &action.clauses[2] else {
+            panic!("not a sec")
+        };
+        assert_eq!(rows.len(), 3);
+        let cells: Vec<_> = rows[1].cells.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(cells, ["T", "T", "N", "N", "N"]);
+        let Clause::Require { constraints, .. } = &action.clauses[3] else {
+            panic!("not a require")
+        };
+        assert_eq!(constraints.len(), 3);
+        assert!(matches!(
+            constraints[1].kind,
+            ConstraintKind::Call { negated: true, .. }
+        ));
+    }
+
+    #[test]
+    fn syntax_errors_speak_human() {
+        let err = parse("action a \"a\" { sec { main primary T T } }").unwrap_err();
+        let message = err.message();
+        assert!(message.contains("`:`"), "{message}");
+        assert!(!message.contains("role_ref"), "{message}");
+    }
+}
