@@ -7,10 +7,19 @@
 #![warn(missing_docs)]
 
 pub mod afford;
+#[cfg(feature = "compiler")]
+pub mod check;
 pub mod cloud;
+#[cfg(feature = "compiler")]
+mod compile;
+pub mod generated;
 pub mod geometry;
 pub mod ontology;
 pub mod plan;
 pub mod scene;
 #[cfg(feature = "compiler")]
 pub mod syntax;
+
+#[cfg(feature = "compiler")]
+pub use compile::{Compiled, compile_path, compile_str};
+pub use ontology::Ontology;

@@ -1,2 +1,10 @@
 //! The `secc` command line.
-fn main() {}
+#![forbid(unsafe_code)]
+
+mod cli;
+
+use clap::Parser as _;
+
+fn main() -> std::process::ExitCode {
+    cli::run(cli::Cli::parse()).into()
+}

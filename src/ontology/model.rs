@@ -559,3 +559,63 @@ impl Ontology {
         }
     }
 }
+
+/// A row rule that applies to a SEC row, with the role it defines.
+#[derive(Clone, Copy, Debug)]
+pub struct AppliedRule<'a> {
+    /// The role whose definition the rule is part of.
+    pub role: &'a Role,
+    /// The rule.
+    pub rule: &'a RowRule,
+}
+
+impl Ontology {
+    /// The rules a SEC row between `a` and `b` must satisfy: the rules naming the pair exactly
+    /// (a derived role's parameter counts as exact), or, when there are none, the wildcard (`*`)
+    /// rules that match it. The order of the pair does not matter.
+    pub fn rules_for(&self, a: RoleRef, b: RoleRef) -> Vec<AppliedRule<'_>> {
+        rules_for(&self.roles, a, b)
+    }
+}
+
+/// [`Ontology::rules_for`] over a role table (the checker uses it before the ontology exists).
+pub fn rules_for(roles: &[Role], a: RoleRef, b: RoleRef) -> Vec<AppliedRule<'_>> {
+    let mut exact = Vec::new();
+    let mut wildcard = Vec::new();
+    for role in roles {
+        for rule in role.rules.iter() {
+            if !(pair_matches(rule, a, b) || pair_matches(rule, b, a)) {
+                continue;
+            }
+            let applied = AppliedRule { role, rule };
+            if rule.a == Term::Any || rule.b == Term::Any {
+                wildcard.push(applied);
+            } else {
+                exact.push(applied);
+            }
+        }
+    }
+    if exact.is_empty() { wildcard } else { exact }
+}
+
+fn pair_matches(rule: &RowRule, a: RoleRef, b: RoleRef) -> bool {
+    let mut param = None;
+    term_matches(rule.a, a, &mut param) && term_matches(rule.b, b, &mut param)
+}
+
+fn term_matches(term: Term, r: RoleRef, param: &mut Option<RoleId>) -> bool {
+    let mut bind = |id: RoleId| match *param {
+        Some(p) => p == id,
+        None => {
+            *param = Some(id);
+            true
+        }
+    };
+    match (term, r) {
+        (Term::Any, _) => true,
+        (Term::Ref(t), r) => t == r,
+        (Term::Param, RoleRef::Role(id)) => bind(id),
+        (Term::DerivedOfParam, RoleRef::Support(id)) => bind(id),
+        _ => false,
+    }
+}

@@ -117,7 +117,16 @@ fn syntax_error(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
             // character ranges (`a..z`) and built-in rules are covered by the rule names.
             let token = token.to_string();
             let is_range = token.chars().count() == 4 && token.contains("..");
-            if token != "BUILTIN_RULE" && !is_range && !token.trim().is_empty() {
+            // Comment markers and the characters inside names and words are never what a
+            // reader was about to write; the rule names above cover names and words.
+            let noise = [
+                "//", "///", "////", "//!", "_", "-", "?", ".", "#", "+", "\\", "\"",
+            ];
+            if token != "BUILTIN_RULE"
+                && !is_range
+                && !token.trim().is_empty()
+                && !noise.contains(&token.as_str())
+            {
                 expected.push(format!("`{token}`"));
             }
         }

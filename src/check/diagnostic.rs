@@ -1,0 +1,503 @@
+//! Every problem `secc check` can report: one variant a cause, its code registered here once
+//! (the `code(...)` attribute), documented in `docs/errors.md`, with a fixture
+//! `tests/data/fail/<code>.sec`. A test keeps the three in step.
+
+use miette::{LabeledSpan, NamedSource, SourceSpan};
+use std::sync::Arc;
+
+/// A problem in an ontology file.
+#[derive(Debug, Clone, thiserror::Error, miette::Diagnostic)]
+pub enum CheckError {
+    /// The text does not follow the grammar.
+    #[error("syntax error: {message}")]
+    #[diagnostic(code(syntax))]
+    Syntax {
+        /// What was expected and found.
+        message: String,
+        /// Where.
+        #[label("here")]
+        span: SourceSpan,
+        /// How to fix it.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// An `include` names a file that cannot be read, or includes itself.
+    #[error("cannot include `{path}`: {reason}")]
+    #[diagnostic(
+        code(include_error),
+        help("give a path relative to this file, and do not include a file from itself")
+    )]
+    Include {
+        /// The path as written.
+        path: String,
+        /// Why.
+        reason: String,
+        /// The path string.
+        #[label("this file")]
+        span: SourceSpan,
+    },
+
+    /// A file given to secc that cannot be read.
+    #[error("cannot read `{path}`: {reason}")]
+    #[diagnostic(code(unreadable_file), help("check the path and its permissions"))]
+    Unreadable {
+        /// The path.
+        path: String,
+        /// Why.
+        reason: String,
+    },
+
+    /// A name that is not declared.
+    #[error("unknown {kind} `{name}`")]
+    #[diagnostic(code(unknown_name))]
+    UnknownName {
+        /// `role`, `property`, `category`, ...
+        kind: &'static str,
+        /// The name.
+        name: String,
+        /// Where.
+        #[label("not declared")]
+        span: SourceSpan,
+        /// A suggestion.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// Two declarations of the same name.
+    #[error("{kind} `{name}` is declared twice")]
+    #[diagnostic(code(duplicate_name))]
+    Duplicate {
+        /// `role`, `action`, ...
+        kind: &'static str,
+        /// The name.
+        name: String,
+        /// The second declaration.
+        #[label("declared again here")]
+        span: SourceSpan,
+        /// The first one, when in the same file.
+        #[label("first declared here")]
+        first: Option<SourceSpan>,
+        /// Where the first one is.
+        #[help]
+        help: Option<String>,
+    },
+
+    /// A clause an action needs is missing.
+    #[error("action `{action}` has no `{clause}` clause")]
+    #[diagnostic(code(missing_clause))]
+    MissingClause {
+        /// The action.
+        action: String,
+        /// The clause.
+        clause: &'static str,
+        /// The action's name.
+        #[label("add `{clause}` to this action")]
+        span: SourceSpan,
+        /// An example of the clause.
+        #[help]
+        help: String,
+    },
+
+    /// A clause given twice where one is allowed.
+    #[error("`{clause}` is given twice")]
+    #[diagnostic(code(duplicate_clause), help("merge the two into one clause"))]
+    DuplicateClause {
+        /// The clause.
+        clause: String,
+        /// The second one.
+        #[label("again here")]
+        span: SourceSpan,
+        /// The first one.
+        #[label("first here")]
+        first: SourceSpan,
+    },
+
+    /// A role used in an action that does not bind it.
+    #[error("action `{action}` does not bind role `{role}`")]
+    #[diagnostic(code(unbound_role))]
+    UnboundRole {
+        /// The action.
+        action: String,
+        /// The role.
+        role: String,
+        /// Where it is used.
+        #[label("used here")]
+        span: SourceSpan,
+        /// The fix.
+        #[help]
+        help: String,
+    },
+
+    /// A role the robot brings, used where only scene objects make sense.
+    #[error("`{role}` is brought by the robot, so it cannot appear in {place}")]
+    #[diagnostic(
+        code(robot_role),
+        help("name a role bound to a scene object (`main`, `primary`, ...)")
+    )]
+    RobotRole {
+        /// The role.
+        role: String,
+        /// `a topology`, `a need`, ...
+        place: &'static str,
+        /// Where.
+        #[label("a robot role")]
+        span: SourceSpan,
+    },
+
+    /// A SEC cell that is not T, N or A.
+    #[error("`{cell}` is not a SEC cell")]
+    #[diagnostic(code(bad_cell))]
+    BadCell {
+        /// The word.
+        cell: String,
+        /// Where.
+        #[label("expected T, N or A")]
+        span: SourceSpan,
+        /// The fix.
+        #[help]
+        help: String,
+    },
+
+    /// A SEC row with another number of cells than the first row.
+    #[error("row `{row}` has {found} cells, the first row has {expected}")]
+    #[diagnostic(
+        code(ragged_sec),
+        help(
+            "every row of a SEC has one cell per keyframe: give each row the same number of cells"
+        )
+    )]
+    RaggedSec {
+        /// The row's pair.
+        row: String,
+        /// Its cells.
+        found: usize,
+        /// The first row's.
+        expected: usize,
+        /// The row.
+        #[label("{found} cells")]
+        span: SourceSpan,
+        /// The first row.
+        #[label("{expected} cells")]
+        first: SourceSpan,
+    },
+
+    /// Two consecutive keyframes that are equal in every row.
+    #[error("keyframes {left} and {right} are identical")]
+    #[diagnostic(
+        code(repeated_keyframe),
+        help("a keyframe is a moment when some relation changes: delete one of the two columns")
+    )]
+    RepeatedKeyframe {
+        /// The first column (1-based).
+        left: usize,
+        /// The second column (1-based).
+        right: usize,
+        /// The second column's cells.
+        #[label(collection, "repeats the column before")]
+        cells: Vec<LabeledSpan>,
+    },
+
+    /// A SEC row between a role and itself.
+    #[error("`{role}` is related to itself")]
+    #[diagnostic(code(self_relation), help("a relation is between two different roles"))]
+    SelfRelation {
+        /// The role.
+        role: String,
+        /// The row or constraint.
+        #[label("the same role twice")]
+        span: SourceSpan,
+    },
+
+    /// Two SEC rows for the same pair of roles.
+    #[error("two rows for `{row}`")]
+    #[diagnostic(
+        code(duplicate_row),
+        help("keep one row per pair of roles (order does not matter)")
+    )]
+    DuplicateRow {
+        /// The pair.
+        row: String,
+        /// The second row.
+        #[label("again here")]
+        span: SourceSpan,
+        /// The first row.
+        #[label("first here")]
+        first: SourceSpan,
+    },
+
+    /// A SEC row that breaks the definition of one of its roles.
+    #[error("row `{row}` breaks the definition of `{role}`: it must be `{pattern}`")]
+    #[diagnostic(code(row_breaks_role))]
+    RowBreaksRole {
+        /// The row's pair.
+        row: String,
+        /// The role whose rule fails.
+        role: String,
+        /// The failing pattern.
+        pattern: String,
+        /// The cells that break it.
+        #[label("breaks `{pattern}`")]
+        span: SourceSpan,
+        /// The rule, when in the same file.
+        #[label("the definition")]
+        rule: Option<SourceSpan>,
+        /// The rule and the fix.
+        #[help]
+        help: String,
+    },
+
+    /// The first column of the SEC says the opposite of a `require`.
+    #[error("the precondition of row `{row}` contradicts `{constraint}`")]
+    #[diagnostic(code(require_contradicts_sec))]
+    RequireContradictsSec {
+        /// The row's pair.
+        row: String,
+        /// The constraint.
+        constraint: String,
+        /// The first cell.
+        #[label("the precondition")]
+        cell: SourceSpan,
+        /// The constraint.
+        #[label("the constraint")]
+        span: SourceSpan,
+        /// Why and the fix.
+        #[help]
+        help: String,
+    },
+
+    /// Constraints that cannot all hold.
+    #[error("`{first_text}` and `{second_text}` cannot both hold")]
+    #[diagnostic(code(contradicting_constraints))]
+    ContradictingConstraints {
+        /// One constraint.
+        first_text: String,
+        /// The other.
+        second_text: String,
+        /// The other's span.
+        #[label("this")]
+        span: SourceSpan,
+        /// The first's span.
+        #[label("contradicts this")]
+        first: SourceSpan,
+        /// Why.
+        #[help]
+        help: String,
+    },
+
+    /// A word of a fixed vocabulary that is not in it.
+    #[error("unknown {kind} `{word}`")]
+    #[diagnostic(code(unknown_word))]
+    UnknownWord {
+        /// `pattern`, `topology`, `transform`, ...
+        kind: &'static str,
+        /// The word.
+        word: String,
+        /// Where.
+        #[label("not a {kind}")]
+        span: SourceSpan,
+        /// The vocabulary, and a suggestion.
+        #[help]
+        help: String,
+    },
+
+    /// A primitive written with the wrong arguments.
+    #[error("{message}")]
+    #[diagnostic(code(bad_primitive))]
+    BadPrimitive {
+        /// What is wrong.
+        message: String,
+        /// Where.
+        #[label("here")]
+        span: SourceSpan,
+        /// The right form.
+        #[help]
+        help: String,
+    },
+
+    /// A role's definition that cannot work.
+    #[error("{message}")]
+    #[diagnostic(code(bad_role))]
+    BadRole {
+        /// What is wrong.
+        message: String,
+        /// Where.
+        #[label("here")]
+        span: SourceSpan,
+        /// The fix.
+        #[help]
+        help: String,
+    },
+
+    /// An action that does not bind `main`.
+    #[error("action `{action}` does not bind `main`")]
+    #[diagnostic(
+        code(no_main),
+        help("every action acts on a main object: add `main` to `roles`")
+    )]
+    NoMain {
+        /// The action.
+        action: String,
+        /// Its `roles` clause.
+        #[label("no `main` here")]
+        span: SourceSpan,
+    },
+
+    /// A role the action binds but never uses.
+    #[error("role `{role}` is bound but never used")]
+    #[diagnostic(
+        code(unused_role),
+        severity(Warning),
+        help(
+            "use it in a SEC row, a constraint, a topology, a need or a primitive, or remove it from `roles`"
+        )
+    )]
+    UnusedRole {
+        /// The role.
+        role: String,
+        /// Where it is bound.
+        #[label("bound here")]
+        span: SourceSpan,
+    },
+}
+
+/// The source of one file, shared by its diagnostics.
+#[derive(Debug, Clone)]
+pub struct SourceFile {
+    /// The name given to the compiler (usually the path).
+    pub name: String,
+    /// The text.
+    pub text: Arc<String>,
+}
+
+impl SourceFile {
+    /// A file from its name and text.
+    pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        SourceFile {
+            name: name.into(),
+            text: Arc::new(text.into()),
+        }
+    }
+
+    /// 1-based line and column (in characters) of a byte offset.
+    pub fn line_column(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let before = self.text.get(..offset).unwrap_or("");
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let column = before[line_start..].chars().count() + 1;
+        (line, column)
+    }
+}
+
+/// A [`CheckError`] with the file it is about: what `secc check` reports.
+#[derive(Debug, Clone)]
+pub struct Diagnostic {
+    /// The file.
+    pub file: SourceFile,
+    /// The problem.
+    pub error: CheckError,
+    named: NamedSource<Arc<String>>,
+}
+
+impl Diagnostic {
+    /// A problem in a file.
+    pub fn new(file: &SourceFile, error: CheckError) -> Self {
+        Diagnostic {
+            named: NamedSource::new(file.name.clone(), file.text.clone()),
+            file: file.clone(),
+            error,
+        }
+    }
+
+    /// Whether it is a warning rather than an error.
+    pub fn is_warning(&self) -> bool {
+        miette::Diagnostic::severity(&self.error) == Some(miette::Severity::Warning)
+    }
+
+    /// Its stable code (`bad_cell`).
+    pub fn code(&self) -> String {
+        miette::Diagnostic::code(&self.error)
+            .map(|c| c.to_string())
+            .unwrap_or_default()
+    }
+
+    /// Its help text.
+    pub fn help(&self) -> Option<String> {
+        miette::Diagnostic::help(&self.error).map(|h| h.to_string())
+    }
+
+    /// The byte offset of its first label.
+    pub fn offset(&self) -> usize {
+        miette::Diagnostic::labels(&self.error)
+            .and_then(|mut labels| labels.next())
+            .map_or(0, |l| l.offset())
+    }
+
+    /// 1-based line and column of its first label.
+    pub fn line_column(&self) -> (usize, usize) {
+        self.file.line_column(self.offset())
+    }
+}
+
+impl std::fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.error.fmt(f)
+    }
+}
+
+impl std::error::Error for Diagnostic {}
+
+impl miette::Diagnostic for Diagnostic {
+    fn code<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        self.error.code()
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        self.error.severity()
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
+        self.error.help()
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        self.error.labels()
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(&self.named)
+    }
+}
+
+/// All diagnostics of a compilation: what [`crate::compile_str`] returns on failure.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// Errors and warnings, in the order of the source.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+impl Report {
+    /// How many errors (not warnings).
+    pub fn error_count(&self) -> usize {
+        self.diagnostics.iter().filter(|d| !d.is_warning()).count()
+    }
+
+    /// How many warnings.
+    pub fn warning_count(&self) -> usize {
+        self.diagnostics.iter().filter(|d| d.is_warning()).count()
+    }
+}
+
+impl std::fmt::Display for Report {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for d in &self.diagnostics {
+            let (line, column) = d.line_column();
+            writeln!(f, "{}:{line}:{column}: [{}] {}", d.file.name, d.code(), d)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Report {}
+
+/// Converts a byte span to miette's.
+pub(crate) fn span(s: crate::syntax::ast::Span) -> SourceSpan {
+    SourceSpan::new(s.start.into(), s.len())
+}

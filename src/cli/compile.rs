@@ -1,0 +1,69 @@
+//! `secc compile FILE --emit rust|json [-o OUT]`.
+
+use super::{Exit, render};
+use std::path::PathBuf;
+
+/// Arguments of `secc compile`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The ontology file.
+    pub file: PathBuf,
+    /// What to generate.
+    #[arg(long, value_enum)]
+    pub emit: Emit,
+    /// Where to write it (default: stdout).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Targets of `secc compile`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Emit {
+    /// Static Rust tables of the model types.
+    Rust,
+    /// Stable, sorted, pretty JSON.
+    Json,
+}
+
+/// Runs `secc compile`.
+pub fn run(args: &Args) -> Exit {
+    let compiled = match secc::compile_path(&args.file) {
+        Ok(c) => c,
+        Err(report) => {
+            eprint!("{}", render::human(&report));
+            let io = report
+                .diagnostics
+                .iter()
+                .any(|d| d.code() == "unreadable_file");
+            return if io { Exit::Usage } else { Exit::Failure };
+        }
+    };
+    eprint!("{}", render::human(&compiled.warnings));
+    let text = match args.emit {
+        Emit::Rust => {
+            let command = format!(
+                "cargo run -- compile {} --emit rust{}",
+                args.file.display(),
+                args.output
+                    .as_ref()
+                    .map(|o| format!(" -o {}", o.display()))
+                    .unwrap_or_default()
+            );
+            compiled.ontology.to_rust(&command)
+        }
+        Emit::Json => compiled.ontology.to_json_string(),
+    };
+    match &args.output {
+        None => {
+            print!("{text}");
+            Exit::Success
+        }
+        Some(path) => match std::fs::write(path, text) {
+            Ok(()) => Exit::Success,
+            Err(e) => {
+                eprintln!("error: cannot write `{}`: {e}", path.display());
+                Exit::Usage
+            }
+        },
+    }
+}

@@ -1,0 +1,52 @@
+//! The `secc` command line: one file per subcommand, each with its clap `Args` and a `run`.
+//! Everything here is a thin layer over the library.
+
+pub mod check;
+pub mod compile;
+mod render;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// How `secc` exits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exit {
+    /// Everything held.
+    Success = 0,
+    /// The input has problems (diagnostics, a denied action, a failed verification).
+    Failure = 1,
+    /// The command was used wrongly, or a file could not be read or written.
+    Usage = 2,
+}
+
+impl From<Exit> for ExitCode {
+    fn from(e: Exit) -> ExitCode {
+        ExitCode::from(e as u8)
+    }
+}
+
+/// secc: what a robot can do with an object in a scene, and how.
+#[derive(Parser, Debug)]
+#[command(name = "secc", version, about, max_term_width = 100)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check ontology files and report every problem.
+    Check(check::Args),
+    /// Compile an ontology to Rust tables or JSON.
+    Compile(compile::Args),
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Exit {
+    match cli.command {
+        Command::Check(args) => check::run(&args),
+        Command::Compile(args) => compile::run(&args),
+    }
+}

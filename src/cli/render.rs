@@ -1,0 +1,40 @@
+//! Rendering diagnostics for people (miette's graphical handler) and for machines (JSON).
+
+use secc::check::{Diagnostic, Report};
+use std::io::IsTerminal;
+
+/// Renders diagnostics the way a person reads them; colour only on a terminal.
+pub fn human(report: &Report) -> String {
+    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    human_with(report, color, 100)
+}
+
+/// Renders diagnostics with or without colour at a fixed width (snapshots use no colour).
+pub fn human_with(report: &Report, color: bool, width: usize) -> String {
+    let theme = if color {
+        miette::GraphicalTheme::unicode()
+    } else {
+        miette::GraphicalTheme::unicode_nocolor()
+    };
+    let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(width);
+    let mut out = String::new();
+    for d in &report.diagnostics {
+        // Writing to a String cannot fail.
+        let _ = handler.render_report(&mut out, d);
+    }
+    out
+}
+
+/// One diagnostic as a JSON object for editors and CI.
+pub fn json(d: &Diagnostic) -> serde_json::Value {
+    let (line, column) = d.line_column();
+    serde_json::json!({
+        "file": d.file.name,
+        "line": line,
+        "column": column,
+        "severity": if d.is_warning() { "warning" } else { "error" },
+        "code": d.code(),
+        "message": d.to_string(),
+        "help": d.help(),
+    })
+}
