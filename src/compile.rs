@@ -82,7 +82,7 @@ fn load(
     let here = PathBuf::from(&file.name);
     stack.push(here.clone());
     for include in &ast.includes {
-        let path = here.parent().unwrap_or(Path::new("")).join(&include.path);
+        let path = normalize(&here.parent().unwrap_or(Path::new("")).join(&include.path));
         let span = (include.span.start, include.span.len()).into();
         let canonical = path.canonicalize().unwrap_or_else(|_| path.clone());
         let cycle = stack
@@ -122,4 +122,23 @@ fn load(
     }
     stack.pop();
     files.push((file, ast));
+}
+
+/// `a/b/../c` -> `a/c`, without touching the disk, so diagnostics name files the way a person
+/// would write them.
+fn normalize(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for part in path.components() {
+        match part {
+            Component::CurDir => {}
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
 }

@@ -6,6 +6,11 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+// pest without its `std` feature (which adds a stack-depth check to every rule call; the
+// grammar has no recursion) generates code that names `alloc` at the crate root.
+#[cfg(feature = "compiler")]
+extern crate alloc;
+
 pub mod afford;
 #[cfg(feature = "compiler")]
 pub mod check;

@@ -239,9 +239,6 @@ pub enum CheckError {
         /// The cells that break it.
         #[label("breaks `{pattern}`")]
         span: SourceSpan,
-        /// The rule, when in the same file.
-        #[label("the definition")]
-        rule: Option<SourceSpan>,
         /// The rule and the fix.
         #[help]
         help: String,
@@ -368,24 +365,38 @@ pub struct SourceFile {
     pub name: String,
     /// The text.
     pub text: Arc<String>,
+    /// Byte offset of the start of every line, for line numbers in O(log n).
+    line_starts: Arc<Vec<usize>>,
 }
 
 impl SourceFile {
     /// A file from its name and text.
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        let text: String = text.into();
+        let line_starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
         SourceFile {
             name: name.into(),
-            text: Arc::new(text.into()),
+            text: Arc::new(text),
+            line_starts: Arc::new(line_starts),
         }
     }
 
     /// 1-based line and column (in characters) of a byte offset.
     pub fn line_column(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.text.len());
-        let before = self.text.get(..offset).unwrap_or("");
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before[line_start..].chars().count() + 1;
+        let line = self.line_starts.partition_point(|&start| start <= offset);
+        let start = self
+            .line_starts
+            .get(line.saturating_sub(1))
+            .copied()
+            .unwrap_or(0);
+        let column = self
+            .text
+            .get(start..offset)
+            .map_or(0, |s| s.chars().count())
+            + 1;
         (line, column)
     }
 }

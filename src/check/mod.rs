@@ -5,6 +5,8 @@
 //! the same pass.
 
 mod diagnostic;
+#[cfg(feature = "cli")]
+pub mod render;
 mod resolve;
 
 pub use diagnostic::{CheckError, Diagnostic, Report, SourceFile};
@@ -28,7 +30,7 @@ pub fn check(files: &[(SourceFile, ast::File)]) -> (Option<Ontology>, Vec<Diagno
     for (file_index, (file, ast)) in files.iter().enumerate() {
         for item in &ast.items {
             if let Item::Action(decl) = item {
-                let id = ActionId(u16::try_from(actions.len()).unwrap_or(u16::MAX));
+                let id = ActionId(u32::try_from(actions.len()).unwrap_or(u32::MAX));
                 let mut ax = ActionCheck::new(&mut cx, file, file_index, &names, &roles, decl);
                 if let Some(action) = ax.run(id, &categories) {
                     actions.push(action);
@@ -164,10 +166,10 @@ impl Context {
         for (file, ast) in files {
             for item in &ast.items {
                 let Item::Role(decl) = item else { continue };
-                if names.role(&decl.name.name).map(|id| usize::from(id.0)) != Some(roles.len()) {
+                if names.role(&decl.name.name).map(|id| id.0 as usize) != Some(roles.len()) {
                     continue; // a duplicate, reported already
                 }
-                let id = RoleId(u16::try_from(roles.len()).unwrap_or(u16::MAX));
+                let id = RoleId(u32::try_from(roles.len()).unwrap_or(u32::MAX));
                 let rules = self.lower_rules(file, names, decl, id);
                 self.role_files.push(file.name.clone());
                 roles.push(Role {
@@ -451,7 +453,7 @@ impl Context {
                     continue;
                 }
                 out.push(Property {
-                    id: PropertyId(u16::try_from(out.len()).unwrap_or(u16::MAX)),
+                    id: PropertyId(u32::try_from(out.len()).unwrap_or(u32::MAX)),
                     name: p.name.name.clone().into(),
                     doc: doc_text(&p.doc),
                     line: line_of(file, p.name.span),
@@ -556,7 +558,7 @@ impl<'a> ActionCheck<'a> {
     fn ref_text(&self, r: RoleRef) -> String {
         let name = |id: RoleId| {
             self.roles
-                .get(usize::from(id.0))
+                .get(id.0 as usize)
                 .map_or("?", |r| r.name.as_ref())
         };
         match r {
@@ -613,7 +615,7 @@ impl<'a> ActionCheck<'a> {
         let failed = self.cx.diagnostics[before..]
             .iter()
             .any(|d| !d.is_warning());
-        if failed || self.names.index("action", &self.decl.ident.name) != Some(usize::from(id.0)) {
+        if failed || self.names.index("action", &self.decl.ident.name) != Some(id.0 as usize) {
             // Keep ids dense: a failed or duplicate action yields no entry, and any error means
             // no ontology is produced at all.
             return None;
@@ -698,7 +700,7 @@ impl<'a> ActionCheck<'a> {
                 self.cx.unknown_name(self.file, "role", ident, self.names);
                 continue;
             };
-            if self.roles.get(usize::from(id.0)).is_some_and(|r| r.derived) {
+            if self.roles.get(id.0 as usize).is_some_and(|r| r.derived) {
                 self.report(CheckError::BadRole {
                     message: format!("derived role `{}` cannot be bound", ident.name),
                     span: span(ident.span),
@@ -750,7 +752,7 @@ impl<'a> ActionCheck<'a> {
     }
 
     fn is_robot(&self, r: RoleRef) -> bool {
-        matches!(r, RoleRef::Role(id) if self.roles.get(usize::from(id.0)).is_some_and(|r| r.robot))
+        matches!(r, RoleRef::Role(id) if self.roles.get(id.0 as usize).is_some_and(|r| r.robot))
     }
 
     fn sec(&mut self) -> Option<(Sec, Vec<&'a ast::SecRowAst>)> {
@@ -829,7 +831,7 @@ impl<'a> ActionCheck<'a> {
             return None;
         }
         self.repeated_keyframes(&out, &asts);
-        let keyframes = u16::try_from(width).unwrap_or(u16::MAX);
+        let keyframes = u32::try_from(width).unwrap_or(u32::MAX);
         Some((
             Sec {
                 rows: out.into(),
@@ -863,11 +865,10 @@ impl<'a> ActionCheck<'a> {
                     role: applied.role.name.to_string(),
                     pattern: pattern.to_string(),
                     span: span(bad),
-                    rule: None,
                     help: format!(
                         "`{}` is defined at {}:{} by `{rule_text}`: change the cells, or bind another role",
                         applied.role.name,
-                        self.cx.role_files.get(usize::from(applied.role.id.0)).map_or("?", String::as_str),
+                        self.cx.role_files.get(applied.role.id.0 as usize).map_or("?", String::as_str),
                         applied.rule.line
                     ),
                 });
@@ -983,23 +984,35 @@ impl<'a> ActionCheck<'a> {
         for (i, later) in constraints.iter().enumerate() {
             let l = classes.normal(&later.constraint);
             // An object touches its own support, and is not its own support.
-            let implied = match (
-                l.relation,
-                classes.same(l.a, support_of(l.b)) || classes.same(l.b, support_of(l.a)),
-            ) {
-                (Relation::Touching, true) if !l.holds => {
-                    Some("an object always touches its support")
-                }
-                (Relation::Same, true) if l.holds => Some("an object is never its own support"),
+            let base = if classes.same(l.b, support_of(l.a)) {
+                l.a
+            } else {
+                l.b
+            };
+            let on_support =
+                classes.same(l.a, support_of(l.b)) || classes.same(l.b, support_of(l.a));
+            let implied = match (l.relation, l.holds, on_support) {
+                (Relation::Touching, false, true) => Some((
+                    format!("touching({0}, support({0}))", self.ref_text(base)),
+                    "an object always touches its support",
+                )),
+                (Relation::Same, true, true) => Some((
+                    format!("{0} != support({0})", self.ref_text(base)),
+                    "an object is never its own support",
+                )),
                 _ => None,
             };
-            if let Some(why) = implied {
+            if let Some((fact, why)) = implied {
+                let equality = constraints
+                    .iter()
+                    .find(|c| c.constraint.relation == Relation::Same && c.constraint.holds)
+                    .map_or(later.span, |c| c.span);
                 self.report(CheckError::ContradictingConstraints {
                     first_text: self.constraint_text(&later.constraint),
-                    second_text: "the definition of `support`".into(),
+                    second_text: fact,
                     span: span(later.span),
-                    first: span(later.span),
-                    help: why.into(),
+                    first: span(equality),
+                    help: format!("{why}, and the `==` constraints make these the same objects"),
                 });
                 continue;
             }
@@ -1154,7 +1167,7 @@ impl<'a> ActionCheck<'a> {
                 }
                 if let Some(p) = property {
                     out.push(Need {
-                        property: PropertyId(u16::try_from(p).unwrap_or(u16::MAX)),
+                        property: PropertyId(u32::try_from(p).unwrap_or(u32::MAX)),
                         role: r,
                         line: line_of(self.file, need.span),
                     });

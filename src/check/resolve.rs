@@ -43,7 +43,7 @@ impl Names {
     /// A role's id.
     pub(super) fn role(&self, name: &str) -> Option<RoleId> {
         self.index("role", name)
-            .and_then(|i| u16::try_from(i).ok())
+            .and_then(|i| u32::try_from(i).ok())
             .map(RoleId)
     }
 
@@ -75,20 +75,9 @@ pub(super) fn suggest<'a>(
         .map(|(_, c)| c)
 }
 
-/// Levenshtein distance over characters.
+/// Edit distance where swapping two neighbouring letters counts once (`mian` -> `main`).
 fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = diagonal + usize::from(ca != cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
-        }
-    }
-    row[b.len()]
+    strsim::osa_distance(a, b)
 }
 
 #[cfg(test)]

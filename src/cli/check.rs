@@ -1,7 +1,8 @@
 //! `secc check FILE...`: report every problem of each file.
 
-use super::{Exit, render};
+use super::Exit;
 use secc::check::Report;
+use secc::check::render;
 use std::path::PathBuf;
 
 /// Arguments of `secc check`.

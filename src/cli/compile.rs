@@ -1,6 +1,7 @@
 //! `secc compile FILE --emit rust|json [-o OUT]`.
 
-use super::{Exit, render};
+use super::Exit;
+use secc::check::render;
 use std::path::PathBuf;
 
 /// Arguments of `secc compile`.

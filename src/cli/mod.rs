@@ -3,7 +3,6 @@
 
 pub mod check;
 pub mod compile;
-mod render;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

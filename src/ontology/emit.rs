@@ -341,7 +341,7 @@ impl Ontology {
 /// The constant naming a role in generated code: `ROLE_MAIN`.
 fn role_const(roles: &[Role], id: RoleId) -> String {
     let name = roles
-        .get(usize::from(id.0))
+        .get(id.0 as usize)
         .map_or("UNKNOWN", |r| r.name.as_ref());
     format!("ROLE_{}", name.to_uppercase())
 }

@@ -15,19 +15,19 @@ pub type List<T> = Cow<'static, [T]>;
 
 /// Index of a role in [`Ontology::roles`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct RoleId(pub u16);
+pub struct RoleId(pub u32);
 
 /// Index of an action in [`Ontology::actions`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct ActionId(pub u16);
+pub struct ActionId(pub u32);
 
 /// Index of an object property (knowledge term) in [`Ontology::properties`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct PropertyId(pub u16);
+pub struct PropertyId(pub u32);
 
 /// Index of a keyframe (a SEC column); keyframe 0 is the precondition.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Keyframe(pub u16);
+pub struct Keyframe(pub u32);
 
 /// A SEC cell: the relation of two objects at one keyframe.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -224,7 +224,7 @@ pub struct SecRow {
 impl SecRow {
     /// The cell at a keyframe.
     pub fn at(&self, keyframe: Keyframe) -> Option<Cell> {
-        self.cells.get(usize::from(keyframe.0)).copied()
+        self.cells.get(keyframe.0 as usize).copied()
     }
 }
 
@@ -453,7 +453,7 @@ pub struct Sec {
     /// Its rows, in source order.
     pub rows: List<SecRow>,
     /// How many keyframes (columns) every row has.
-    pub keyframes: u16,
+    pub keyframes: u32,
 }
 
 /// A manipulation action with its three layers.
@@ -525,7 +525,7 @@ pub struct Ontology {
 impl Ontology {
     /// A role by id.
     pub fn role(&self, id: RoleId) -> &Role {
-        &self.roles[usize::from(id.0)]
+        &self.roles[id.0 as usize]
     }
 
     /// A role by name.
@@ -535,12 +535,12 @@ impl Ontology {
 
     /// A property by id.
     pub fn property(&self, id: PropertyId) -> &Property {
-        &self.properties[usize::from(id.0)]
+        &self.properties[id.0 as usize]
     }
 
     /// An action by id.
     pub fn action(&self, id: ActionId) -> &Action {
-        &self.actions[usize::from(id.0)]
+        &self.actions[id.0 as usize]
     }
 
     /// An action by identifier or display name (binary search in [`Ontology::by_name`]).

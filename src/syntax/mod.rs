@@ -43,8 +43,20 @@ impl SyntaxError {
 
 /// Parses a whole ontology file.
 pub fn parse(source: &str) -> Result<File, SyntaxError> {
-    pest::set_error_detail(true);
-    let mut pairs = SecParser::parse(Rule::file, source).map_err(|e| syntax_error(source, &e))?;
+    let mut pairs = match SecParser::parse(Rule::file, source) {
+        Ok(pairs) => pairs,
+        Err(_) => {
+            // pest tracks the literal tokens it expected only with error detail on, which slows
+            // every parse; so parse again with it on, only for a file that fails. The flag is
+            // process-wide and never turned off again, so every failing parse reports the same.
+            pest::set_error_detail(true);
+            let error = SecParser::parse(Rule::file, source).err();
+            return Err(match error {
+                Some(e) => syntax_error(source, &e),
+                None => internal(source, 0, "file"),
+            });
+        }
+    };
     let file = pairs.next().ok_or_else(|| internal(source, 0, "file"))?;
     build_file(source, file)
 }
@@ -88,12 +100,13 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::need => "a need (`liquid(main)`)",
         Rule::primitive => "a primitive (`move(main, approach)`, `grasp(main)`, ...)",
         Rule::EOI => "the end of the file",
-        Rule::item
-        | Rule::clause
+        Rule::item => "a declaration (`role`, `property`, `category`, `action`)",
+        Rule::clause
         | Rule::file
         | Rule::WHITESPACE
         | Rule::COMMENT
-        | Rule::inline => return None,
+        | Rule::inline
+        | Rule::rest_of_line => return None,
     })
 }
 
@@ -284,21 +297,21 @@ fn build_file(source: &str, file: Pair<'_, Rule>) -> Result<File, SyntaxError> {
         });
     }
     let mut items = Vec::new();
-    for pair in c.rest() {
+    for item in c.many(Rule::item) {
+        let mut ic = Children::of(source, item);
+        let doc = docs(ic.many(Rule::doc));
+        let Some(pair) = ic.rest().next() else {
+            return Err(internal(source, 0, "declaration"));
+        };
         let item = match pair.as_rule() {
-            Rule::role_decl => Item::Role(build_role(source, pair)?),
-            Rule::property_decl => {
-                let mut c = Children::of(source, pair);
-                let doc = docs(c.many(Rule::doc));
-                Item::Property(PropertyDecl {
-                    doc,
-                    name: ident(c.expect(Rule::ident)?),
-                })
-            }
-            Rule::category_decl => Item::Category(build_category(source, pair)?),
-            Rule::action_decl => Item::Action(build_action(source, pair)?),
-            Rule::EOI => break,
-            _ => return Err(internal(source, pair.as_span().start(), "item")),
+            Rule::role_decl => Item::Role(build_role(source, pair, doc)?),
+            Rule::property_decl => Item::Property(PropertyDecl {
+                doc,
+                name: ident(Children::of(source, pair).expect(Rule::ident)?),
+            }),
+            Rule::category_decl => Item::Category(build_category(source, pair, doc)?),
+            Rule::action_decl => Item::Action(build_action(source, pair, doc)?),
+            _ => return Err(internal(source, pair.as_span().start(), "declaration")),
         };
         items.push(item);
     }
@@ -318,9 +331,12 @@ fn string_text(source: &str, string: Pair<'_, Rule>) -> Result<Ident, SyntaxErro
     })
 }
 
-fn build_role(source: &str, pair: Pair<'_, Rule>) -> Result<RoleDecl, SyntaxError> {
+fn build_role(
+    source: &str,
+    pair: Pair<'_, Rule>,
+    doc: Vec<String>,
+) -> Result<RoleDecl, SyntaxError> {
     let mut c = Children::of(source, pair);
-    let doc = docs(c.many(Rule::doc));
     let name = ident(c.expect(Rule::ident)?);
     let param = match c.optional(Rule::role_param) {
         Some(p) => Some(ident(Children::of(source, p).expect(Rule::ident)?)),
@@ -399,9 +415,12 @@ fn build_role_ref(source: &str, pair: Pair<'_, Rule>) -> Result<RoleRefAst, Synt
     })
 }
 
-fn build_category(source: &str, pair: Pair<'_, Rule>) -> Result<CategoryDecl, SyntaxError> {
+fn build_category(
+    source: &str,
+    pair: Pair<'_, Rule>,
+    doc: Vec<String>,
+) -> Result<CategoryDecl, SyntaxError> {
     let mut c = Children::of(source, pair);
-    let doc = docs(c.many(Rule::doc));
     let name = ident(c.expect(Rule::ident)?);
     let mut subcategories = Vec::new();
     for sub in c.many(Rule::subcategory) {
@@ -416,10 +435,13 @@ fn build_category(source: &str, pair: Pair<'_, Rule>) -> Result<CategoryDecl, Sy
     })
 }
 
-fn build_action(source: &str, pair: Pair<'_, Rule>) -> Result<ActionDecl, SyntaxError> {
+fn build_action(
+    source: &str,
+    pair: Pair<'_, Rule>,
+    doc: Vec<String>,
+) -> Result<ActionDecl, SyntaxError> {
     let span = span_of(&pair);
     let mut c = Children::of(source, pair);
-    let doc = docs(c.many(Rule::doc));
     let id = ident(c.expect(Rule::ident)?);
     let name = string_text(source, c.expect(Rule::string)?)?;
     let mut clauses = Vec::new();

@@ -1,6 +1,7 @@
 //! Rendering diagnostics for people (miette's graphical handler) and for machines (JSON).
+//! Only with the `cli` feature: the fancy renderer stays out of the library's default use.
 
-use secc::check::{Diagnostic, Report};
+use super::{Diagnostic, Report};
 use std::io::IsTerminal;
 
 /// Renders diagnostics the way a person reads them; colour only on a terminal.

@@ -1,0 +1,92 @@
+//! The compiled shipped ontology: its checked-in tables are fresh, its outputs deterministic,
+//! and its JSON is snapshot-tested the way `docs/snapshot-testing.md` tells users to.
+
+use secc::Ontology;
+use std::path::Path;
+
+const REGENERATE: &str =
+    "cargo run -- compile ontology.sec --emit rust -o src/generated/ontology.rs";
+
+fn shipped() -> secc::Compiled {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("ontology.sec")).expect("ontology.sec exists");
+    match secc::compile_str(&text, "ontology.sec") {
+        Ok(c) => c,
+        Err(report) => panic!("ontology.sec does not compile:\n{report}"),
+    }
+}
+
+#[test]
+fn shipped_ontology_is_clean() {
+    let compiled = shipped();
+    assert!(
+        compiled.warnings.diagnostics.is_empty(),
+        "{}",
+        compiled.warnings
+    );
+    assert_eq!(compiled.ontology.actions.len(), 34);
+}
+
+#[test]
+fn generated_tables_are_fresh() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/generated/ontology.rs");
+    let expected = shipped().ontology.to_rust(REGENERATE);
+    let actual = std::fs::read_to_string(&path).unwrap_or_default();
+    if actual != expected {
+        if std::env::var_os("SECC_BLESS").is_some() {
+            std::fs::write(&path, &expected).expect("can write the generated tables");
+            return;
+        }
+        panic!(
+            "src/generated/ontology.rs is stale: ontology.sec changed since it was generated.\n\
+             Regenerate it with\n\n    {REGENERATE}\n\n(or run this test with SECC_BLESS=1), then rebuild."
+        );
+    }
+}
+
+#[test]
+fn builtin_tables_equal_a_fresh_compile() {
+    assert_eq!(*Ontology::builtin(), shipped().ontology);
+}
+
+#[test]
+fn outputs_are_deterministic() {
+    let (a, b, c) = (shipped(), shipped(), shipped());
+    let rust: Vec<String> = [&a, &b, &c]
+        .iter()
+        .map(|x| x.ontology.to_rust(REGENERATE))
+        .collect();
+    let json: Vec<String> = [&a, &b, &c]
+        .iter()
+        .map(|x| x.ontology.to_json_string())
+        .collect();
+    assert!(rust.windows(2).all(|w| w[0] == w[1]));
+    assert!(json.windows(2).all(|w| w[0] == w[1]));
+}
+
+#[test]
+fn action_lookup_by_identifier_and_display_name() {
+    let o = Ontology::builtin();
+    assert_eq!(
+        o.action_named("take_down").map(|a| a.name.as_ref()),
+        Some("take down")
+    );
+    assert_eq!(
+        o.action_named("take down").map(|a| a.ident.as_ref()),
+        Some("take_down")
+    );
+    assert_eq!(
+        o.action_named("uncover by pick&place")
+            .map(|a| a.ident.as_ref()),
+        Some("uncover_pick_place")
+    );
+    assert!(o.action_named("fly").is_none());
+    let order: Vec<&str> = o.actions.iter().take(29).map(|a| a.name.as_ref()).collect();
+    assert_eq!(order[..4], ["punch", "flick", "poke", "chop"]);
+    assert_eq!(order[28], "push together");
+}
+
+#[test]
+fn compiled_ontology_snapshot() {
+    insta::assert_json_snapshot!("ontology", shipped().ontology);
+}
