@@ -1,0 +1,157 @@
+//! Label names: a JSON object mapping label numbers to names, `{"1": "apple", "2": "table"}`.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::Path;
+
+use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
+use serde_json::Value;
+
+use super::{CloudError, LabelledCloud};
+
+/// Names for segment labels; a label without one is called `label_<n>`.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LabelNames {
+    names: BTreeMap<u32, String>,
+    /// The file the names came from, for errors.
+    file: String,
+}
+
+/// The entries of a JSON object in file order, duplicates kept (a map would drop them silently).
+struct Entries(Vec<(String, Value)>);
+
+impl<'de> Deserialize<'de> for Entries {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct EntriesVisitor;
+        impl<'de> Visitor<'de> for EntriesVisitor {
+            type Value = Entries;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("an object mapping label numbers to names")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Entries, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(entry) = map.next_entry::<String, Value>()? {
+                    entries.push(entry);
+                }
+                Ok(Entries(entries))
+            }
+        }
+        deserializer.deserialize_map(EntriesVisitor)
+    }
+}
+
+impl LabelNames {
+    /// Parses a label-name JSON text; `file` names it in errors.
+    ///
+    /// Keys must be label numbers in plain decimal (`"12"`, not `"012"` or `"+12"`), values
+    /// non-empty strings, and neither may repeat (names identify objects).
+    pub fn from_json_str(s: &str, file: &str) -> Result<Self, CloudError> {
+        let Entries(entries) = serde_json::from_str(s).map_err(|e| CloudError::LabelsJson {
+            file: file.to_owned(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        let mut names: BTreeMap<u32, String> = BTreeMap::new();
+        for (key, value) in entries {
+            let label = key
+                .parse::<u32>()
+                .ok()
+                .filter(|label| label.to_string() == key)
+                .ok_or_else(|| CloudError::BadLabelKey {
+                    file: file.to_owned(),
+                    key: key.clone(),
+                })?;
+            let name = match value {
+                Value::String(name) if !name.trim().is_empty() => name,
+                other => {
+                    return Err(CloudError::BadLabelName {
+                        file: file.to_owned(),
+                        key,
+                        found: describe(&other),
+                    });
+                }
+            };
+            if names.contains_key(&label) {
+                return Err(CloudError::DuplicateLabelKey {
+                    file: file.to_owned(),
+                    key,
+                });
+            }
+            if let Some((&first, _)) = names.iter().find(|(_, n)| **n == name) {
+                return Err(CloudError::DuplicateLabelName {
+                    file: file.to_owned(),
+                    name,
+                    first,
+                    second: label,
+                });
+            }
+            names.insert(label, name);
+        }
+        Ok(Self {
+            names,
+            file: file.to_owned(),
+        })
+    }
+
+    /// Reads a label-name JSON file.
+    pub fn from_path(path: &Path) -> Result<Self, CloudError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| CloudError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Self::from_json_str(&text, &file)
+    }
+
+    /// The name of `label`: its given name, or `label_<n>`.
+    pub fn name(&self, label: u32) -> String {
+        self.names
+            .get(&label)
+            .cloned()
+            .unwrap_or_else(|| format!("label_{label}"))
+    }
+
+    /// The labels that have names, ascending, with their names.
+    pub fn named(&self) -> &BTreeMap<u32, String> {
+        &self.names
+    }
+
+    /// Checks that every named label has points in `cloud` (read from `cloud_file`).
+    ///
+    /// This check lives here rather than in the readers because only the pairing of a cloud with a
+    /// label-name file makes a missing segment an error: a name for a segment that is not there
+    /// means the files do not belong together, or a label number is wrong.
+    pub fn check_segments(
+        &self,
+        cloud: &LabelledCloud,
+        cloud_file: &str,
+    ) -> Result<(), CloudError> {
+        let present: std::collections::BTreeSet<u32> = cloud.labels.iter().copied().collect();
+        match self
+            .names
+            .iter()
+            .find(|(label, _)| !present.contains(label))
+        {
+            Some((&label, name)) => Err(CloudError::EmptySegment {
+                file: self.file.clone(),
+                label,
+                name: name.clone(),
+                cloud: cloud_file.to_owned(),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// What a JSON value is, for messages.
+fn describe(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "an empty string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
