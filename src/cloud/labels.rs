@@ -46,11 +46,16 @@ impl LabelNames {
     /// Keys must be label numbers in plain decimal (`"12"`, not `"012"` or `"+12"`), values
     /// non-empty strings, and neither may repeat (names identify objects).
     pub fn from_json_str(s: &str, file: &str) -> Result<Self, CloudError> {
-        let Entries(entries) = serde_json::from_str(s).map_err(|e| CloudError::LabelsJson {
-            file: file.to_owned(),
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
+        let Entries(entries) = serde_json::from_str(s).map_err(|e| {
+            // The location goes in front, like every other error, not after the message too.
+            let message = e.to_string();
+            let suffix = format!(" at line {} column {}", e.line(), e.column());
+            CloudError::LabelsJson {
+                file: file.to_owned(),
+                line: e.line().max(1),
+                column: e.column().max(1),
+                message: message.strip_suffix(&suffix).unwrap_or(&message).to_owned(),
+            }
         })?;
         let mut names: BTreeMap<u32, String> = BTreeMap::new();
         for (key, value) in entries {

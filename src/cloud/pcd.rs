@@ -694,12 +694,15 @@ fn read_ascii(
     file: &str,
 ) -> Result<LabelledCloud, CloudError> {
     // One (type, role) per value on a line; skipped fields are still checked to be numbers.
-    let slots: Vec<(Scalar, Role)> = header
+    // (type, role, values) of each field; skipped fields are still checked to be numbers. Runs,
+    // not one entry per value: a forged `COUNT` must not allocate.
+    let slots: Vec<(Scalar, Role, usize)> = header
         .fields
         .iter()
         .zip(roles)
-        .flat_map(|(f, &r)| std::iter::repeat_n((f.scalar, r), f.count))
+        .map(|(f, &r)| (f.scalar, r, f.count))
         .collect();
+    let per_line: usize = slots.iter().map(|s| s.2).sum();
     let has_rgb = roles.contains(&Role::Rgb);
     // A point takes at least two bytes ("0\n"), so this caps a forged `POINTS`.
     let mut cloud = CloudBuilder::new(header.points.min(body.len() / 2), has_rgb);
@@ -721,32 +724,36 @@ fn read_ascii(
         let text = line.text(file)?;
         let mut values = tokens(text);
         let (mut xyz, mut label, mut rgb, mut label_at) = ([0.0; 3], 0.0, None, line.at(1));
-        for (found, &(scalar, role)) in slots.iter().enumerate() {
-            let Some((column, token)) = values.next() else {
-                return Err(token_count(file, &line, slots.len(), found));
-            };
-            let bad = || CloudError::BadNumber {
-                file: file.to_owned(),
-                at: line.at(column),
-                token: token.to_owned(),
-                kind: scalar.describe(),
-            };
-            if role == Role::Rgb {
-                rgb = Some(ascii_rgb(scalar, token).ok_or_else(bad)?);
-                continue;
-            }
-            let value = scalar.parse_ascii(token).ok_or_else(bad)?;
-            match role {
-                Role::X => xyz[0] = value,
-                Role::Y => xyz[1] = value,
-                Role::Z => xyz[2] = value,
-                Role::Label => (label, label_at) = (value, line.at(column)),
-                Role::Rgb | Role::Skip => {}
+        let mut found = 0;
+        for &(scalar, role, count) in &slots {
+            for _ in 0..count {
+                let Some((column, token)) = values.next() else {
+                    return Err(token_count(file, &line, per_line, found));
+                };
+                found += 1;
+                let bad = || CloudError::BadNumber {
+                    file: file.to_owned(),
+                    at: line.at(column),
+                    token: token.to_owned(),
+                    kind: scalar.describe(),
+                };
+                if role == Role::Rgb {
+                    rgb = Some(ascii_rgb(scalar, token).ok_or_else(bad)?);
+                    continue;
+                }
+                let value = scalar.parse_ascii(token).ok_or_else(bad)?;
+                match role {
+                    Role::X => xyz[0] = value,
+                    Role::Y => xyz[1] = value,
+                    Role::Z => xyz[2] = value,
+                    Role::Label => (label, label_at) = (value, line.at(column)),
+                    Role::Rgb | Role::Skip => {}
+                }
             }
         }
-        if let Some(_extra) = values.next() {
-            let found = slots.len() + 1 + values.count();
-            return Err(token_count(file, &line, slots.len(), found));
+        if values.next().is_some() {
+            let found = per_line + 1 + values.count();
+            return Err(token_count(file, &line, per_line, found));
         }
         cloud.push(xyz, label, rgb, file, || label_at)?;
     }
