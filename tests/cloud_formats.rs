@@ -477,7 +477,7 @@ fn pcd_header_errors() {
         (
             "FIELDS x y z label rgb\nSIZE 4 4 4 4 1\nTYPE F F F U U\nWIDTH 1\nDATA ascii\n"
                 .to_owned(),
-            "t.pcd:1:20: field `rgb` has type `U8 of 1 bytes`, but must be a 4-byte `F` or `U` field holding a packed 0xRRGGBB",
+            "t.pcd:1:20: field `rgb` has type `U1`, but must be a 4-byte `F` or `U` field holding a packed 0xRRGGBB",
         ),
     ];
     for (text, expected) in cases {
@@ -511,10 +511,10 @@ fn pcd_ascii_data_errors() {
             "1 2 3 4\n1 2 3 4 5 6\n",
             "t.pcd:12:1: expected 4 values on this line, found 6",
         ),
-        ("1 2 3 4\n", "t.pcd:12:1: expected 2 data lines, found 1"),
+        ("1 2 3 4\n", "t.pcd:12:1: expected 2 point lines, found 1"),
         (
             "1 2 3 4\n1 2 3 4\n\n1 2 3 4\n1 2 3 4\n",
-            "t.pcd:14:1: unexpected data after the declared points (2 more lines)",
+            "t.pcd:14:1: unexpected data after the last declared point (2 more lines)",
         ),
     ];
     for (body, expected) in cases {
@@ -542,7 +542,7 @@ fn pcd_binary_data_errors() {
     assert_eq!(
         pcd_error(&longer),
         format!(
-            "t.pcd:byte {}: unexpected data after the declared points (3 bytes)",
+            "t.pcd:byte {}: unexpected data after the last declared point (3 bytes)",
             binary.len()
         )
     );
@@ -723,10 +723,13 @@ fn ply_data_errors() {
             ascii("", "1 2 3 4 5\n"),
             "t.ply:9:1: expected 4 values on this line, found 5",
         ),
-        (ascii("", ""), "t.ply:9:1: expected 1 data lines, found 0"),
+        (
+            ascii("", ""),
+            "t.ply:9:1: expected 1 `vertex` lines, found 0",
+        ),
         (
             ascii(faces, "1 2 3 4\n3 0 0 0\n"),
-            "t.ply:13:1: expected 2 data lines, found 1",
+            "t.ply:13:1: expected 2 `face` lines, found 1",
         ),
         (
             ascii(faces, "1 2 3 4\n3 0 0 0\n-1\n"),
@@ -738,7 +741,7 @@ fn ply_data_errors() {
         ),
         (
             ascii(faces, "1 2 3 4\n3 0 0 0\n1 0\n1 0\n"),
-            "t.ply:14:1: unexpected data after the declared points (1 more lines)",
+            "t.ply:14:1: unexpected data after the last declared element (1 more line)",
         ),
         (
             ascii(
@@ -770,7 +773,7 @@ fn ply_data_errors() {
     assert_eq!(
         ply_error(&longer, None),
         format!(
-            "t.ply:byte {}: unexpected data after the declared points (1 bytes)",
+            "t.ply:byte {}: unexpected data after the last declared element (1 byte)",
             binary.len()
         )
     );

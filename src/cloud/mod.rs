@@ -524,7 +524,7 @@ pub enum CloudError {
     },
 
     /// Data follows the last point (or the last element) the header declares.
-    #[error("{file}:{at}: unexpected data after the declared points ({extra})")]
+    #[error("{file}:{at}: unexpected data after the last declared {what} ({extra})")]
     #[cfg_attr(
         feature = "compiler",
         diagnostic(
@@ -539,6 +539,8 @@ pub enum CloudError {
         file: String,
         /// Where the extra data starts.
         at: Location,
+        /// What the header declares ("point", "element").
+        what: &'static str,
         /// How much there is ("12 bytes", "3 lines").
         extra: String,
     },
@@ -604,7 +606,7 @@ pub enum CloudError {
     },
 
     /// Ascii data has fewer lines than the header declares points (or elements).
-    #[error("{file}:{at}: expected {expected} data lines, found {found}")]
+    #[error("{file}:{at}: expected {expected} {what} lines, found {found}")]
     #[cfg_attr(
         feature = "compiler",
         diagnostic(
@@ -619,6 +621,8 @@ pub enum CloudError {
         file: String,
         /// The end of the file.
         at: Location,
+        /// What each line holds ("point", "`face`").
+        what: String,
         /// Lines the header declares.
         expected: usize,
         /// Lines present.
@@ -903,6 +907,15 @@ pub(crate) fn color_channel(value: f64, is_float: bool) -> Option<u8> {
             .then(|| (value * 255.0).round() as u8)
     } else {
         (value.fract() == 0.0 && (0.0..=255.0).contains(&value)).then_some(value as u8)
+    }
+}
+
+/// `n` things: "1 byte", "3 bytes".
+pub(crate) fn count(n: usize, thing: &str) -> String {
+    if n == 1 {
+        format!("1 {thing}")
+    } else {
+        format!("{n} {thing}s")
     }
 }
 

@@ -9,7 +9,7 @@
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, list_fields, lzf,
+    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, count, list_fields, lzf,
 };
 
 /// How a PCD file stores its points.
@@ -399,12 +399,22 @@ enum Role {
     Skip,
 }
 
-/// The role of each field, after checking that x, y, z and the label exist and are single values.
-fn roles(header: &Header, file: &str, label_field: &str) -> Result<Vec<Role>, CloudError> {
+/// The fields secc reads: the role of each field, and the index of each role's field.
+struct Roles {
+    of_field: Vec<Role>,
+    xyz: [usize; 3],
+    label: usize,
+    rgb: Option<usize>,
+}
+
+/// Finds the fields secc reads, checking that x, y, z and the label exist and are single values.
+fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudError> {
     let names = || list_fields(header.fields.iter().map(|f| f.name.as_str()));
     let find = |name: &str| header.fields.iter().position(|f| f.name == name);
     let mut roles = vec![Role::Skip; header.fields.len()];
-    for (axis, role) in [("x", Role::X), ("y", Role::Y), ("z", Role::Z)] {
+    let mut xyz = [0; 3];
+    let axes = [("x", Role::X), ("y", Role::Y), ("z", Role::Z)];
+    for ((axis, role), index) in axes.into_iter().zip(&mut xyz) {
         let i = find(axis).ok_or_else(|| CloudError::MissingCoordinate {
             file: file.to_owned(),
             at: header.fields_at,
@@ -412,6 +422,7 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Vec<Role>, Cl
             available: names(),
         })?;
         roles[i] = role;
+        *index = i;
     }
     let label = find(label_field).ok_or_else(|| CloudError::MissingLabelField {
         file: file.to_owned(),
@@ -420,17 +431,17 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Vec<Role>, Cl
         available: names(),
     })?;
     roles[label] = Role::Label;
-    if let Some(rgb) = find("rgb")
+    let rgb = find("rgb")
         .or_else(|| find("rgba"))
-        .filter(|&i| roles[i] == Role::Skip)
-    {
+        .filter(|&i| roles[i] == Role::Skip);
+    if let Some(rgb) = rgb {
         let field = &header.fields[rgb];
         if field.scalar.size() != 4 {
             return Err(CloudError::BadFieldType {
                 file: file.to_owned(),
                 at: field.at,
                 field: field.name.clone(),
-                kind: format!("{:?} of {} bytes", field.scalar, field.scalar.size()),
+                kind: field.scalar.pcd_name().to_owned(),
                 expected: "a 4-byte `F` or `U` field holding a packed 0xRRGGBB",
             });
         }
@@ -446,7 +457,12 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Vec<Role>, Cl
             });
         }
     }
-    Ok(roles)
+    Ok(Roles {
+        of_field: roles,
+        xyz,
+        label,
+        rgb,
+    })
 }
 
 /// Reads a PCD file held in `bytes`; `file` names it in errors.
@@ -504,27 +520,20 @@ struct Columns {
 }
 
 impl Columns {
-    fn new(header: &Header, roles: &[Role], layout: impl Fn(usize) -> (usize, usize)) -> Self {
-        let column = |role: Role| {
-            roles.iter().position(|&r| r == role).map(|i| {
-                let (base, stride) = layout(i);
-                Column {
-                    scalar: header.fields[i].scalar,
-                    base,
-                    stride,
-                }
-            })
-        };
-        // `roles` always has X, Y, Z and Label; the fallback is never used.
-        let fallback = Column {
-            scalar: Scalar::U8,
-            base: 0,
-            stride: 0,
+    /// The columns of `roles`' fields; `layout` gives field `i`'s (base, stride).
+    fn new(header: &Header, roles: &Roles, layout: impl Fn(usize) -> (usize, usize)) -> Self {
+        let column = |i: usize| {
+            let (base, stride) = layout(i);
+            Column {
+                scalar: header.fields[i].scalar,
+                base,
+                stride,
+            }
         };
         Self {
-            xyz: [Role::X, Role::Y, Role::Z].map(|r| column(r).unwrap_or(fallback)),
-            label: column(Role::Label).unwrap_or(fallback),
-            rgb: column(Role::Rgb),
+            xyz: roles.xyz.map(column),
+            label: column(roles.label),
+            rgb: roles.rgb.map(column),
         }
     }
 }
@@ -598,7 +607,8 @@ fn check_length(
         return Err(CloudError::TrailingData {
             file: file.to_owned(),
             at: Location::Byte(start + expected),
-            extra: format!("{} bytes", body.len() - expected),
+            what: "point",
+            extra: count(body.len() - expected, "byte"),
         });
     }
     Ok(())
@@ -606,7 +616,7 @@ fn check_length(
 
 fn read_binary(
     header: &Header,
-    roles: &[Role],
+    roles: &Roles,
     body: &[u8],
     file: &str,
 ) -> Result<LabelledCloud, CloudError> {
@@ -635,7 +645,7 @@ fn read_binary(
 
 fn read_compressed(
     header: &Header,
-    roles: &[Role],
+    roles: &Roles,
     body: &[u8],
     file: &str,
 ) -> Result<LabelledCloud, CloudError> {
@@ -689,7 +699,7 @@ fn read_compressed(
 
 fn read_ascii(
     header: &Header,
-    roles: &[Role],
+    roles: &Roles,
     body: &[u8],
     file: &str,
 ) -> Result<LabelledCloud, CloudError> {
@@ -699,11 +709,11 @@ fn read_ascii(
     let slots: Vec<(Scalar, Role, usize)> = header
         .fields
         .iter()
-        .zip(roles)
+        .zip(&roles.of_field)
         .map(|(f, &r)| (f.scalar, r, f.count))
         .collect();
     let per_line: usize = slots.iter().map(|s| s.2).sum();
-    let has_rgb = roles.contains(&Role::Rgb);
+    let has_rgb = roles.rgb.is_some();
     // A point takes at least two bytes ("0\n"), so this caps a forged `POINTS`.
     let mut cloud = CloudBuilder::new(header.points.min(body.len() / 2), has_rgb);
     let mut lines = Lines::new(body, 0, header.data_line + 1);
@@ -717,7 +727,8 @@ fn read_ascii(
             return Err(CloudError::TrailingData {
                 file: file.to_owned(),
                 at: line.at(1),
-                extra: format!("{extra} more lines"),
+                what: "point",
+                extra: count(extra, "more line"),
             });
         }
         rows += 1;
@@ -764,6 +775,7 @@ fn read_ascii(
                 line: lines.number() + 1,
                 column: 1,
             },
+            what: "point".to_owned(),
             expected: header.points,
             found: rows,
         });

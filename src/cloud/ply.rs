@@ -8,7 +8,7 @@
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, color_channel,
+    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, color_channel, count,
     list_fields,
 };
 
@@ -492,7 +492,8 @@ impl Reader<'_> {
             return Err(CloudError::TrailingData {
                 file: file.to_owned(),
                 at: Location::Byte(pos),
-                extra: format!("{} bytes", bytes.len() - pos),
+                what: "element",
+                extra: count(bytes.len() - pos, "byte"),
             });
         }
         Ok(())
@@ -518,6 +519,7 @@ impl Reader<'_> {
                     return Err(CloudError::RowCount {
                         file: file.to_owned(),
                         at: end_of_file(body, header.data_line),
+                        what: format!("`{}`", element.name),
                         expected: element.count,
                         found,
                     });
@@ -533,7 +535,8 @@ impl Reader<'_> {
             return Err(CloudError::TrailingData {
                 file: file.to_owned(),
                 at: line.at(1),
-                extra: format!("{extra} more lines"),
+                what: "element",
+                extra: count(extra, "more line"),
             });
         }
         Ok(())

@@ -51,6 +51,22 @@ impl Scalar {
         })
     }
 
+    /// The PCD `TYPE` letter and `SIZE`, as in `F4`.
+    pub(crate) fn pcd_name(self) -> &'static str {
+        match self {
+            Self::I8 => "I1",
+            Self::U8 => "U1",
+            Self::I16 => "I2",
+            Self::U16 => "U2",
+            Self::I32 => "I4",
+            Self::U32 => "U4",
+            Self::I64 => "I8",
+            Self::U64 => "U8",
+            Self::F32 => "F4",
+            Self::F64 => "F8",
+        }
+    }
+
     /// Bytes one value takes in a binary record.
     pub(crate) fn size(self) -> usize {
         match self {
