@@ -1026,3 +1026,36 @@ fn extreme_header_numbers_are_handled() {
         }
     }
 }
+
+#[cfg(feature = "compiler")]
+#[test]
+fn errors_carry_codes_and_help() {
+    use miette::Diagnostic;
+    let missing = read_pcd(
+        b"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nDATA ascii\n",
+        "t.pcd",
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(
+        missing.code().unwrap().to_string(),
+        "secc::cloud::missing_label_field"
+    );
+    assert!(
+        missing
+            .help()
+            .unwrap()
+            .to_string()
+            .contains("`--label-field`")
+    );
+    let json = LabelNames::from_json_str("[", "n.json").unwrap_err();
+    assert_eq!(
+        json.help().unwrap().to_string(),
+        r#"a label-name file is one JSON object mapping label numbers to names, like `{"1": "apple", "2": "table"}`"#
+    );
+    let malformed = read_pcd(format!("{XYZL}DATA\n").as_bytes(), "t.pcd", None).unwrap_err();
+    assert_eq!(
+        malformed.help().unwrap().to_string(),
+        "write the line in the form `DATA ascii|binary|binary_compressed`"
+    );
+}

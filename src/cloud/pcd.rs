@@ -549,21 +549,24 @@ fn read_columns(
 ) -> Result<LabelledCloud, CloudError> {
     let mut cloud = CloudBuilder::new(points, columns.rgb.is_some());
     // The callers check that `data` holds every point, so `None` means a bug, reported safely.
-    let short = |i: usize| CloudError::Truncated {
+    let short = |i: usize, column: Column| CloudError::Truncated {
         file: file.to_owned(),
-        at: at(i, columns.label),
+        at: at(i, column),
         what: "point data",
-        expected: points,
-        actual: i,
+        expected: column.offset(i) + column.scalar.size(),
+        actual: data.len(),
     };
     for i in 0..points {
         let mut xyz = [0.0; 3];
         for (value, column) in xyz.iter_mut().zip(columns.xyz) {
-            *value = column.value(data, i).ok_or_else(|| short(i))?;
+            *value = column.value(data, i).ok_or_else(|| short(i, column))?;
         }
-        let label = columns.label.value(data, i).ok_or_else(|| short(i))?;
+        let label = columns
+            .label
+            .value(data, i)
+            .ok_or_else(|| short(i, columns.label))?;
         let color = match columns.rgb {
-            Some(rgb) => Some(unpack_rgb(rgb.bits(data, i).ok_or_else(|| short(i))?)),
+            Some(rgb) => Some(unpack_rgb(rgb.bits(data, i).ok_or_else(|| short(i, rgb))?)),
             None => None,
         };
         cloud.push(xyz, label, color, file, || at(i, columns.label))?;
