@@ -105,6 +105,36 @@ fn ply_round_trips_in_every_format() {
     }
 }
 
+/// `bytes` with the header's line ends turned into `\r\n`.
+fn crlf_header(bytes: &[u8]) -> Vec<u8> {
+    let end = header_len(bytes);
+    let header = String::from_utf8(bytes[..end].to_vec())
+        .unwrap()
+        .replace('\n', "\r\n");
+    [header.as_bytes(), &bytes[end..]].concat()
+}
+
+#[test]
+fn windows_line_ends_are_read() {
+    let cloud = sample_cloud(20, true);
+    for encoding in PCD_ENCODINGS {
+        let bytes = crlf_header(&write_pcd(&cloud, encoding));
+        assert_eq!(
+            read_pcd(&bytes, "crlf.pcd", None).unwrap(),
+            cloud,
+            "{encoding:?}"
+        );
+    }
+    for format in PLY_FORMATS {
+        let bytes = crlf_header(&write_ply(&cloud, format));
+        assert_eq!(
+            read_ply(&bytes, "crlf.ply", None).unwrap(),
+            cloud,
+            "{format:?}"
+        );
+    }
+}
+
 #[test]
 fn writers_are_deterministic() {
     let cloud = sample_cloud(50, true);

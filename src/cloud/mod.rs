@@ -2,7 +2,9 @@
 //!
 //! A segmented RGB-D cloud (for example PCL's LCCP output, `PointXYZL`) becomes a
 //! [`LabelledCloud`]: one position and one segment label per point, colours when the file has
-//! them. [`LabelNames`] gives labels human names. Voxelising the segments is a later stage.
+//! them. [`LabelNames`] gives labels human names; [`LabelNames::check_segments`] rejects a
+//! name for a label the cloud has no points of (the pairing, not either file alone, is wrong).
+//! Voxelising the segments is a later stage.
 //!
 //! Readers are strict: a file that is malformed, inconsistent, truncated or carries unexpected
 //! trailing data is an error naming the place (header line, `line:column` of an ascii value, or
