@@ -93,9 +93,13 @@ pub(crate) fn decompress(input: &[u8], expected_len: usize) -> Result<Vec<u8>, L
                     "output would exceed the declared {expected_len} bytes"
                 ));
             }
-            // Byte by byte: an overlapping copy repeats the pattern, as liblzf does.
-            for i in start..start + len {
-                out.push(out[i]);
+            if back >= len {
+                out.extend_from_within(start..start + len);
+            } else {
+                // Byte by byte: an overlapping copy repeats the pattern, as liblzf does.
+                for i in start..start + len {
+                    out.push(out[i]);
+                }
             }
         }
     }
