@@ -1,1 +1,354 @@
-//! The affordance engine: matches a scene against the ontology for a main object (layers 1 and 2, knowledge) and explains every verdict.
+//! The affordance engine: matches a scene against the ontology for a main object (layers 1 and
+//! 2, knowledge) and explains every verdict.
+//!
+//! The engine knows roles, relations, topologies and constraints, never action names:
+//!
+//! - **Roles.** Robot roles (hand, tool) are never bound to scene objects, nor are roles every
+//!   SEC row of which starts with `A` (created by the action). `support(r)` is what `r`'s object
+//!   rests on; if it rests on nothing, the binding fails.
+//! - **Binding.** The main is given; primary and secondary are used as given when the query has
+//!   them. Other roles take candidates from the main's neighbourhood, led by the constraints
+//!   (`primary == support(main)` gives exactly one candidate, `main == support(load)` the objects
+//!   resting on the main, a T row the objects touching a bound one, ...). Distinct roles bind
+//!   distinct objects unless a `==` constraint joins them. The first binding that passes wins.
+//! - **Layer 1.** The first cell of every SEC row between two bound roles (T touching, N not,
+//!   A skipped) and every `require` constraint.
+//! - **Layer 2.** Every topology rule: each subgraph around the object must be permitted (see
+//!   [`topology::subgraphs`]).
+//! - **Knowledge.** A need on an object with an `attributes` list is satisfied or denied by it;
+//!   on an object without one it is unknown, and any unknown need makes the verdict unknown
+//!   (Table 2's "n"), whatever layers 1–2 say (the verdict still tells what they found).
+//!
+//! [`Engine::new`] prepares every action once per ontology; queries then cost microseconds.
+
+mod error;
+mod prepare;
+mod search;
+pub mod topology;
+mod verdict;
+
+use crate::ontology::{ActionId, Ontology, RoleId};
+use crate::scene::{ObjectIndex, Scene};
+
+pub use error::AffordError;
+pub use prepare::MAX_BOUND;
+pub use verdict::{
+    ActionVerdict, AffordReport, Binding, BoundPrimitive, Denial, MissingKnowledge, Outcome, Stage,
+    VerdictKind,
+};
+
+use prepare::{Prepared, QueryRoles};
+use search::{Search, Workspace};
+
+/// What to ask: the main object, and optionally the primary and secondary ones (object ids).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Query {
+    /// The main object's id.
+    pub main: String,
+    /// The primary object's id: used by every action that has a primary.
+    pub primary: Option<String>,
+    /// The secondary object's id: used by every action that has a secondary.
+    pub secondary: Option<String>,
+}
+
+impl Query {
+    /// A query for a main object alone.
+    pub fn main(id: impl Into<String>) -> Query {
+        Query {
+            main: id.into(),
+            ..Query::default()
+        }
+    }
+
+    /// The same query with a primary object.
+    pub fn with_primary(mut self, id: impl Into<String>) -> Query {
+        self.primary = Some(id.into());
+        self
+    }
+
+    /// The same query with a secondary object.
+    pub fn with_secondary(mut self, id: impl Into<String>) -> Query {
+        self.secondary = Some(id.into());
+        self
+    }
+}
+
+/// An ontology prepared for matching: build once, query many scenes.
+#[derive(Debug)]
+pub struct Engine<'o> {
+    ontology: &'o Ontology,
+    roles: QueryRoles,
+    actions: Vec<Prepared>,
+}
+
+/// A query resolved against a scene: its objects.
+#[derive(Clone, Copy, Debug)]
+struct Resolved {
+    given: [Option<ObjectIndex>; 3],
+    /// Bit 0: primary given, bit 1: secondary given.
+    mask: usize,
+}
+
+impl<'o> Engine<'o> {
+    /// Prepares every action of an ontology.
+    pub fn new(ontology: &'o Ontology) -> Result<Engine<'o>, AffordError> {
+        let roles = QueryRoles::find(ontology)?;
+        let actions = ontology
+            .actions
+            .iter()
+            .map(|a| prepare::prepare(ontology, a, roles))
+            .collect::<Result<_, _>>()?;
+        Ok(Engine {
+            ontology,
+            roles,
+            actions,
+        })
+    }
+
+    /// The ontology.
+    pub fn ontology(&self) -> &'o Ontology {
+        self.ontology
+    }
+
+    /// Checks that every attribute in the scene is a property of the ontology (a misspelt one
+    /// would otherwise read as "known absent").
+    pub fn check_scene(&self, scene: &Scene) -> Result<(), AffordError> {
+        let mut names: Vec<&str> = self
+            .ontology
+            .properties
+            .iter()
+            .map(|p| p.name.as_ref())
+            .collect();
+        names.sort_unstable();
+        for (i, object) in scene.objects().iter().enumerate() {
+            for (j, attribute) in object.attributes.iter().flatten().enumerate() {
+                if names.binary_search(&attribute.name.as_str()).is_ok() {
+                    continue;
+                }
+                let help = match crate::scene::closest(&attribute.name, names.iter().copied()) {
+                    Some(near) => format!("did you mean `{near}`?"),
+                    None if names.is_empty() => "the ontology declares no properties".to_string(),
+                    None => format!(
+                        "the ontology's properties are {}",
+                        names
+                            .iter()
+                            .map(|n| format!("`{n}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                };
+                return Err(AffordError::UnknownAttribute {
+                    file: scene.file().to_string(),
+                    line: attribute.at.line,
+                    column: attribute.at.column,
+                    path: format!("objects[{i}].attributes[{j}]"),
+                    attribute: attribute.name.clone(),
+                    help,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Every action's verdict for a query, in ontology order.
+    pub fn afford<'a>(
+        &self,
+        scene: &'a Scene,
+        query: &Query,
+    ) -> Result<Vec<ActionVerdict<'a>>, AffordError>
+    where
+        'o: 'a,
+    {
+        self.check_scene(scene)?;
+        let resolved = self.resolve(scene, query)?;
+        let mut workspace = Workspace::default();
+        Ok(self.verdicts(scene, resolved, &mut workspace))
+    }
+
+    /// One action's verdict for a query.
+    pub fn afford_one<'a>(
+        &self,
+        scene: &'a Scene,
+        query: &Query,
+        action: ActionId,
+    ) -> Result<ActionVerdict<'a>, AffordError>
+    where
+        'o: 'a,
+    {
+        let index = usize::from(action.0);
+        if index >= self.actions.len() {
+            return Err(AffordError::UnknownAction {
+                index: action.0,
+                count: self.actions.len(),
+            });
+        }
+        self.check_scene(scene)?;
+        let resolved = self.resolve(scene, query)?;
+        Ok(self.verdict(scene, index, resolved, &mut Workspace::default()))
+    }
+
+    /// The report for a query: the scene, the query's objects and every verdict.
+    pub fn report<'a>(
+        &self,
+        scene: &'a Scene,
+        query: &Query,
+    ) -> Result<AffordReport<'a>, AffordError>
+    where
+        'o: 'a,
+    {
+        let verdicts = self.afford(scene, query)?;
+        let id = |o: Option<ObjectIndex>| o.map(|o| scene.id(o));
+        let resolved = self.resolve(scene, query)?;
+        Ok(AffordReport {
+            scene: scene.name(),
+            main: id(resolved.given[0]).unwrap_or_default(),
+            primary: id(resolved.given[1]),
+            secondary: id(resolved.given[2]),
+            verdicts,
+        })
+    }
+
+    /// A report for every object of the scene as main (`secc afford --all`), lazily, in file
+    /// order. The scene's attributes are checked once, up front.
+    pub fn afford_all_mains<'e, 'a>(
+        &'e self,
+        scene: &'a Scene,
+    ) -> Result<impl Iterator<Item = AffordReport<'a>> + use<'e, 'a, 'o>, AffordError>
+    where
+        'o: 'a,
+    {
+        self.check_scene(scene)?;
+        let mut workspace = Workspace::default();
+        Ok(scene.indices().map(move |main| {
+            let resolved = Resolved {
+                given: [Some(main), None, None],
+                mask: 0,
+            };
+            AffordReport {
+                scene: scene.name(),
+                main: scene.id(main),
+                primary: None,
+                secondary: None,
+                verdicts: self.verdicts(scene, resolved, &mut workspace),
+            }
+        }))
+    }
+
+    fn verdicts<'a>(
+        &self,
+        scene: &'a Scene,
+        resolved: Resolved,
+        workspace: &mut Workspace,
+    ) -> Vec<ActionVerdict<'a>>
+    where
+        'o: 'a,
+    {
+        (0..self.actions.len())
+            .map(|i| self.verdict(scene, i, resolved, workspace))
+            .collect()
+    }
+
+    fn verdict<'a>(
+        &self,
+        scene: &'a Scene,
+        index: usize,
+        resolved: Resolved,
+        workspace: &mut Workspace,
+    ) -> ActionVerdict<'a>
+    where
+        'o: 'a,
+    {
+        let action = &self.ontology.actions[index];
+        let prepared = &self.actions[index];
+        let steps = &prepared.plans[resolved.mask];
+        let outcome = Search::new(
+            self.ontology,
+            scene,
+            action,
+            prepared,
+            steps,
+            resolved.given,
+            workspace,
+        )
+        .run();
+        ActionVerdict::new(self.ontology, scene, action, outcome)
+    }
+
+    fn resolve(&self, scene: &Scene, query: &Query) -> Result<Resolved, AffordError> {
+        let find = |role: &'static str, id: &str| {
+            scene.index(id).ok_or_else(|| AffordError::UnknownObject {
+                scene: scene.name().to_string(),
+                role,
+                id: id.to_string(),
+                help: match scene.suggest(id) {
+                    Some(near) => format!("did you mean `{near}`?"),
+                    None => format!("the scene's objects are listed in `{}`", scene.file()),
+                },
+            })
+        };
+        let main = find("main", &query.main)?;
+        let optional = |role: &'static str,
+                        id: &Option<String>,
+                        declared: Option<RoleId>|
+         -> Result<Option<ObjectIndex>, AffordError> {
+            let Some(id) = id else { return Ok(None) };
+            if declared.is_none() {
+                return Err(AffordError::UnknownQueryRole { role });
+            }
+            find(role, id).map(Some)
+        };
+        let primary = optional("primary", &query.primary, self.roles.primary)?;
+        let secondary = optional("secondary", &query.secondary, self.roles.secondary)?;
+        let named = [
+            ("main", Some(main)),
+            ("primary", primary),
+            ("secondary", secondary),
+        ];
+        for (i, &(first, a)) in named.iter().enumerate() {
+            for &(second, b) in &named[i + 1..] {
+                if let (Some(a), Some(b)) = (a, b) {
+                    if a == b {
+                        return Err(AffordError::SameObject {
+                            id: scene.id(a).to_string(),
+                            first,
+                            second,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(Resolved {
+            given: [Some(main), primary, secondary],
+            mask: usize::from(primary.is_some()) | (usize::from(secondary.is_some()) << 1),
+        })
+    }
+}
+
+/// Every action's verdict for a query (prepares the ontology first; keep an [`Engine`] to run
+/// many queries).
+pub fn afford<'a>(
+    ontology: &'a Ontology,
+    scene: &'a Scene,
+    query: &Query,
+) -> Result<Vec<ActionVerdict<'a>>, AffordError> {
+    Engine::new(ontology)?.afford(scene, query)
+}
+
+/// One action's verdict for a query.
+pub fn afford_one<'a>(
+    ontology: &'a Ontology,
+    scene: &'a Scene,
+    query: &Query,
+    action: ActionId,
+) -> Result<ActionVerdict<'a>, AffordError> {
+    Engine::new(ontology)?.afford_one(scene, query, action)
+}
+
+/// A report for every object of the scene as main (`secc afford --all`), in file order.
+pub fn afford_all_mains<'a>(
+    ontology: &'a Ontology,
+    scene: &'a Scene,
+) -> Result<Vec<AffordReport<'a>>, AffordError> {
+    let engine = Engine::new(ontology)?;
+    Ok(engine.afford_all_mains(scene)?.collect())
+}

@@ -1,1 +1,206 @@
 //! Scenes: objects, supports and contacts, read from scene files; the touch graph.
+//!
+//! A scene file (JSON, see `docs/scenes.md`) lists objects, which object rests `on` which (its
+//! support: a direction, and a contact), and side contacts (`touches`, symmetric). [`Scene`]
+//! validates it, remembers where each object was written (for later diagnostics), and answers
+//! the graph queries the affordance engine needs in constant or logarithmic time.
+
+mod dot;
+mod error;
+pub mod generate;
+mod graph;
+mod parse;
+
+use std::path::Path;
+
+pub use error::SceneError;
+pub use graph::{Contact, TouchGraph};
+
+/// Index of an object in [`Scene::objects`] (file order); also its node index in the graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ObjectIndex(pub u32);
+
+impl ObjectIndex {
+    /// The index as a `usize`, for slices.
+    pub fn get(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Where a value was written in the scene file: 1-based line and column (in characters).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Location {
+    /// The line.
+    pub line: usize,
+    /// The column.
+    pub column: usize,
+}
+
+/// An attribute (a known property, e.g. `liquid`) of an object, with where it was written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Attribute {
+    /// The attribute as written.
+    pub name: String,
+    /// Where it was written.
+    pub at: Location,
+}
+
+/// An object of the scene.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Object {
+    /// Its id, unique in the scene.
+    pub id: String,
+    /// Its display name, if the file gives one.
+    pub name: Option<String>,
+    /// Its known properties. `Some` means the list is complete (a property absent from it is
+    /// known not to hold); `None` means the scene says nothing about this object's properties.
+    pub attributes: Option<Vec<Attribute>>,
+    /// Where its `{` was written.
+    pub at: Location,
+}
+
+impl Object {
+    /// What the scene knows about a property of this object: `Some(true)` listed, `Some(false)`
+    /// known absent (the object has a list without it), `None` unknown (no list).
+    pub fn has(&self, property: &str) -> Option<bool> {
+        self.attributes
+            .as_ref()
+            .map(|list| list.iter().any(|a| a.name == property))
+    }
+}
+
+/// A validated scene and its touch graph.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    name: String,
+    file: String,
+    objects: Vec<Object>,
+    /// Object indices sorted by id, for binary search.
+    by_id: Vec<ObjectIndex>,
+    graph: TouchGraph,
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn from_path(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Scene::from_json_str(&text, &file)
+    }
+
+    /// Validates a scene given as JSON text; `file_name` is used in error messages.
+    pub fn from_json_str(src: &str, file_name: &str) -> Result<Scene, SceneError> {
+        let parts = parse::parse(src, file_name)?;
+        let mut by_id: Vec<ObjectIndex> =
+            (0..parts.objects.len() as u32).map(ObjectIndex).collect();
+        by_id.sort_unstable_by(|&a, &b| parts.objects[a.get()].id.cmp(&parts.objects[b.get()].id));
+        Ok(Scene {
+            by_id,
+            graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
+            name: parts.name,
+            file: file_name.to_string(),
+            objects: parts.objects,
+        })
+    }
+
+    /// The scene's name (its `name` field).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The file it was read from, as given.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
+    /// How many objects it has.
+    pub fn len(&self) -> usize {
+        self.objects.len()
+    }
+
+    /// Whether it has no objects.
+    pub fn is_empty(&self) -> bool {
+        self.objects.is_empty()
+    }
+
+    /// Its objects, in file order.
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// Every object index, in file order.
+    pub fn indices(&self) -> impl ExactSizeIterator<Item = ObjectIndex> + use<> {
+        // Object counts are checked to fit u32 when parsing.
+        (0..self.objects.len() as u32).map(ObjectIndex)
+    }
+
+    /// An object by index.
+    pub fn object(&self, object: ObjectIndex) -> &Object {
+        &self.objects[object.get()]
+    }
+
+    /// An object's id.
+    pub fn id(&self, object: ObjectIndex) -> &str {
+        &self.objects[object.get()].id
+    }
+
+    /// An object by id (logarithmic).
+    pub fn index(&self, id: &str) -> Option<ObjectIndex> {
+        self.by_id
+            .binary_search_by(|&o| self.objects[o.get()].id.as_str().cmp(id))
+            .ok()
+            .map(|i| self.by_id[i])
+    }
+
+    /// The object `object` rests on, if any.
+    pub fn support_of(&self, object: ObjectIndex) -> Option<ObjectIndex> {
+        self.graph.support_of(object)
+    }
+
+    /// The objects resting on `object`, in index order.
+    pub fn resting_on(&self, object: ObjectIndex) -> &[ObjectIndex] {
+        self.graph.resting_on(object)
+    }
+
+    /// Whether two objects touch (a support or a side contact).
+    pub fn touching(&self, a: ObjectIndex, b: ObjectIndex) -> bool {
+        self.graph.touching(a, b)
+    }
+
+    /// The objects touching `object` (supports, objects resting on it, side contacts), in index
+    /// order.
+    pub fn neighbours(&self, object: ObjectIndex) -> &[ObjectIndex] {
+        self.graph.neighbours(object)
+    }
+
+    /// The touch graph.
+    pub fn graph(&self) -> &TouchGraph {
+        &self.graph
+    }
+
+    /// The id closest to `id` (for did-you-mean), if one is close enough.
+    pub fn suggest(&self, id: &str) -> Option<&str> {
+        closest(id, self.objects.iter().map(|o| o.id.as_str()))
+    }
+
+    /// The scene in Graphviz DOT, written by us so that it is stable (see [`dot`]).
+    pub fn to_dot(&self) -> String {
+        dot::to_dot(self)
+    }
+}
+
+/// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
+pub(crate) fn closest<'a>(
+    word: &str,
+    candidates: impl Iterator<Item = &'a str>,
+) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .map(|c| (strsim::damerau_levenshtein(word, c), c))
+        .filter(|&(d, _)| d <= limit)
+        .min()
+        .map(|(_, c)| c)
+}

@@ -1,0 +1,40 @@
+//! Layer 2: the subgraphs of the touch graph around an object (Fig. 4 of the paper).
+
+use crate::ontology::Topology;
+use crate::scene::{ObjectIndex, Scene};
+
+/// One subgraph around an object: its case, and the neighbour that makes it (none for single).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Subgraph {
+    /// The case.
+    pub topology: Topology,
+    /// The touching non-support neighbour of this subgraph; `None` for [`Topology::Single`].
+    pub neighbour: Option<ObjectIndex>,
+}
+
+/// The subgraphs around `object`, one per touching non-support neighbour (in index order):
+/// `neighbour` if that neighbour also touches the object's support, `tower` if it does not; a
+/// single `single` subgraph when the object touches nothing but its support. The graph is read
+/// as induced: a missing neighbour–support edge means they do not touch.
+pub fn subgraphs(scene: &Scene, object: ObjectIndex) -> impl Iterator<Item = Subgraph> + '_ {
+    let support = scene.support_of(object);
+    let mut others = scene
+        .neighbours(object)
+        .iter()
+        .copied()
+        .filter(move |&n| Some(n) != support)
+        .peekable();
+    let single = others.peek().is_none().then_some(Subgraph {
+        topology: Topology::Single,
+        neighbour: None,
+    });
+    let cases = others.map(move |n| Subgraph {
+        topology: if support.is_some_and(|s| scene.touching(n, s)) {
+            Topology::Neighbour
+        } else {
+            Topology::Tower
+        },
+        neighbour: Some(n),
+    });
+    single.into_iter().chain(cases)
+}

@@ -1,0 +1,346 @@
+//! Everything that can be wrong with a scene file, each with its place and a way to fix it.
+
+/// Why a scene file was rejected.
+///
+/// Every variant but [`SceneError::Io`] names the file, the 1-based line and column of the
+/// offending value, and its JSON path (`objects[3].on`; `$` is the whole document).
+#[derive(Debug, thiserror::Error)]
+#[cfg_attr(feature = "compiler", derive(miette::Diagnostic))]
+pub enum SceneError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the scene file: {source}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::io),
+            help("check that the path exists and is readable")
+        )
+    )]
+    Io {
+        /// The file.
+        file: String,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+
+    /// The text is not valid JSON.
+    #[error("{file}:{line}:{column}: invalid JSON at `{path}`: {message}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::invalid_json),
+            help(
+                "scene files are strict JSON: no comments, no trailing commas, double-quoted strings"
+            )
+        )
+    )]
+    InvalidJson {
+        /// The file.
+        file: String,
+        /// Line of the error.
+        line: usize,
+        /// Column of the error.
+        column: usize,
+        /// JSON path of the innermost value the error is in.
+        path: String,
+        /// What the parser found.
+        message: String,
+    },
+
+    /// A value has the wrong JSON type.
+    #[error("{file}:{line}:{column}: expected {expected} at `{path}`, found {found}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::wrong_type),
+            help("write {expected} here (see docs/scenes.md)")
+        )
+    )]
+    WrongType {
+        /// The file.
+        file: String,
+        /// Line of the value.
+        line: usize,
+        /// Column of the value.
+        column: usize,
+        /// JSON path of the value.
+        path: String,
+        /// What the format wants, e.g. `a string`.
+        expected: &'static str,
+        /// What the file has, e.g. `a number`.
+        found: &'static str,
+    },
+
+    /// A required field is missing.
+    #[error("{file}:{line}:{column}: missing field `{field}` in `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::missing_field),
+            help("add `\"{field}\": ...` to this object")
+        )
+    )]
+    MissingField {
+        /// The file.
+        file: String,
+        /// Line of the object that lacks it.
+        line: usize,
+        /// Column of the object that lacks it.
+        column: usize,
+        /// JSON path of the object that lacks it.
+        path: String,
+        /// The missing field.
+        field: &'static str,
+    },
+
+    /// An object has a field the format does not know (or does not support yet).
+    #[error("{file}:{line}:{column}: unknown field `{field}` at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::unknown_field), help("{help}"))
+    )]
+    UnknownField {
+        /// The file.
+        file: String,
+        /// Line of the field name.
+        line: usize,
+        /// Column of the field name.
+        column: usize,
+        /// JSON path of the field.
+        path: String,
+        /// The field name.
+        field: String,
+        /// The fields allowed here, or why this one is not supported yet.
+        help: String,
+    },
+
+    /// An object names the same field twice.
+    #[error("{file}:{line}:{column}: duplicate field `{field}` at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::duplicate_field),
+            help("keep one `{field}`: JSON readers disagree on which one wins")
+        )
+    )]
+    DuplicateField {
+        /// The file.
+        file: String,
+        /// Line of the second occurrence.
+        line: usize,
+        /// Column of the second occurrence.
+        column: usize,
+        /// JSON path of the field.
+        path: String,
+        /// The field name.
+        field: String,
+    },
+
+    /// An object id is empty or has characters ids may not have.
+    #[error("{file}:{line}:{column}: invalid object id `{id}` at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::invalid_id),
+            help(
+                "ids are non-empty and use only letters, digits, `_`, `-` and `.`; put free text in `name`"
+            )
+        )
+    )]
+    InvalidId {
+        /// The file.
+        file: String,
+        /// Line of the id.
+        line: usize,
+        /// Column of the id.
+        column: usize,
+        /// JSON path of the id.
+        path: String,
+        /// The id as written.
+        id: String,
+    },
+
+    /// Two objects have the same id.
+    #[error(
+        "{file}:{line}:{column}: duplicate object id `{id}` at `{path}` (first declared at {first_line}:{first_column})"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::duplicate_id), help("give every object its own id"))
+    )]
+    DuplicateId {
+        /// The file.
+        file: String,
+        /// Line of the second declaration.
+        line: usize,
+        /// Column of the second declaration.
+        column: usize,
+        /// JSON path of the second declaration.
+        path: String,
+        /// The id.
+        id: String,
+        /// Line of the first declaration.
+        first_line: usize,
+        /// Column of the first declaration.
+        first_column: usize,
+    },
+
+    /// A support or contact names an object that is not declared.
+    #[error("{file}:{line}:{column}: unknown object `{id}` at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::unknown_id), help("{help}"))
+    )]
+    UnknownId {
+        /// The file.
+        file: String,
+        /// Line of the reference.
+        line: usize,
+        /// Column of the reference.
+        column: usize,
+        /// JSON path of the reference.
+        path: String,
+        /// The id as written.
+        id: String,
+        /// A did-you-mean, or how to declare the object.
+        help: String,
+    },
+
+    /// An object rests on itself.
+    #[error("{file}:{line}:{column}: object `{id}` rests on itself at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::self_support),
+            help("name the object `{id}` rests on, or drop `on` if it rests on nothing")
+        )
+    )]
+    SelfSupport {
+        /// The file.
+        file: String,
+        /// Line of the `on` value.
+        line: usize,
+        /// Column of the `on` value.
+        column: usize,
+        /// JSON path of the `on` value.
+        path: String,
+        /// The object.
+        id: String,
+    },
+
+    /// Supports form a cycle (`a` on `b`, `b` on `a`).
+    #[error("{file}:{line}:{column}: support cycle {cycle} at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::support_cycle),
+            help(
+                "supports must end at an object that rests on nothing (a table, the floor); fix one `on` of the cycle"
+            )
+        )
+    )]
+    SupportCycle {
+        /// The file.
+        file: String,
+        /// Line of the `on` of the first object of the cycle in file order.
+        line: usize,
+        /// Column of that `on`.
+        column: usize,
+        /// JSON path of that `on`.
+        path: String,
+        /// The cycle, `a -> b -> a`.
+        cycle: String,
+    },
+
+    /// A contact pair names one object twice.
+    #[error("{file}:{line}:{column}: object `{id}` touches itself at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::self_contact),
+            help("a contact joins two different objects")
+        )
+    )]
+    SelfContact {
+        /// The file.
+        file: String,
+        /// Line of the pair.
+        line: usize,
+        /// Column of the pair.
+        column: usize,
+        /// JSON path of the pair.
+        path: String,
+        /// The object.
+        id: String,
+    },
+
+    /// A contact is not a pair.
+    #[error("{file}:{line}:{column}: a contact has {len} ids at `{path}`, expected 2")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::contact_arity),
+            help(
+                "write each contact as `[\"a\", \"b\"]`; list a contact of three objects as three pairs"
+            )
+        )
+    )]
+    ContactArity {
+        /// The file.
+        file: String,
+        /// Line of the pair.
+        line: usize,
+        /// Column of the pair.
+        column: usize,
+        /// JSON path of the pair.
+        path: String,
+        /// How many ids it has.
+        len: usize,
+    },
+
+    /// The same contact is listed twice, or repeats a support (which already implies touching).
+    #[error("{file}:{line}:{column}: contact {pair} at `{path}` is already {earlier}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::duplicate_contact),
+            help("remove this pair: `on` implies touching, and contacts are symmetric")
+        )
+    )]
+    DuplicateContact {
+        /// The file.
+        file: String,
+        /// Line of the pair.
+        line: usize,
+        /// Column of the pair.
+        column: usize,
+        /// JSON path of the pair.
+        path: String,
+        /// The pair as written: `` `cup`–`box` ``.
+        pair: String,
+        /// Where it was given first: `listed at touches[0]` or `implied by objects[2].on`.
+        earlier: String,
+    },
+
+    /// An object lists the same attribute twice.
+    #[error("{file}:{line}:{column}: duplicate attribute `{attribute}` at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::duplicate_attribute),
+            help("list each attribute once")
+        )
+    )]
+    DuplicateAttribute {
+        /// The file.
+        file: String,
+        /// Line of the second occurrence.
+        line: usize,
+        /// Column of the second occurrence.
+        column: usize,
+        /// JSON path of the second occurrence.
+        path: String,
+        /// The attribute.
+        attribute: String,
+    },
+}

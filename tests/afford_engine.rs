@@ -1,0 +1,553 @@
+//! The affordance engine on hand-built ontologies: Table 2, the layers one by one, knowledge,
+//! binding search, errors and JSON.
+
+mod support;
+
+use secc::afford::{
+    AffordError, Denial, Engine, Outcome, Query, Stage, VerdictKind, afford, afford_one,
+};
+use secc::ontology::{ActionId, Ontology, Primitive, Relation, Topology, Transform};
+use secc::scene::Scene;
+use support::*;
+
+fn scene(json: &str) -> Scene {
+    Scene::from_json_str(json, "test.json").expect("a valid test scene")
+}
+
+/// The verdict of the action named `name` for a query.
+fn verdict_of(
+    ontology: &Ontology,
+    scene: &Scene,
+    query: &Query,
+    name: &str,
+) -> (VerdictKind, String) {
+    let action = ontology
+        .action_named(name)
+        .expect("an action of the test ontology")
+        .id;
+    let v = afford_one(ontology, scene, query, action).expect("a valid query");
+    (v.kind(), v.reason())
+}
+
+#[test]
+fn table2_is_reproduced_cell_by_cell() {
+    let ontology = paper_ontology();
+    let engine = Engine::new(&ontology).expect("the paper ontology prepares");
+    let (columns, rows) = table2();
+    assert_eq!(columns.len(), 5);
+    assert_eq!(rows.len(), 29);
+    let mut wrong = Vec::new();
+    for (c, column) in columns.iter().enumerate() {
+        let scene = example_scene(&column.scene);
+        let query = Query::main(&column.main)
+            .with_primary(&column.primary)
+            .with_secondary(&column.secondary);
+        let verdicts = engine
+            .afford(&scene, &query)
+            .expect("Table 2's queries are valid");
+        for (action, cells) in &rows {
+            let v = verdicts
+                .iter()
+                .find(|v| v.action().name == action.as_str())
+                .expect("every row of Table 2 is an action");
+            let expected = match cells[c] {
+                'Y' => VerdictKind::Permitted,
+                '-' => VerdictKind::Denied,
+                _ => VerdictKind::Unknown,
+            };
+            if v.kind() != expected {
+                wrong.push(format!(
+                    "{} {action}: expected {expected:?}, got {}",
+                    column.name,
+                    v.reason()
+                ));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "cells that differ from Table 2:\n{}",
+        wrong.join("\n")
+    );
+}
+
+#[test]
+fn cut_is_denied_at_layer_2_when_the_apple_has_a_neighbour() {
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let query = Query::main("apple").with_primary("green_plate");
+    let (kind, reason) = verdict_of(&ontology, &scene2, &query, "cut");
+    assert_eq!(kind, VerdictKind::Denied);
+    assert_eq!(
+        reason,
+        "cut: denied at layer 2: `apple` (main) touches `yellow_pedestal`, which shares its support \
+         `green_plate` (neighbour); cut permits only single for main"
+    );
+}
+
+#[test]
+fn cut_binds_the_board_itself_when_no_primary_is_given() {
+    let ontology = paper_ontology();
+    let scene3 = example_scene("scene3");
+    let action = ontology
+        .action_named("scissor_cut")
+        .expect("scissor-cut")
+        .id;
+    let v = afford_one(&ontology, &scene3, &Query::main("orange"), action).expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    let primary = v.binding().get(PRIMARY).map(|o| scene3.id(o));
+    assert_eq!(
+        primary,
+        Some("board"),
+        "primary == support(main) picks the board"
+    );
+}
+
+#[test]
+fn a_given_primary_is_used_even_when_the_action_wants_another() {
+    let ontology = paper_ontology();
+    let scene1 = example_scene("scene1");
+    let (kind, reason) = verdict_of(
+        &ontology,
+        &scene1,
+        &Query::main("cup").with_primary("box"),
+        "chop",
+    );
+    assert_eq!(kind, VerdictKind::Denied);
+    assert_eq!(
+        reason,
+        "chop: denied at layer 1: `box` (primary) is not `table` (support(main)); chop requires primary == support(main)"
+    );
+}
+
+#[test]
+fn push_is_denied_for_a_tower_and_says_which_object_is_on_top() {
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let (kind, reason) = verdict_of(&ontology, &scene2, &Query::main("yellow_pedestal"), "push");
+    assert_eq!(kind, VerdictKind::Denied);
+    assert_eq!(
+        reason,
+        "push: denied at layer 2: `yellow_pedestal` (main) touches `jar`, which does not touch its support \
+         `green_plate` (tower); push permits only single and neighbour for main"
+    );
+}
+
+#[test]
+fn the_table_has_no_support_so_push_fails_at_binding() {
+    let ontology = paper_ontology();
+    let empty = scene(r#"{"name": "empty", "objects": [{"id": "table"}]}"#);
+    let action = ontology.action_named("push").expect("push").id;
+    let v = afford_one(&ontology, &empty, &Query::main("table"), action).expect("a valid query");
+    assert_eq!(v.denial().map(Denial::stage), Some(Stage::Binding));
+    assert_eq!(
+        v.reason(),
+        "push: denied at layer 1: `table` (main) rests on nothing, so `support(main)` has no object"
+    );
+}
+
+#[test]
+fn an_empty_table_has_no_primary_to_offer() {
+    let ontology = paper_ontology();
+    let table =
+        scene(r#"{"name": "t", "objects": [{"id": "table"}, {"id": "apple", "on": "table"}]}"#);
+    let (kind, reason) = verdict_of(&ontology, &table, &Query::main("apple"), "push apart");
+    assert_eq!(kind, VerdictKind::Denied);
+    // The only object near the apple is its support, which push apart excludes.
+    assert_eq!(
+        reason,
+        "push apart: denied at layer 1: `table` is both primary and support(main); push apart requires primary != support(main)"
+    );
+    let (kind, _) = verdict_of(&ontology, &table, &Query::main("apple"), "push");
+    assert_eq!(
+        kind,
+        VerdictKind::Permitted,
+        "a lone apple on a table can be pushed"
+    );
+    let (kind, reason) = verdict_of(&ontology, &table, &Query::main("apple"), "put on top");
+    assert_eq!(kind, VerdictKind::Denied);
+    assert_eq!(
+        reason,
+        "put on top: denied at layer 1: no object near `apple` can be the secondary"
+    );
+}
+
+#[test]
+fn a_stack_of_three_blocks() {
+    let ontology = paper_ontology();
+    let stack = scene(
+        r#"{"name": "stack", "objects": [{"id": "table"}, {"id": "b1", "on": "table"},
+            {"id": "b2", "on": "b1"}, {"id": "b3", "on": "b2"}]}"#,
+    );
+    let kinds = |main: &str, name: &str| verdict_of(&ontology, &stack, &Query::main(main), name).0;
+    // The top block is single: pushed, cut with scissors, taken down from b2.
+    assert_eq!(kinds("b3", "push"), VerdictKind::Permitted);
+    assert_eq!(kinds("b3", "scissor-cut"), VerdictKind::Permitted);
+    assert_eq!(kinds("b3", "take down"), VerdictKind::Permitted);
+    // Cut also wants a secondary free of towers near b3: b1 and the table both carry one.
+    assert_eq!(kinds("b3", "cut"), VerdictKind::Denied);
+    // The middle and bottom blocks carry a tower.
+    for main in ["b1", "b2"] {
+        assert_eq!(kinds(main, "push"), VerdictKind::Denied, "{main}");
+        assert_eq!(kinds(main, "punch"), VerdictKind::Permitted, "{main}");
+    }
+    // b3 onto b1? b3 touches b2 (primary found), not b1; b1 carries a tower: denied at layer 2.
+    let query = Query::main("b3").with_primary("b2").with_secondary("b1");
+    let (kind, reason) = verdict_of(&ontology, &stack, &query, "put on top");
+    assert_eq!(kind, VerdictKind::Denied);
+    assert!(
+        reason.contains(
+            "`b1` (secondary) touches `b2`, which does not touch its support `table` (tower)"
+        ),
+        "{reason}"
+    );
+}
+
+#[test]
+fn an_object_boxed_in_by_neighbours() {
+    let ontology = paper_ontology();
+    let boxed = scene(
+        r#"{"name": "boxed", "objects": [{"id": "table"}, {"id": "left", "on": "table"},
+            {"id": "middle", "on": "table"}, {"id": "right", "on": "table"}, {"id": "far", "on": "table"}],
+            "touches": [["left", "middle"], ["middle", "right"]]}"#,
+    );
+    let kind = |name: &str, query: &Query| verdict_of(&ontology, &boxed, query, name).0;
+    let middle = Query::main("middle");
+    assert_eq!(kind("push", &middle), VerdictKind::Permitted);
+    assert_eq!(kind("cut", &middle), VerdictKind::Denied);
+    // Push apart finds a lateral neighbour itself (the first in index order) and a secondary
+    // the middle does not touch.
+    let action = ontology.action_named("push apart").expect("push apart").id;
+    let v = afford_one(&ontology, &boxed, &middle, action).expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    assert_eq!(v.binding().get(PRIMARY).map(|o| boxed.id(o)), Some("left"));
+    // Push together wants main single: middle is not.
+    assert_eq!(
+        kind("push together", &middle.clone().with_secondary("right")),
+        VerdictKind::Denied
+    );
+}
+
+/// A scene where stirring can be decided: water (a liquid) in a cup (a container), a spoon in
+/// the cup touching the water.
+const KITCHEN: &str = r#"{"name": "kitchen", "objects": [
+    {"id": "table"},
+    {"id": "cup", "on": "table", "attributes": ["container"]},
+    {"id": "water", "on": "cup", "attributes": ["liquid"]},
+    {"id": "spoon", "on": "cup", "attributes": []},
+    {"id": "apple", "on": "table"}],
+    "touches": [["water", "spoon"]]}"#;
+
+#[test]
+fn stir_is_decided_once_the_scene_says_what_is_liquid() {
+    let ontology = paper_ontology();
+    let kitchen = scene(KITCHEN);
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("water"), "stir");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    assert_eq!(
+        reason,
+        "stir: permitted with main `water`, support(main) `cup`"
+    );
+    // The spoon has an attributes list without `liquid`: known false.
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("spoon"), "stir");
+    assert_eq!(kind, VerdictKind::Denied);
+    assert_eq!(
+        reason,
+        "stir: denied by knowledge: needs `liquid` on `spoon` (main), and the scene lists `spoon` without it"
+    );
+    // The apple has no list: unknown, and layer 2 would deny it as well (it is single).
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("apple"), "stir");
+    assert_eq!(kind, VerdictKind::Unknown);
+    assert_eq!(
+        reason,
+        "stir: unknown: needs `liquid` on `apple` (main) and `container` on `table` (support(main)), and the scene \
+         does not say; besides, layer 2 denies: `apple` (main) touches only its support `table` (single); stir \
+         permits only neighbour for main"
+    );
+}
+
+#[test]
+fn unknown_wins_over_layer_denials_as_table_2_prints_it() {
+    let ontology = paper_ontology();
+    let scene3 = example_scene("scene3");
+    // The orange is single, stir permits only neighbour, yet Table 2 prints n.
+    let (kind, reason) = verdict_of(&ontology, &scene3, &Query::main("orange"), "stir");
+    assert_eq!(kind, VerdictKind::Unknown);
+    assert!(
+        reason.ends_with("(single); stir permits only neighbour for main"),
+        "{reason}"
+    );
+}
+
+#[test]
+fn layer_3_binds_every_primitive_to_an_object() {
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let query = Query::main("apple")
+        .with_primary("yellow_pedestal")
+        .with_secondary("blue_plate");
+    let action = ontology.action_named("put on top").expect("put on top").id;
+    let v = afford_one(&ontology, &scene2, &query, action).expect("a valid query");
+    let primitives = v.primitives().expect("permitted");
+    let bound: Vec<(Primitive, Option<&str>)> = primitives
+        .iter()
+        .map(|p| (p.primitive, p.object.map(|o| scene2.id(o))))
+        .collect();
+    assert_eq!(
+        bound,
+        vec![
+            (
+                Primitive::Move {
+                    object: r(MAIN),
+                    transform: Transform::Approach
+                },
+                Some("apple")
+            ),
+            (Primitive::Grasp(r(MAIN)), Some("apple")),
+            (
+                Primitive::Move {
+                    object: r(MAIN),
+                    transform: Transform::Lift
+                },
+                Some("apple")
+            ),
+            (
+                Primitive::Move {
+                    object: r(SECONDARY),
+                    transform: Transform::PlaceOnTop
+                },
+                Some("blue_plate")
+            ),
+            (Primitive::Release(r(MAIN)), Some("apple")),
+            (Primitive::Home, None),
+        ]
+    );
+}
+
+#[test]
+fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
+    // No primary or secondary given: the primary comes from what touches the jar (its pedestal);
+    // the secondary from the jar's neighbourhood in a fixed order: the green plate carries a
+    // tower (the apple does not touch the table), the table has no support (towers), the apple
+    // is the first that passes.
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let action = ontology.action_named("put on top").expect("put on top").id;
+    let v = afford_one(&ontology, &scene2, &Query::main("jar"), action).expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    assert_eq!(
+        v.reason(),
+        "put on top: permitted with main `jar`, primary `yellow_pedestal`, secondary `apple`"
+    );
+}
+
+#[test]
+fn pour_binds_the_load_resting_in_the_main() {
+    let ontology = bench_ontology();
+    let kitchen = scene(
+        r#"{"name": "pour", "objects": [{"id": "table"},
+            {"id": "jug", "on": "table", "attributes": []},
+            {"id": "milk", "on": "jug", "attributes": ["liquid"]},
+            {"id": "bowl", "on": "table", "attributes": ["container"]}]}"#,
+    );
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("jug"), "pour");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    assert_eq!(
+        reason,
+        "pour: permitted with main `jug`, load `milk`, support(load) `jug`, container `bowl`"
+    );
+}
+
+#[test]
+fn engine_errors_name_the_problem() {
+    let ontology = paper_ontology();
+    let scene1 = example_scene("scene1");
+    let err = afford(&ontology, &scene1, &Query::main("cupp")).expect_err("an unknown id");
+    assert!(
+        matches!(&err, AffordError::UnknownObject { help, .. } if help == "did you mean `cup`?"),
+        "{err:?}"
+    );
+    assert_eq!(
+        err.to_string(),
+        "scene `scene1` has no object `cupp` (given as main)"
+    );
+
+    let err = afford(&ontology, &scene1, &Query::main("cup").with_primary("cup"))
+        .expect_err("same object");
+    assert_eq!(err.to_string(), "`cup` is given as both main and primary");
+
+    let bad = scene(
+        r#"{"name": "bad", "objects": [{"id": "cup", "attributes": ["container", "liqiud"]}]}"#,
+    );
+    let err = afford(&ontology, &bad, &Query::main("cup")).expect_err("an unknown attribute");
+    assert_eq!(
+        err.to_string(),
+        "test.json:1:71: unknown attribute `liqiud` at `objects[0].attributes[1]`"
+    );
+    assert!(
+        matches!(&err, AffordError::UnknownAttribute { help, .. } if help == "did you mean `liquid`?")
+    );
+
+    let err = afford_one(&ontology, &scene1, &Query::main("cup"), ActionId(99))
+        .expect_err("no action 99");
+    assert_eq!(
+        err.to_string(),
+        "the ontology has 29 actions, there is no action 99"
+    );
+}
+
+#[test]
+fn an_ontology_without_main_or_with_an_unbound_role_is_rejected() {
+    let no_main = ontology(vec![spec("x").roles(&[HAND])]);
+    let err = Engine::new(&no_main).expect_err("no main");
+    assert!(err.to_string().starts_with("action `x` (line "), "{err}");
+
+    let unbound = ontology(vec![spec("y").require(
+        Relation::Touching,
+        r(MAIN),
+        r(PRIMARY),
+        true,
+    )]);
+    let err = Engine::new(&unbound).expect_err("primary not bound");
+    assert!(
+        err.to_string()
+            .starts_with("action `y` uses role `primary` at line "),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_role_absent_at_the_start_is_not_bound() {
+    // A cut that creates a piece (`secondary` rows start with A): nothing to bind it to.
+    let o = ontology(vec![
+        spec("slice")
+            .roles(&[HAND, MAIN, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T N"),
+                (r(MAIN), sup(MAIN), "T T T"),
+                (r(MAIN), r(SECONDARY), "A T N"),
+            ])
+            .topology(r(MAIN), "S")
+            .topology(r(SECONDARY), "S"),
+    ]);
+    let single =
+        scene(r#"{"name": "s", "objects": [{"id": "table"}, {"id": "bread", "on": "table"}]}"#);
+    let v = afford_one(&o, &single, &Query::main("bread"), ActionId(0)).expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    assert_eq!(v.binding().get(SECONDARY), None);
+}
+
+#[test]
+fn all_mains_answers_every_object() {
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let engine = Engine::new(&ontology).expect("prepares");
+    let reports: Vec<_> = engine.afford_all_mains(&scene2).expect("valid").collect();
+    assert_eq!(reports.len(), scene2.len());
+    let apple = reports.iter().find(|r| r.main == "apple").expect("apple");
+    let single = engine
+        .afford(&scene2, &Query::main("apple"))
+        .expect("valid");
+    let kinds =
+        |vs: &[secc::afford::ActionVerdict<'_>]| vs.iter().map(|v| v.kind()).collect::<Vec<_>>();
+    assert_eq!(
+        kinds(&apple.verdicts),
+        kinds(&single),
+        "--all agrees with single queries"
+    );
+}
+
+#[test]
+fn generated_scenes_are_answered_the_same_for_every_table() {
+    // Every table of a generated scene has the same layout, so each main's verdicts repeat.
+    let ontology = bench_ontology();
+    let engine = Engine::new(&ontology).expect("prepares");
+    let per_table = secc::scene::generate::OBJECTS_PER_TABLE;
+    let scene = secc::scene::generate::scene(3 * per_table).expect("generated scenes are valid");
+    let reports: Vec<_> = engine.afford_all_mains(&scene).expect("valid").collect();
+    let symbols = |i: usize| {
+        reports[i]
+            .verdicts
+            .iter()
+            .map(|v| v.symbol())
+            .collect::<String>()
+    };
+    for i in 0..per_table {
+        assert_eq!(symbols(i), symbols(i + per_table), "object {i}");
+        assert_eq!(symbols(i), symbols(i + 2 * per_table), "object {i}");
+    }
+    // Something of each kind happens in a generated scene.
+    let all: String = (0..per_table).map(symbols).collect();
+    assert!(
+        all.contains('✓') && all.contains('-') && all.contains('n'),
+        "{all}"
+    );
+}
+
+#[test]
+fn report_json_snapshot() {
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let engine = Engine::new(&ontology).expect("prepares");
+    let query = Query::main("apple")
+        .with_primary("yellow_pedestal")
+        .with_secondary("blue_plate");
+    let mut report = engine.report(&scene2, &query).expect("valid");
+    // A few verdicts of each kind keep the snapshot readable.
+    report.verdicts.retain(|v| {
+        ["cut", "push", "stir", "put on top", "chop", "push on top"]
+            .contains(&v.action().name.as_ref())
+    });
+    insta::assert_json_snapshot!(report);
+}
+
+#[test]
+fn topologies_of_the_paper_scenes() {
+    use secc::afford::topology::subgraphs;
+    let scene2 = example_scene("scene2");
+    let cases = |id: &str| {
+        let o = scene2.index(id).expect("an object");
+        subgraphs(&scene2, o)
+            .map(|g| g.topology)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(cases("apple"), vec![Topology::Neighbour]);
+    assert_eq!(
+        cases("yellow_pedestal"),
+        vec![Topology::Neighbour, Topology::Tower]
+    );
+    assert_eq!(cases("blue_plate"), vec![Topology::Single]);
+    assert_eq!(cases("jar"), vec![Topology::Single]);
+    // Table: no support, so everything on it is a tower.
+    assert!(cases("table").iter().all(|&t| t == Topology::Tower));
+}
+
+#[test]
+fn outcome_is_structured_data() {
+    let ontology = paper_ontology();
+    let scene2 = example_scene("scene2");
+    let action = ontology.action_named("cut").expect("cut").id;
+    let v = afford_one(
+        &ontology,
+        &scene2,
+        &Query::main("apple").with_primary("green_plate"),
+        action,
+    )
+    .expect("valid");
+    let Outcome::Denied {
+        denial:
+            Denial::Topology {
+                found,
+                neighbour,
+                support,
+                ..
+            },
+        ..
+    } = v.outcome()
+    else {
+        panic!("a topology denial: {}", v.reason());
+    };
+    assert_eq!(*found, Topology::Neighbour);
+    assert_eq!(neighbour.map(|o| scene2.id(o)), Some("yellow_pedestal"));
+    assert_eq!(support.map(|o| scene2.id(o)), Some("green_plate"));
+}

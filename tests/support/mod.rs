@@ -1,0 +1,535 @@
+//! Test support shared by the engine tests and the bench: ontologies built with the model types
+//! (until `ontology.sec` is compiled), and the paper's Table 2.
+//!
+//! The 29 actions of Table 2 are authored from `notes.md`: the role definitions, the permitted
+//! topologies of every action, and the support directions layer 1 needs.
+#![allow(dead_code)]
+
+use std::borrow::Cow;
+
+use secc::ontology::{
+    Action, ActionId, Cell, Constraint, NameEntry, Ontology, Primitive, Property, PropertyId,
+    Relation, Role, RoleId, RoleRef, Sec, SecRow, Topology, TopologyRule, Transform,
+};
+
+pub const HAND: RoleId = RoleId(0);
+pub const MAIN: RoleId = RoleId(1);
+pub const PRIMARY: RoleId = RoleId(2);
+pub const SECONDARY: RoleId = RoleId(3);
+pub const LOAD: RoleId = RoleId(4);
+pub const CONTAINER: RoleId = RoleId(5);
+pub const SUPPORT: RoleId = RoleId(6);
+pub const TOOL: RoleId = RoleId(7);
+
+pub const PROPERTIES: [&str; 6] = [
+    "liquid",
+    "container",
+    "breakable",
+    "covered",
+    "hollow",
+    "attached",
+];
+
+pub fn r(role: RoleId) -> RoleRef {
+    RoleRef::Role(role)
+}
+
+pub fn sup(role: RoleId) -> RoleRef {
+    RoleRef::Support(role)
+}
+
+pub fn property(name: &str) -> PropertyId {
+    PropertyId(
+        PROPERTIES
+            .iter()
+            .position(|&p| p == name)
+            .expect("a test property") as u16,
+    )
+}
+
+fn roles() -> Vec<Role> {
+    let role = |id: RoleId, name: &'static str, robot: bool, derived: bool| Role {
+        id,
+        name: Cow::Borrowed(name),
+        doc: Cow::Borrowed(""),
+        robot,
+        derived,
+        rules: Cow::Owned(Vec::new()),
+        line: 1,
+    };
+    vec![
+        role(HAND, "hand", true, false),
+        role(MAIN, "main", false, false),
+        role(PRIMARY, "primary", false, false),
+        role(SECONDARY, "secondary", false, false),
+        role(LOAD, "load", false, false),
+        role(CONTAINER, "container", false, false),
+        role(SUPPORT, "support", false, true),
+        role(TOOL, "tool", true, false),
+    ]
+}
+
+/// An action under construction.
+pub struct ActionSpec {
+    pub ident: &'static str,
+    pub name: &'static str,
+    pub roles: Vec<RoleId>,
+    pub rows: Vec<(RoleRef, RoleRef, &'static str)>,
+    pub require: Vec<(Relation, RoleRef, RoleRef, bool)>,
+    pub topologies: Vec<(RoleRef, &'static str)>,
+    pub needs: Vec<(&'static str, RoleRef)>,
+    pub primitives: Vec<Primitive>,
+}
+
+/// A new action with a hand and a main, rows `hand–main N T N` and `main–support(main) T T T`.
+pub fn spec(name: &'static str) -> ActionSpec {
+    ActionSpec {
+        ident: name,
+        name,
+        roles: vec![HAND, MAIN],
+        rows: vec![(r(HAND), r(MAIN), "N T N"), (r(MAIN), sup(MAIN), "T T T")],
+        require: Vec::new(),
+        topologies: Vec::new(),
+        needs: Vec::new(),
+        primitives: vec![
+            Primitive::Move {
+                object: r(MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: r(MAIN),
+                transform: Transform::Strike,
+            },
+            Primitive::Home,
+        ],
+    }
+}
+
+impl ActionSpec {
+    pub fn ident(mut self, ident: &'static str) -> Self {
+        self.ident = ident;
+        self
+    }
+    pub fn roles(mut self, roles: &[RoleId]) -> Self {
+        self.roles = roles.to_vec();
+        self
+    }
+    /// Replaces the rows.
+    pub fn rows(mut self, rows: &[(RoleRef, RoleRef, &'static str)]) -> Self {
+        self.rows = rows.to_vec();
+        self
+    }
+    pub fn require(mut self, relation: Relation, a: RoleRef, b: RoleRef, holds: bool) -> Self {
+        self.require.push((relation, a, b, holds));
+        self
+    }
+    /// `cases`: letters S (single), N (neighbour), T (tower).
+    pub fn topology(mut self, role: RoleRef, cases: &'static str) -> Self {
+        self.topologies.push((role, cases));
+        self
+    }
+    pub fn need(mut self, property: &'static str, role: RoleRef) -> Self {
+        self.needs.push((property, role));
+        self
+    }
+    pub fn primitives(mut self, primitives: &[Primitive]) -> Self {
+        self.primitives = primitives.to_vec();
+        self
+    }
+}
+
+fn cells(text: &str) -> Vec<Cell> {
+    text.split_whitespace()
+        .map(|c| Cell::from_symbol(c).expect("a cell"))
+        .collect()
+}
+
+fn cases(letters: &str) -> Vec<Topology> {
+    letters
+        .chars()
+        .map(|c| match c {
+            'S' => Topology::Single,
+            'N' => Topology::Neighbour,
+            'T' => Topology::Tower,
+            other => panic!("no topology letter {other}"),
+        })
+        .collect()
+}
+
+/// Compiles specs into an ontology, as the DSL compiler would.
+pub fn ontology(specs: Vec<ActionSpec>) -> Ontology {
+    let mut line = 10;
+    let mut next_line = || {
+        line += 1;
+        line
+    };
+    let actions: Vec<Action> = specs
+        .into_iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let keyframes = s.rows.first().map_or(0, |row| cells(row.2).len() as u16);
+            Action {
+                id: ActionId(i as u16),
+                ident: Cow::Owned(s.ident.to_string()),
+                name: Cow::Owned(s.name.to_string()),
+                doc: Cow::Borrowed(""),
+                category: Cow::Borrowed("test"),
+                subcategory: Cow::Borrowed("test"),
+                roles: Cow::Owned(s.roles),
+                sec: Sec {
+                    rows: Cow::Owned(
+                        s.rows
+                            .iter()
+                            .map(|&(a, b, c)| SecRow {
+                                a,
+                                b,
+                                cells: Cow::Owned(cells(c)),
+                                line: next_line(),
+                            })
+                            .collect(),
+                    ),
+                    keyframes,
+                },
+                require: Cow::Owned(
+                    s.require
+                        .iter()
+                        .map(|&(relation, a, b, holds)| Constraint {
+                            relation,
+                            a,
+                            b,
+                            holds,
+                            line: next_line(),
+                        })
+                        .collect(),
+                ),
+                topologies: Cow::Owned(
+                    s.topologies
+                        .iter()
+                        .map(|&(role, letters)| TopologyRule {
+                            role,
+                            permitted: Cow::Owned(cases(letters)),
+                            line: next_line(),
+                        })
+                        .collect(),
+                ),
+                needs: Cow::Owned(
+                    s.needs
+                        .iter()
+                        .map(|&(p, role)| secc::ontology::Need {
+                            property: property(p),
+                            role,
+                            line: next_line(),
+                        })
+                        .collect(),
+                ),
+                primitives: Cow::Owned(s.primitives),
+                line: next_line(),
+            }
+        })
+        .collect();
+    let mut by_name: Vec<NameEntry> = actions
+        .iter()
+        .flat_map(|a| {
+            let mut names = vec![a.ident.clone()];
+            if a.name != a.ident {
+                names.push(a.name.clone());
+            }
+            names
+                .into_iter()
+                .map(move |name| NameEntry { name, action: a.id })
+        })
+        .collect();
+    by_name.sort();
+    Ontology {
+        source: Cow::Borrowed("tests/support/mod.rs"),
+        doc: Cow::Borrowed(""),
+        roles: Cow::Owned(roles()),
+        properties: Cow::Owned(
+            PROPERTIES
+                .iter()
+                .enumerate()
+                .map(|(i, &name)| Property {
+                    id: PropertyId(i as u16),
+                    name: Cow::Borrowed(name),
+                    doc: Cow::Borrowed(""),
+                    line: 2,
+                })
+                .collect(),
+        ),
+        categories: Cow::Owned(Vec::new()),
+        actions: Cow::Owned(actions),
+        by_name: Cow::Owned(by_name),
+    }
+}
+
+use Relation::{Same, SameSupport, Touching};
+
+/// Main lies on the primary: `primary == support(main)`, main touches it.
+fn on_primary(s: ActionSpec, row: &'static str) -> ActionSpec {
+    s.roles(&[HAND, MAIN, PRIMARY])
+        .rows(&[(r(HAND), r(MAIN), "N T T N"), (r(MAIN), r(PRIMARY), row)])
+        .require(Same, r(PRIMARY), sup(MAIN), true)
+}
+
+fn pick_place(s: ActionSpec) -> ActionSpec {
+    s.roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+        .rows(&[
+            (r(HAND), r(MAIN), "N T T T N"),
+            (r(MAIN), r(PRIMARY), "T T N N N"),
+            (r(MAIN), r(SECONDARY), "N N N T T"),
+        ])
+        .primitives(&[
+            Primitive::Move {
+                object: r(MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Grasp(r(MAIN)),
+            Primitive::Move {
+                object: r(MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: r(SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
+            Primitive::Release(r(MAIN)),
+            Primitive::Home,
+        ])
+}
+
+fn push_to(s: ActionSpec) -> ActionSpec {
+    s.roles(&[HAND, MAIN, SECONDARY])
+        .rows(&[
+            (r(HAND), r(MAIN), "N T T N"),
+            (r(MAIN), r(SECONDARY), "N N T T"),
+            (r(MAIN), sup(MAIN), "T T T N"),
+        ])
+        .require(SameSupport, r(MAIN), r(SECONDARY), true)
+        .require(Touching, r(MAIN), r(SECONDARY), false)
+}
+
+/// The 29 actions of Table 2, in its row order.
+pub fn paper_specs() -> Vec<ActionSpec> {
+    let mut specs = Vec::new();
+    for name in ["punch", "flick", "poke"] {
+        specs.push(spec(name).topology(r(MAIN), "SNT"));
+    }
+    specs.push(on_primary(spec("chop"), "T T T T").topology(r(MAIN), "SN"));
+    specs.push(spec("bore").topology(r(MAIN), "SNT"));
+    specs.push(
+        on_primary(spec("cut"), "T T T T")
+            .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T N"),
+                (r(MAIN), r(PRIMARY), "T T T T"),
+                (r(MAIN), r(SECONDARY), "N N T T"),
+            ])
+            .topology(r(MAIN), "S")
+            .topology(r(SECONDARY), "SN"),
+    );
+    specs.push(spec("scratch").topology(r(MAIN), "SNT"));
+    specs.push(
+        on_primary(spec("scissor-cut").ident("scissor_cut"), "T T T N").topology(r(MAIN), "S"),
+    );
+    specs.push(spec("squash").topology(r(MAIN), "SN"));
+    specs.push(spec("draw").topology(r(MAIN), "SNT"));
+    specs.push(spec("push").topology(r(MAIN), "SN"));
+    specs.push(
+        spec("stir")
+            .roles(&[HAND, TOOL, MAIN])
+            .rows(&[
+                (r(HAND), r(TOOL), "T T T"),
+                (r(TOOL), r(MAIN), "N T N"),
+                (r(MAIN), sup(MAIN), "T T T"),
+            ])
+            .topology(r(MAIN), "N")
+            .need("liquid", r(MAIN))
+            .need("container", sup(MAIN)),
+    );
+    specs.push(spec("knead").topology(r(MAIN), "SN"));
+    specs.push(spec("rub").topology(r(MAIN), "SNT"));
+    specs.push(
+        spec("lever")
+            .topology(r(MAIN), "SNT")
+            .need("attached", r(MAIN)),
+    );
+    specs.push(spec("scoop").topology(r(MAIN), "SN"));
+    specs.push(on_primary(spec("take down").ident("take_down"), "T T N N").topology(r(MAIN), "SN"));
+    specs.push(on_primary(spec("push down").ident("push_down"), "T T N N").topology(r(MAIN), "SN"));
+    specs.push(on_primary(spec("rip off").ident("rip_off"), "T T N N").topology(r(MAIN), "S"));
+    specs.push(
+        on_primary(spec("break off").ident("break_off"), "T T N N")
+            .topology(r(MAIN), "S")
+            .need("breakable", r(MAIN)),
+    );
+    specs.push(
+        on_primary(
+            spec("uncover by pick&place").ident("uncover_by_pick_and_place"),
+            "T T N N",
+        )
+        .topology(r(MAIN), "S")
+        .need("covered", r(PRIMARY)),
+    );
+    specs.push(
+        on_primary(
+            spec("uncover by pushing").ident("uncover_by_pushing"),
+            "T T N N",
+        )
+        .topology(r(MAIN), "S")
+        .need("covered", r(PRIMARY)),
+    );
+    specs.push(
+        pick_place(spec("put on top").ident("put_on_top"))
+            .require(Touching, r(MAIN), r(SECONDARY), false)
+            .topology(r(MAIN), "SN")
+            .topology(r(SECONDARY), "SN"),
+    );
+    specs.push(
+        push_to(spec("push on top").ident("push_on_top"))
+            .topology(r(MAIN), "SN")
+            .topology(r(SECONDARY), "SN"),
+    );
+    specs.push(
+        pick_place(spec("put over").ident("put_over"))
+            .topology(r(MAIN), "SN")
+            .topology(r(SECONDARY), "S")
+            .need("hollow", r(MAIN)),
+    );
+    specs.push(
+        push_to(spec("push over").ident("push_over"))
+            .topology(r(MAIN), "SN")
+            .topology(r(SECONDARY), "S")
+            .need("hollow", r(MAIN)),
+    );
+    specs.push(
+        spec("grasp")
+            .rows(&[(r(HAND), r(MAIN), "N T"), (r(MAIN), sup(MAIN), "T T")])
+            .topology(r(MAIN), "SN"),
+    );
+    specs.push(
+        spec("push apart")
+            .ident("push_apart")
+            .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T N"),
+                (r(MAIN), r(PRIMARY), "T T N N"),
+                (r(MAIN), r(SECONDARY), "N N N N"),
+            ])
+            .require(Same, r(PRIMARY), sup(MAIN), false)
+            .topology(r(MAIN), "N")
+            .topology(r(SECONDARY), "SNT"),
+    );
+    specs.push(
+        push_to(spec("push together").ident("push_together"))
+            .topology(r(MAIN), "S")
+            .topology(r(SECONDARY), "SNT"),
+    );
+    specs
+}
+
+/// The 29 actions of Table 2.
+pub fn paper_ontology() -> Ontology {
+    ontology(paper_specs())
+}
+
+/// Table 2's actions and five more with loads, containers and supports of other roles (34).
+pub fn bench_ontology() -> Ontology {
+    let mut specs = paper_specs();
+    specs.push(
+        pick_place(spec("pick and place").ident("pick_and_place"))
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T T N"),
+                (r(MAIN), r(PRIMARY), "T T N N N"),
+                (r(MAIN), r(SECONDARY), "N N N T T"),
+                (r(PRIMARY), sup(PRIMARY), "T T T T T"),
+            ])
+            .topology(r(MAIN), "SN")
+            .topology(r(SECONDARY), "SN"),
+    );
+    specs.push(
+        pick_place(spec("push from a to b").ident("push_from_a_to_b"))
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T T N"),
+                (r(MAIN), r(PRIMARY), "T T N N N"),
+                (r(MAIN), r(SECONDARY), "N N N T T"),
+                (r(MAIN), sup(MAIN), "T T T T T"),
+            ])
+            .topology(r(MAIN), "S"),
+    );
+    let pour = |s: ActionSpec, load_main: &'static str, load_container: &'static str| {
+        s.roles(&[HAND, MAIN, LOAD, CONTAINER])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T T N"),
+                (r(MAIN), r(LOAD), load_main),
+                (r(LOAD), r(CONTAINER), load_container),
+            ])
+            .require(Same, r(MAIN), sup(LOAD), true)
+            // The load rests in the main: a tower is what a full container looks like.
+            .topology(r(MAIN), "SNT")
+            .need("liquid", r(LOAD))
+            .need("container", r(CONTAINER))
+    };
+    specs.push(pour(spec("pour"), "T T T N N", "N N N T T"));
+    specs.push(pour(spec("drop"), "T T N N N", "N N N T T").topology(r(CONTAINER), "SN"));
+    specs.push(
+        spec("pipette")
+            .roles(&[HAND, MAIN, LOAD, CONTAINER])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T N"),
+                (r(MAIN), r(LOAD), "N T T T"),
+                (r(LOAD), r(CONTAINER), "T T N N"),
+            ])
+            .require(Same, r(CONTAINER), sup(LOAD), true)
+            .require(Touching, r(MAIN), r(LOAD), false)
+            .need("liquid", r(LOAD)),
+    );
+    ontology(specs)
+}
+
+/// One column of Table 2: the scene and the query.
+pub struct Column {
+    pub name: String,
+    pub scene: String,
+    pub main: String,
+    pub primary: String,
+    pub secondary: String,
+}
+
+/// Table 2: its columns, and per action row (name, one symbol Y / - / n per column).
+pub fn table2() -> (Vec<Column>, Vec<(String, Vec<char>)>) {
+    let text = include_str!("../data/table2.tsv");
+    let mut columns = Vec::new();
+    let mut rows = Vec::new();
+    let mut section = "";
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        let fields: Vec<&str> = line.split('\t').collect();
+        match fields[0] {
+            "column" | "row" => section = fields[0],
+            _ if section == "column" => columns.push(Column {
+                name: fields[0].to_string(),
+                scene: fields[1].to_string(),
+                main: fields[2].to_string(),
+                primary: fields[3].to_string(),
+                secondary: fields[4].to_string(),
+            }),
+            _ => rows.push((
+                fields[1].to_string(),
+                fields[2..]
+                    .iter()
+                    .map(|c| c.chars().next().expect("a cell"))
+                    .collect(),
+            )),
+        }
+    }
+    (columns, rows)
+}
+
+/// A scene of `examples/scenes/`.
+pub fn example_scene(name: &str) -> secc::scene::Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("examples/scenes/{name}.json"));
+    secc::scene::Scene::from_path(&path).expect("the example scenes are valid")
+}
