@@ -1,0 +1,375 @@
+//! Scene files: the format, the touch graph queries, DOT, and every error with its place.
+
+use std::path::Path;
+
+use secc::scene::{Contact, ObjectIndex, Scene, SceneError, generate};
+
+fn example(name: &str) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/scenes/{name}.json"));
+    Scene::from_path(&path).expect("the example scenes are valid")
+}
+
+/// The error message for a scene text (file name `s.json`).
+fn error(json: &str) -> String {
+    Scene::from_json_str(json, "s.json")
+        .expect_err("an invalid scene")
+        .to_string()
+}
+
+fn ids<'a>(scene: &'a Scene, objects: &[ObjectIndex]) -> Vec<&'a str> {
+    objects.iter().map(|&o| scene.id(o)).collect()
+}
+
+#[test]
+fn the_minimal_form_is_accepted_as_is() {
+    let json = r#"{"name": "scene2",
+   "objects": [{"id": "table"}, {"id": "green_plate", "on": "table"},
+               {"id": "apple", "on": "green_plate"}, {"id": "yellow_pedestal", "on": "green_plate"},
+               {"id": "jar", "on": "yellow_pedestal"}],
+   "touches": [["apple", "yellow_pedestal"]]}"#;
+    let scene = Scene::from_json_str(json, "scene2.json").expect("the minimal form is valid");
+    assert_eq!(scene.name(), "scene2");
+    assert_eq!(scene.len(), 5);
+    let id = |s: &str| scene.index(s).expect("declared");
+    assert_eq!(scene.support_of(id("jar")), Some(id("yellow_pedestal")));
+    assert_eq!(scene.support_of(id("table")), None);
+    assert!(scene.touching(id("apple"), id("yellow_pedestal")));
+    assert!(
+        scene.touching(id("yellow_pedestal"), id("apple")),
+        "contacts are symmetric"
+    );
+    assert!(
+        scene.touching(id("jar"), id("yellow_pedestal")),
+        "on implies touching"
+    );
+    assert!(!scene.touching(id("jar"), id("apple")));
+    assert_eq!(
+        ids(&scene, scene.neighbours(id("yellow_pedestal"))),
+        ["green_plate", "apple", "jar"]
+    );
+    assert_eq!(
+        ids(&scene, scene.resting_on(id("green_plate"))),
+        ["apple", "yellow_pedestal"]
+    );
+    assert_eq!(scene.index("nothing"), None);
+    assert_eq!(
+        scene.object(id("apple")).has("liquid"),
+        None,
+        "no attributes list: unknown"
+    );
+}
+
+#[test]
+fn attributes_and_names_are_read() {
+    let scene = Scene::from_json_str(
+        r#"{"name": "k", "objects": [{"id": "cup", "name": "blue cup", "attributes": ["container"]}]}"#,
+        "k.json",
+    )
+    .expect("valid");
+    let cup = scene.object(ObjectIndex(0));
+    assert_eq!(cup.name.as_deref(), Some("blue cup"));
+    assert_eq!(cup.has("container"), Some(true));
+    assert_eq!(
+        cup.has("liquid"),
+        Some(false),
+        "a list is complete: absent means known false"
+    );
+}
+
+#[test]
+fn the_petgraph_graph_points_supports_at_the_support() {
+    let scene = example("scene2");
+    let graph = scene.graph().petgraph();
+    assert_eq!(graph.node_count(), scene.len());
+    let jar = scene.index("jar").expect("jar");
+    let pedestal = scene.index("yellow_pedestal").expect("pedestal");
+    let edge = graph
+        .find_edge(jar.0.into(), pedestal.0.into())
+        .expect("jar -> pedestal");
+    assert_eq!(graph[edge], Contact::Support);
+    assert_eq!(
+        graph.edge_count(),
+        6 + 1,
+        "six supports and one side contact"
+    );
+}
+
+#[test]
+fn the_example_scenes_use_table_2_ids() {
+    let [s1, s2, s3] = ["scene1", "scene2", "scene3"].map(example);
+    for id in ["cup", "box", "red_pedestal", "apple", "table"] {
+        assert!(s1.index(id).is_some(), "scene1 {id}");
+    }
+    for id in [
+        "apple",
+        "yellow_pedestal",
+        "green_plate",
+        "blue_plate",
+        "jar",
+        "cutting_board",
+    ] {
+        assert!(s2.index(id).is_some(), "scene2 {id}");
+    }
+    for id in [
+        "orange",
+        "board",
+        "cup",
+        "apple",
+        "spoon_holder",
+        "orange_spoon",
+        "knife",
+        "knife_holder",
+        "red_pedestal",
+    ] {
+        assert!(s3.index(id).is_some(), "scene3 {id}");
+    }
+    let touch =
+        |s: &Scene, a: &str, b: &str| s.touching(s.index(a).expect("a"), s.index(b).expect("b"));
+    assert!(touch(&s1, "cup", "box") && touch(&s1, "apple", "red_pedestal"));
+    assert!(!touch(&s2, "jar", "apple") && !touch(&s2, "jar", "green_plate"));
+    assert!(
+        touch(&s3, "apple", "cup")
+            && touch(&s3, "orange", "board")
+            && !touch(&s3, "orange", "table")
+    );
+}
+
+#[test]
+fn dot_of_the_example_scenes() {
+    for name in ["scene1", "scene2", "scene3"] {
+        insta::assert_snapshot!(format!("dot_{name}"), example(name).to_dot());
+    }
+}
+
+#[test]
+fn dot_quotes_names_and_shows_attributes() {
+    let scene = Scene::from_json_str(
+        r#"{"name": "q\"uote", "objects": [{"id": "a", "name": "say \"hi\"\\", "attributes": ["x", "y"]}, {"id": "b", "attributes": []}]}"#,
+        "q.json",
+    )
+    .expect("valid");
+    assert_eq!(
+        scene.to_dot(),
+        "graph \"q\\\"uote\" {\n  // supports are arrows from an object to what it rests on\n  node [shape=box];\n  \
+         \"a\" [label=\"say \\\"hi\\\"\\\\\\n[x, y]\"];\n  \"b\" [label=\"b\\n[]\"];\n}\n"
+    );
+}
+
+#[test]
+fn invalid_json_names_line_column_and_path() {
+    assert_eq!(
+        error("{\"name\": \"s\",\n \"objects\": [{\"id\": \"a\", \"on\": }]}"),
+        "s.json:2:32: invalid JSON at `objects[0].on`: unexpected close brace"
+    );
+    assert_eq!(
+        error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\"},]}"),
+        "s.json:1:38: invalid JSON at `objects[0]`: trailing commas are not allowed"
+    );
+    assert_eq!(
+        error("// scene\n{\"name\": \"s\", \"objects\": []}"),
+        "s.json:1:1: invalid JSON at `$`: comments are not allowed"
+    );
+    assert_eq!(
+        error(""),
+        "s.json:1:1: invalid JSON at `$`: the file holds no JSON value"
+    );
+    assert_eq!(
+        error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\\q\"}]}"),
+        "s.json:1:36: invalid JSON at `objects[0].id`: invalid escape"
+    );
+    let deep = format!(
+        "{{\"name\": \"s\", \"objects\": {}{}}}",
+        "[".repeat(600),
+        "]".repeat(600)
+    );
+    let message = error(&deep);
+    assert!(message.starts_with("s.json:1:"), "{message}");
+    assert!(
+        message.contains("maximum nesting depth exceeded"),
+        "{message}"
+    );
+}
+
+#[test]
+fn wrong_types_missing_and_unknown_fields() {
+    assert_eq!(
+        error("[]"),
+        "s.json:1:1: expected an object at `$`, found an array"
+    );
+    assert_eq!(
+        error(r#"{"name": 2, "objects": []}"#),
+        "s.json:1:10: expected a string at `name`, found a number"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a", "on": null}]}"#),
+        "s.json:1:45: expected a string at `objects[0].on`, found null"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": {}}"#),
+        "s.json:1:26: expected an array of objects at `objects`, found an object"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a", "attributes": "liquid"}]}"#),
+        "s.json:1:53: expected an array of attribute names at `objects[0].attributes`, found a string"
+    );
+    assert_eq!(
+        error(r#"{"name": "s"}"#),
+        "s.json:1:1: missing field `objects` in `$`"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"on": "b"}]}"#),
+        "s.json:1:27: missing field `id` in `objects[0]`"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a", "oon": "b"}]}"#),
+        "s.json:1:39: unknown field `oon` at `objects[0].oon`"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [], "name": "t"}"#),
+        "s.json:1:30: duplicate field `name` at `name`"
+    );
+}
+
+#[test]
+fn unknown_fields_get_help_and_shape_is_not_silently_ignored() {
+    let help = |json: &str| match Scene::from_json_str(json, "s.json") {
+        Err(SceneError::UnknownField { help, .. }) => help,
+        other => panic!("expected an unknown field, got {other:?}"),
+    };
+    assert_eq!(
+        help(r#"{"name": "s", "objects": [{"id": "a", "oon": "b"}]}"#),
+        "did you mean `on`? the fields here are `id`, `name`, `on`, `attributes`"
+    );
+    assert_eq!(
+        help(r#"{"name": "s", "objects": [{"id": "a", "shape": {"box": [1, 1, 1]}}]}"#),
+        "`shape` (object geometry (box, sphere, cylinder, convex hull)) is not supported by this version of secc yet; remove it"
+    );
+    assert!(
+        help(r#"{"name": "s", "objects": [{"id": "a", "pose": {}}]}"#)
+            .starts_with("`pose` (object pose")
+    );
+}
+
+#[test]
+fn id_errors() {
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "red cup"}]}"#),
+        "s.json:1:34: invalid object id `red cup` at `objects[0].id`"
+    );
+    assert_eq!(
+        error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\"},\n {\"id\": \"a\"}]}"),
+        "s.json:2:9: duplicate object id `a` at `objects[1].id` (first declared at 1:27)"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "table"}, {"id": "a", "on": "tabel"}]}"#),
+        "s.json:1:62: unknown object `tabel` at `objects[1].on`"
+    );
+    match Scene::from_json_str(
+        r#"{"name": "s", "objects": [{"id": "table"}, {"id": "a", "on": "tabel"}]}"#,
+        "s.json",
+    ) {
+        Err(SceneError::UnknownId { help, .. }) => assert_eq!(help, "did you mean `table`?"),
+        other => panic!("expected an unknown id, got {other:?}"),
+    }
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a"}], "touches": [["a", "zzz"]]}"#),
+        "s.json:1:59: unknown object `zzz` at `touches[0][1]`"
+    );
+}
+
+#[test]
+fn support_errors() {
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a", "on": "a"}]}"#),
+        "s.json:1:45: object `a` rests on itself at `objects[0].on`"
+    );
+    assert_eq!(
+        error(
+            r#"{"name": "s", "objects": [{"id": "t"}, {"id": "a", "on": "c"}, {"id": "b", "on": "a"}, {"id": "c", "on": "b"}]}"#
+        ),
+        "s.json:1:58: support cycle `a` -> `c` -> `b` -> `a` at `objects[1].on`"
+    );
+}
+
+#[test]
+fn contact_errors() {
+    let objects = r#""objects": [{"id": "t"}, {"id": "a", "on": "t"}, {"id": "b", "on": "t"}]"#;
+    let with = |touches: &str| {
+        error(&format!(
+            "{{\"name\": \"s\", {objects}, \"touches\": {touches}}}"
+        ))
+    };
+    assert_eq!(
+        with(r#"[["a", "a"]]"#),
+        "s.json:1:101: object `a` touches itself at `touches[0]`"
+    );
+    assert_eq!(
+        with(r#"[["a", "b", "t"]]"#),
+        "s.json:1:101: a contact has 3 ids at `touches[0]`, expected 2"
+    );
+    assert_eq!(
+        with(r#"["a"]"#),
+        "s.json:1:101: expected a pair of object ids at `touches[0]`, found a string"
+    );
+    assert_eq!(
+        with(r#"[["a", 1]]"#),
+        "s.json:1:107: expected a string at `touches[0][1]`, found a number"
+    );
+    assert_eq!(
+        with(r#"[["a", "b"], ["b", "a"]]"#),
+        "s.json:1:113: contact `b`–`a` at `touches[1]` is already listed at `touches[0]`"
+    );
+    assert_eq!(
+        with(r#"[["t", "a"]]"#),
+        "s.json:1:101: contact `t`–`a` at `touches[0]` is already implied by `objects[1].on`"
+    );
+    assert_eq!(
+        with(r#"{}"#),
+        "s.json:1:100: expected an array of contact pairs at `touches`, found an object"
+    );
+}
+
+#[test]
+fn attribute_errors() {
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a", "attributes": ["liquid", "liquid"]}]}"#),
+        "s.json:1:64: duplicate attribute `liquid` at `objects[0].attributes[1]`"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "objects": [{"id": "a", "attributes": [true]}]}"#),
+        "s.json:1:54: expected a string at `objects[0].attributes[0]`, found a boolean"
+    );
+}
+
+#[test]
+fn columns_count_characters_not_bytes() {
+    assert_eq!(
+        error("{\"name\": \"äöü\", \"objects\": [{\"id\": \"ü\"}]}"),
+        "s.json:1:36: invalid object id `ü` at `objects[0].id`"
+    );
+}
+
+#[test]
+fn a_missing_file_is_an_io_error() {
+    let err = Scene::from_path(Path::new("/nonexistent/scene.json")).expect_err("no such file");
+    assert!(matches!(err, SceneError::Io { .. }));
+    assert!(
+        err.to_string()
+            .starts_with("/nonexistent/scene.json: cannot read the scene file: "),
+        "{err}"
+    );
+}
+
+#[test]
+fn generated_scenes_have_the_size_asked_for_and_are_deterministic() {
+    for n in [0, 1, 18, 19, 20, 1000] {
+        let scene = generate::scene(n).expect("generated scenes are valid");
+        assert_eq!(scene.len(), n);
+    }
+    assert_eq!(generate::scene_json(500), generate::scene_json(500));
+    let scene = generate::scene(2 * generate::OBJECTS_PER_TABLE).expect("valid");
+    let id = |s: &str| scene.index(s).expect("generated");
+    assert!(scene.touching(id("t1_water"), id("t1_spoon")));
+    assert_eq!(scene.support_of(id("t1_block_3")), Some(id("t1_block_2")));
+    assert_eq!(scene.object(id("t0_water")).has("liquid"), Some(true));
+}
