@@ -141,6 +141,7 @@ pub(super) fn prepare(
     };
 
     let mut tests = Vec::new();
+    let mut implied_supports = 0u16;
     for (row, sec_row) in action.sec.rows.iter().enumerate() {
         let (Some(a), Some(b)) = (
             resolver.slot(sec_row.a, sec_row.line)?,
@@ -148,7 +149,11 @@ pub(super) fn prepare(
         ) else {
             continue;
         };
+        // `r`–`support(r)` starting with T holds by construction (resting implies touching);
+        // the support must still exist, which `implied_supports` records.
+        let implied = a.index == b.index && a.support != b.support;
         match sec_row.cells.first() {
+            Some(&Cell::T) if implied => implied_supports |= 1 << a.index,
             Some(&cell) if cell != Cell::A => tests.push(Test::Row { a, b, cell, row }),
             _ => {}
         }
@@ -170,7 +175,7 @@ pub(super) fn prepare(
     )?;
     let needs = on_slots(&resolver, action.needs.iter().map(|n| (n.role, n.line)))?;
 
-    let mut needs_support = 0u16;
+    let mut needs_support = implied_supports;
     let mut mark = |slot: Slot| {
         if slot.support {
             needs_support |= 1 << slot.index;

@@ -82,6 +82,8 @@ pub(super) struct Search<'a, 'w> {
     pub workspace: &'w mut Workspace,
     binding: Binding,
     best: Option<(u8, u32, Outcome)>,
+    /// Slots whose object the query fixes: their layer-2 result is the same in every binding.
+    fixed: u16,
 }
 
 const PERMITTED: u8 = 3;
@@ -109,6 +111,10 @@ impl<'a, 'w> Search<'a, 'w> {
             workspace,
             binding: Binding::new(&prepared.roles, prepared.needs_support),
             best: None,
+            fixed: steps
+                .iter()
+                .filter(|s| matches!(s.source, Source::Given(_)))
+                .fold(0, |mask, s| mask | (1 << s.slot)),
         }
     }
 
@@ -132,7 +138,7 @@ impl<'a, 'w> Search<'a, 'w> {
         self.given[0].unwrap_or(ObjectIndex(0))
     }
 
-    /// Binds step `depth` and below; true once a binding is permitted (the search stops).
+    /// Binds step `depth` and below; true when the search can stop (see [`Search::finish`]).
     fn step(&mut self, depth: usize, progress: u32) -> bool {
         let Some(step) = self.steps.get(depth) else {
             return self.finish(progress);
@@ -355,9 +361,13 @@ impl<'a, 'w> Search<'a, 'w> {
         self.best = Some((class, progress, outcome));
     }
 
-    /// Layer 2 and knowledge for a complete binding; true if permitted.
+    /// Layer 2 and knowledge for a complete binding. True when the search can stop: the binding
+    /// is permitted, or a fixed object fails layer 2 and every need is on a fixed object, so
+    /// every other binding would get the same kind of verdict (this keeps objects carrying a
+    /// tower from enumerating every primary and secondary near them).
     fn finish(&mut self, mut progress: u32) -> bool {
         let mut layer2 = None;
+        let mut doomed = false;
         for rule in &self.prepared.topologies {
             let Some(o) = self.object(rule.slot) else {
                 continue;
@@ -372,6 +382,8 @@ impl<'a, 'w> Search<'a, 'w> {
                     support: self.scene.support_of(o),
                     rule: rule.index,
                 });
+                let fixed = |slot: Slot| self.fixed & (1 << slot.index) != 0;
+                doomed = fixed(rule.slot) && self.prepared.needs.iter().all(|n| fixed(n.slot));
                 break;
             }
             progress += 1;
@@ -409,7 +421,7 @@ impl<'a, 'w> Search<'a, 'w> {
                 };
                 self.best = Some((class, progress, outcome));
             }
-            return false;
+            return doomed;
         }
         if let Some(denial) = layer2.or(knowledge) {
             if self.better(DENIED, progress) {
@@ -422,7 +434,7 @@ impl<'a, 'w> Search<'a, 'w> {
                     },
                 ));
             }
-            return false;
+            return doomed;
         }
         self.best = Some((
             PERMITTED,

@@ -93,8 +93,12 @@ impl TouchGraph {
         slice(&self.touch_start, &self.touch, object)
     }
 
-    /// Whether `a` and `b` touch: a binary search in the shorter adjacency list.
+    /// Whether `a` and `b` touch: a support (checked first, it is the common case), else a
+    /// binary search in the shorter adjacency list.
     pub fn touching(&self, a: ObjectIndex, b: ObjectIndex) -> bool {
+        if self.support_of(a) == Some(b) || self.support_of(b) == Some(a) {
+            return true;
+        }
         let (na, nb) = (self.neighbours(a), self.neighbours(b));
         if na.len() <= nb.len() {
             na.binary_search(&b).is_ok()
