@@ -551,3 +551,64 @@ fn outcome_is_structured_data() {
     assert_eq!(neighbour.map(|o| scene2.id(o)), Some("yellow_pedestal"));
     assert_eq!(support.map(|o| scene2.id(o)), Some("green_plate"));
 }
+
+#[test]
+fn roles_joined_by_equality_may_share_an_object() {
+    // `primary == secondary`: the secondary is the primary itself (e.g. put back where it was).
+    let o = ontology(vec![
+        spec("put back")
+            .ident("put_back")
+            .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T N"),
+                (r(MAIN), r(PRIMARY), "T N N T"),
+            ])
+            .require(Relation::Same, r(PRIMARY), r(SECONDARY), true),
+    ]);
+    let scene1 = example_scene("scene1");
+    let v = afford_one(
+        &o,
+        &scene1,
+        &Query::main("cup").with_primary("box"),
+        ActionId(0),
+    )
+    .expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    assert_eq!(
+        v.reason(),
+        "put back: permitted with main `cup`, primary `box`, secondary `box`"
+    );
+    // Without the `==`, distinct roles never share an object.
+    let distinct = ontology(vec![
+        spec("put elsewhere")
+            .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T T N"),
+                (r(MAIN), r(PRIMARY), "T N N T"),
+            ])
+            .require(Relation::Touching, r(PRIMARY), r(SECONDARY), true),
+    ]);
+    let v = afford_one(
+        &distinct,
+        &scene1,
+        &Query::main("cup").with_primary("box"),
+        ActionId(0),
+    )
+    .expect("valid");
+    let secondary = v.binding().get(SECONDARY).map(|o| scene1.id(o));
+    assert_eq!(secondary, Some("table"), "{}", v.reason());
+}
+
+#[test]
+fn verdicts_and_json_are_deterministic() {
+    let ontology = bench_ontology();
+    let scene = secc::scene::generate::scene(200).expect("valid");
+    let json = || {
+        let engine = Engine::new(&ontology).expect("prepares");
+        let reports: Vec<_> = engine.afford_all_mains(&scene).expect("valid").collect();
+        serde_json::to_string(&reports).expect("serializes")
+    };
+    let first = json();
+    assert_eq!(first, json());
+    assert_eq!(first, json());
+}

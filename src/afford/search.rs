@@ -64,6 +64,15 @@ impl Workspace {
     }
 }
 
+/// The best outcome so far, kept small (the list of missing knowledge is rebuilt at the end
+/// from the binding): it is replaced often during a search.
+struct Best {
+    class: u8,
+    progress: u32,
+    binding: Binding,
+    denial: Option<Denial>,
+}
+
 /// The candidates of one step, without borrowing the search.
 enum Candidates<'a> {
     One(ObjectIndex),
@@ -81,7 +90,7 @@ pub(super) struct Search<'a, 'w> {
     pub given: [Option<ObjectIndex>; 3],
     pub workspace: &'w mut Workspace,
     binding: Binding,
-    best: Option<(u8, u32, Outcome)>,
+    best: Option<Best>,
     /// Slots whose object the query fixes: their layer-2 result is the same in every binding.
     fixed: u16,
 }
@@ -121,15 +130,33 @@ impl<'a, 'w> Search<'a, 'w> {
     /// Runs the search and returns the verdict's outcome.
     pub fn run(mut self) -> Outcome {
         self.step(0, 0);
-        match self.best {
-            Some((_, _, outcome)) => outcome,
-            // Unreachable: the main step always records something; deny rather than panic.
-            None => Outcome::Denied {
+        let Some(best) = self.best.take() else {
+            // Unreachable: the main's step always records something; deny rather than panic.
+            let denial = Denial::NoCandidate {
+                role: self.prepared.roles[0],
+                near: self.main(),
+            };
+            return Outcome::Denied {
                 binding: self.binding,
-                denial: Denial::NoCandidate {
+                denial,
+            };
+        };
+        self.binding = best.binding;
+        match (best.class, best.denial) {
+            (PERMITTED, _) => Outcome::Permitted {
+                binding: best.binding,
+            },
+            (UNKNOWN | UNKNOWN_LAYERS_PASS, layers) => Outcome::Unknown {
+                binding: best.binding,
+                missing: self.missing(),
+                layers,
+            },
+            (_, denial) => Outcome::Denied {
+                binding: best.binding,
+                denial: denial.unwrap_or(Denial::NoCandidate {
                     role: self.prepared.roles[0],
-                    near: self.given[0].unwrap_or(ObjectIndex(0)),
-                },
+                    near: self.main(),
+                }),
             },
         }
     }
@@ -334,31 +361,26 @@ impl<'a, 'w> Search<'a, 'w> {
         self.needs().any(|(_, known)| known.is_none())
     }
 
-    fn better(&self, class: u8, progress: u32) -> bool {
-        self.best
+    /// Keeps the current binding if it beats the best so far.
+    fn record(&mut self, class: u8, progress: u32, denial: Option<Denial>) {
+        if self
+            .best
             .as_ref()
-            .is_none_or(|&(c, p, _)| (class, progress) > (c, p))
+            .is_none_or(|b| (class, progress) > (b.class, b.progress))
+        {
+            self.best = Some(Best {
+                class,
+                progress,
+                binding: self.binding,
+                denial,
+            });
+        }
     }
 
     /// Records a failed partial binding.
     fn fail(&mut self, progress: u32, denial: Denial) {
         let class = if self.any_missing() { UNKNOWN } else { DENIED };
-        if !self.better(class, progress) {
-            return;
-        }
-        let outcome = if class == UNKNOWN {
-            Outcome::Unknown {
-                binding: self.binding,
-                missing: self.missing(),
-                layers: Some(denial),
-            }
-        } else {
-            Outcome::Denied {
-                binding: self.binding,
-                denial,
-            }
-        };
-        self.best = Some((class, progress, outcome));
+        self.record(class, progress, Some(denial));
     }
 
     /// Layer 2 and knowledge for a complete binding. True when the search can stop: the binding
@@ -413,36 +435,14 @@ impl<'a, 'w> Search<'a, 'w> {
             } else {
                 UNKNOWN
             };
-            if self.better(class, progress) {
-                let outcome = Outcome::Unknown {
-                    binding: self.binding,
-                    missing: self.missing(),
-                    layers: layer2,
-                };
-                self.best = Some((class, progress, outcome));
-            }
+            self.record(class, progress, layer2);
             return doomed;
         }
         if let Some(denial) = layer2.or(knowledge) {
-            if self.better(DENIED, progress) {
-                self.best = Some((
-                    DENIED,
-                    progress,
-                    Outcome::Denied {
-                        binding: self.binding,
-                        denial,
-                    },
-                ));
-            }
+            self.record(DENIED, progress, Some(denial));
             return doomed;
         }
-        self.best = Some((
-            PERMITTED,
-            progress,
-            Outcome::Permitted {
-                binding: self.binding,
-            },
-        ));
+        self.record(PERMITTED, progress, None);
         true
     }
 }

@@ -125,7 +125,7 @@ impl Stage {
 }
 
 /// Why an action cannot be done, as data.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Denial {
     /// A role's object rests on nothing, but the action uses its support.
     NoSupport {
