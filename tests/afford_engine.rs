@@ -612,3 +612,23 @@ fn verdicts_and_json_are_deterministic() {
     assert_eq!(first, json());
     assert_eq!(first, json());
 }
+
+#[test]
+fn table_2_as_text() {
+    // The rendering the CLI prints; the cells are checked against table2.tsv above.
+    let ontology = paper_ontology();
+    let engine = Engine::new(&ontology).expect("prepares");
+    let (columns, _) = table2();
+    let scenes: Vec<Scene> = columns.iter().map(|c| example_scene(&c.scene)).collect();
+    let reports: Vec<_> = columns
+        .iter()
+        .zip(&scenes)
+        .map(|(c, scene)| {
+            let query = Query::main(&c.main)
+                .with_primary(&c.primary)
+                .with_secondary(&c.secondary);
+            engine.report(scene, &query).expect("valid")
+        })
+        .collect();
+    insta::assert_snapshot!(secc::afford::table(&reports));
+}

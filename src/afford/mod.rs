@@ -24,6 +24,7 @@
 mod error;
 mod prepare;
 mod search;
+mod table;
 pub mod topology;
 mod verdict;
 
@@ -32,6 +33,7 @@ use crate::scene::{ObjectIndex, Scene};
 
 pub use error::AffordError;
 pub use prepare::MAX_BOUND;
+pub use table::table;
 pub use verdict::{
     ActionVerdict, AffordReport, Binding, BoundPrimitive, Denial, MissingKnowledge, Outcome, Stage,
     VerdictKind,
