@@ -177,6 +177,14 @@ fn invalid_json_names_line_column_and_path() {
         error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\\q\"}]}"),
         "s.json:1:36: invalid JSON at `objects[0].id`: invalid escape"
     );
+    assert_eq!(
+        error("{\"name\": \"a\nb\", \"objects\": []}"),
+        "s.json:1:12: invalid JSON at `name`: control character in a string; write it as an escape (`\\n`, `\\t`)"
+    );
+    assert_eq!(
+        error("{\"name\": \"a\", \"objects\": []} {}"),
+        "s.json:1:30: invalid JSON at `$`: text cannot contain more than one JSON value"
+    );
     let deep = format!(
         "{{\"name\": \"s\", \"objects\": {}{}}}",
         "[".repeat(600),

@@ -446,6 +446,7 @@ impl<'t> Ctx<'t> {
             let key = prop.name.as_str();
             let key_start = prop.name.range().start;
             let field_path = JsonPath::Field(&path, key);
+            self.no_control_characters(key_start, prop.name.range().end, field_path)?;
             let Some(slot) = names.iter().position(|&n| n == key) else {
                 let help = unknown_field_help(key, &names);
                 return Err(self.at(key_start, field_path, |file, line, column, path| {
@@ -520,8 +521,35 @@ impl<'t> Ctx<'t> {
 
     fn string<'v>(&self, value: &'v Value<'t>, path: JsonPath) -> Result<&'v str, SceneError> {
         match value {
-            Value::StringLit(s) => Ok(s.value.as_ref()),
+            Value::StringLit(s) => {
+                self.no_control_characters(s.range.start, s.range.end, path)?;
+                Ok(s.value.as_ref())
+            }
             other => Err(self.wrong_type(other, path, "a string")),
+        }
+    }
+
+    /// JSON forbids raw control characters in strings; the parser lets them through.
+    fn no_control_characters(
+        &self,
+        start: usize,
+        end: usize,
+        path: JsonPath,
+    ) -> Result<(), SceneError> {
+        let raw = self.text.get(start..end).unwrap_or("");
+        match raw.bytes().position(|b| b < 0x20) {
+            None => Ok(()),
+            Some(i) => {
+                let Location { line, column } = self.loc(start + i);
+                Err(SceneError::InvalidJson {
+                    file: self.file.to_string(),
+                    line,
+                    column,
+                    path: path.to_string(),
+                    message: "control character in a string; write it as an escape (`\\n`, `\\t`)"
+                        .into(),
+                })
+            }
         }
     }
 
