@@ -81,14 +81,14 @@ enum Candidates<'a> {
 }
 
 pub(super) struct Search<'a, 'w> {
-    pub ontology: &'a Ontology,
-    pub scene: &'a Scene,
-    pub action: &'a Action,
-    pub prepared: &'a Prepared,
-    pub steps: &'a [Step],
+    ontology: &'a Ontology,
+    scene: &'a Scene,
+    action: &'a Action,
+    prepared: &'a Prepared,
+    steps: &'a [Step],
     /// The query's main, primary and secondary objects.
-    pub given: [Option<ObjectIndex>; 3],
-    pub workspace: &'w mut Workspace,
+    given: [Option<ObjectIndex>; 3],
+    workspace: &'w mut Workspace,
     binding: Binding,
     best: Option<Best>,
     /// Slots whose object the query fixes: their layer-2 result is the same in every binding.
