@@ -186,7 +186,9 @@ impl Scene {
         closest(id, self.objects.iter().map(|o| o.id.as_str()))
     }
 
-    /// The scene in Graphviz DOT, written by us so that it is stable (see [`dot`]).
+    /// The scene in Graphviz DOT, written by us so that it is stable across petgraph releases:
+    /// nodes sorted by id, supports as bold arrows from an object to its support, side contacts
+    /// as plain edges, all sorted (see `docs/scenes.md`).
     pub fn to_dot(&self) -> String {
         dot::to_dot(self)
     }
