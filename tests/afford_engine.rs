@@ -632,3 +632,31 @@ fn table_2_as_text() {
         .collect();
     insta::assert_snapshot!(secc::afford::table(&reports));
 }
+
+#[test]
+fn the_binding_that_got_furthest_explains_a_denial() {
+    // Secondary from the main's siblings: `b` fails at layer 1 (it touches `a`), `c` passes
+    // layer 1 and fails layer 2, `d` fails at layer 1 again. `c` got furthest.
+    let o = ontology(vec![
+        spec("slide next to")
+            .roles(&[HAND, MAIN, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T N"),
+                (r(MAIN), r(SECONDARY), "N N T"),
+            ])
+            .require(Relation::SameSupport, r(MAIN), r(SECONDARY), true)
+            .topology(r(SECONDARY), "S"),
+    ]);
+    let row = scene(
+        r#"{"name": "row", "objects": [{"id": "table"}, {"id": "a", "on": "table"}, {"id": "b", "on": "table"},
+            {"id": "c", "on": "table"}, {"id": "e", "on": "table"}, {"id": "d", "on": "table"}],
+            "touches": [["a", "b"], ["b", "c"], ["a", "d"], ["c", "e"]]}"#,
+    );
+    let v = afford_one(&o, &row, &Query::main("a"), ActionId(0)).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Denied);
+    assert_eq!(
+        v.reason(),
+        "slide next to: denied at layer 2: `c` (secondary) touches `b`, which shares its support `table` \
+         (neighbour); slide next to permits only single for secondary"
+    );
+}
