@@ -121,3 +121,108 @@ fn compile_of_a_broken_file_exits_1_and_writes_nothing() {
     assert_eq!(code(&o), 1);
     assert!(o.stdout.is_empty());
 }
+
+#[test]
+fn afford_table_reads_like_table2() {
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--primary",
+        "yellow_pedestal",
+        "--secondary",
+        "blue_plate",
+    ]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let cell = |action: &str| {
+        out.lines()
+            .find(|l| l.starts_with(action) && l[action.len()..].starts_with(' '))
+            .and_then(|l| l.split_whitespace().last())
+            .map(str::to_string)
+    };
+    // Column c2 of Table 2.
+    assert_eq!(cell("cut").as_deref(), Some("-"));
+    assert_eq!(cell("put on top").as_deref(), Some("✓"));
+    assert_eq!(cell("stir").as_deref(), Some("n"));
+    assert_eq!(cell("push apart").as_deref(), Some("✓"));
+}
+
+#[test]
+fn afford_explain_gives_the_reason() {
+    let o = secc(&["afford", "examples/scenes/scene2.json", "--main", "apple", "--primary", "green_plate", "--explain"]);
+    assert_eq!(code(&o), 0);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("cut: denied at layer 2: `apple` (main) touches `yellow_pedestal`, which shares its support"),
+        "{out}"
+    );
+}
+
+#[test]
+fn afford_json_has_the_documented_fields() {
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--primary",
+        "yellow_pedestal",
+        "--secondary",
+        "blue_plate",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0);
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(doc["scene"], "scene2");
+    assert_eq!(doc["main"], "apple");
+    assert_eq!(doc["primary"], "yellow_pedestal");
+    assert_eq!(doc["secondary"], "blue_plate");
+    let cut = doc["verdicts"].as_array().and_then(|v| v.iter().find(|v| v["action"] == "cut")).expect("cut");
+    assert_eq!(cut["name"], "cut");
+    assert_eq!(cut["verdict"], "denied");
+    assert_eq!(cut["layer"], 1);
+    assert!(cut["reason"].as_str().is_some_and(|r| r.starts_with("cut: denied at layer 1")));
+}
+
+#[test]
+fn afford_all_evaluates_every_object() {
+    let o = secc(&["afford", "examples/scenes/scene1.json", "--all", "--format", "json"]);
+    assert_eq!(code(&o), 0);
+    let docs: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let mains: Vec<&str> = docs.as_array().expect("array").iter().filter_map(|d| d["main"].as_str()).collect();
+    assert_eq!(mains, ["table", "cup", "box", "red_pedestal", "apple"]);
+}
+
+#[test]
+fn afford_bad_input_exits_2() {
+    let unknown = secc(&["afford", "examples/scenes/scene2.json", "--main", "aple"]);
+    assert_eq!(code(&unknown), 2);
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("did you mean `apple`?"));
+    let bad_ontology = secc(&["afford", "examples/scenes/scene2.json", "--main", "apple", "--ontology", "tests/data/fail/bad_cell.sec"]);
+    assert_eq!(code(&bad_ontology), 2);
+    assert!(String::from_utf8_lossy(&bad_ontology.stderr).contains("does not pass `secc check`"));
+    assert_eq!(code(&secc(&["afford", "no/such/scene.json", "--main", "apple"])), 2);
+    assert_eq!(code(&secc(&["afford", "examples/scenes/scene2.json"])), 2);
+}
+
+#[test]
+fn afford_with_a_user_ontology() {
+    let o = secc(&["afford", "examples/scenes/scene2.json", "--main", "apple", "--ontology", "tests/data/ok/minimal.sec"]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.lines().any(|l| l.starts_with("push ") && l.ends_with('✓')), "{out}");
+    assert!(!out.contains("put on top"));
+}
+
+#[test]
+fn graph_prints_dot_with_support_arrows() {
+    let o = secc(&["graph", "examples/scenes/scene2.json"]);
+    assert_eq!(code(&o), 0);
+    let dot = String::from_utf8_lossy(&o.stdout);
+    assert!(dot.starts_with("graph \"scene2\" {"));
+    assert!(dot.contains("\"jar\" -- \"yellow_pedestal\" [dir=forward, style=bold];"), "{dot}");
+    assert!(dot.contains("\"apple\" -- \"yellow_pedestal\";"), "{dot}");
+}

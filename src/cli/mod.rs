@@ -1,8 +1,11 @@
 //! The `secc` command line: one file per subcommand, each with its clap `Args` and a `run`.
 //! Everything here is a thin layer over the library.
 
+pub mod afford;
 pub mod check;
 pub mod compile;
+pub mod graph;
+mod input;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -40,6 +43,10 @@ pub enum Command {
     Check(check::Args),
     /// Compile an ontology to Rust tables or JSON.
     Compile(compile::Args),
+    /// What the robot can do with an object in a scene, and why not.
+    Afford(afford::Args),
+    /// The touch graph of a scene, as DOT.
+    Graph(graph::Args),
 }
 
 /// Runs a parsed command line.
@@ -47,5 +54,7 @@ pub fn run(cli: Cli) -> Exit {
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Compile(args) => compile::run(&args),
+        Command::Afford(args) => afford::run(&args),
+        Command::Graph(args) => graph::run(&args),
     }
 }
