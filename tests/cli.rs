@@ -151,7 +151,15 @@ fn afford_table_reads_like_table2() {
 
 #[test]
 fn afford_explain_gives_the_reason() {
-    let o = secc(&["afford", "examples/scenes/scene2.json", "--main", "apple", "--primary", "green_plate", "--explain"]);
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--primary",
+        "green_plate",
+        "--explain",
+    ]);
     assert_eq!(code(&o), 0);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -180,19 +188,37 @@ fn afford_json_has_the_documented_fields() {
     assert_eq!(doc["main"], "apple");
     assert_eq!(doc["primary"], "yellow_pedestal");
     assert_eq!(doc["secondary"], "blue_plate");
-    let cut = doc["verdicts"].as_array().and_then(|v| v.iter().find(|v| v["action"] == "cut")).expect("cut");
+    let cut = doc["verdicts"]
+        .as_array()
+        .and_then(|v| v.iter().find(|v| v["action"] == "cut"))
+        .expect("cut");
     assert_eq!(cut["name"], "cut");
     assert_eq!(cut["verdict"], "denied");
     assert_eq!(cut["layer"], 1);
-    assert!(cut["reason"].as_str().is_some_and(|r| r.starts_with("cut: denied at layer 1")));
+    assert!(
+        cut["reason"]
+            .as_str()
+            .is_some_and(|r| r.starts_with("cut: denied at layer 1"))
+    );
 }
 
 #[test]
 fn afford_all_evaluates_every_object() {
-    let o = secc(&["afford", "examples/scenes/scene1.json", "--all", "--format", "json"]);
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene1.json",
+        "--all",
+        "--format",
+        "json",
+    ]);
     assert_eq!(code(&o), 0);
     let docs: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
-    let mains: Vec<&str> = docs.as_array().expect("array").iter().filter_map(|d| d["main"].as_str()).collect();
+    let mains: Vec<&str> = docs
+        .as_array()
+        .expect("array")
+        .iter()
+        .filter_map(|d| d["main"].as_str())
+        .collect();
     assert_eq!(mains, ["table", "cup", "box", "red_pedestal", "apple"]);
 }
 
@@ -201,19 +227,40 @@ fn afford_bad_input_exits_2() {
     let unknown = secc(&["afford", "examples/scenes/scene2.json", "--main", "aple"]);
     assert_eq!(code(&unknown), 2);
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("did you mean `apple`?"));
-    let bad_ontology = secc(&["afford", "examples/scenes/scene2.json", "--main", "apple", "--ontology", "tests/data/fail/bad_cell.sec"]);
+    let bad_ontology = secc(&[
+        "afford",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--ontology",
+        "tests/data/fail/bad_cell.sec",
+    ]);
     assert_eq!(code(&bad_ontology), 2);
     assert!(String::from_utf8_lossy(&bad_ontology.stderr).contains("does not pass `secc check`"));
-    assert_eq!(code(&secc(&["afford", "no/such/scene.json", "--main", "apple"])), 2);
+    assert_eq!(
+        code(&secc(&["afford", "no/such/scene.json", "--main", "apple"])),
+        2
+    );
     assert_eq!(code(&secc(&["afford", "examples/scenes/scene2.json"])), 2);
 }
 
 #[test]
 fn afford_with_a_user_ontology() {
-    let o = secc(&["afford", "examples/scenes/scene2.json", "--main", "apple", "--ontology", "tests/data/ok/minimal.sec"]);
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--ontology",
+        "tests/data/ok/minimal.sec",
+    ]);
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.lines().any(|l| l.starts_with("push ") && l.ends_with('✓')), "{out}");
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("push ") && l.ends_with('✓')),
+        "{out}"
+    );
     assert!(!out.contains("put on top"));
 }
 
@@ -223,6 +270,9 @@ fn graph_prints_dot_with_support_arrows() {
     assert_eq!(code(&o), 0);
     let dot = String::from_utf8_lossy(&o.stdout);
     assert!(dot.starts_with("graph \"scene2\" {"));
-    assert!(dot.contains("\"jar\" -- \"yellow_pedestal\" [dir=forward, style=bold];"), "{dot}");
+    assert!(
+        dot.contains("\"jar\" -- \"yellow_pedestal\" [dir=forward, style=bold];"),
+        "{dot}"
+    );
     assert!(dot.contains("\"apple\" -- \"yellow_pedestal\";"), "{dot}");
 }

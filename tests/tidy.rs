@@ -46,7 +46,11 @@ fn every_code_is_documented_and_has_a_fixture() {
         }
     }
     for fixture in &fixtures {
-        let code = fixture.trim_end_matches(".sec").split('-').next().unwrap_or_default();
+        let code = fixture
+            .trim_end_matches(".sec")
+            .split('-')
+            .next()
+            .unwrap_or_default();
         if !codes.iter().any(|c| c == code) {
             missing.push(format!("tests/data/fail/{fixture} is named after no code"));
         }
@@ -60,20 +64,38 @@ fn runtime_modules_do_not_use_the_front_end() {
     // clap (`cargo check --no-default-features --lib` in .ci/run proves it compiles); this test
     // names the file that breaks it. miette is allowed only behind `cfg_attr(feature = "compiler")`.
     let mut offenders = Vec::new();
-    for dir in ["src/ontology", "src/generated", "src/scene", "src/afford", "src/geometry", "src/cloud", "src/plan"] {
-        let Ok(entries) = std::fs::read_dir(root().join(dir)) else { continue };
+    for dir in [
+        "src/ontology",
+        "src/generated",
+        "src/scene",
+        "src/afford",
+        "src/geometry",
+        "src/cloud",
+        "src/plan",
+    ] {
+        let Ok(entries) = std::fs::read_dir(root().join(dir)) else {
+            continue;
+        };
         for entry in entries.flatten() {
             let path = entry.path();
             let text = std::fs::read_to_string(&path).unwrap_or_default();
             for (n, line) in text.lines().enumerate() {
                 let code = line.split("//").next().unwrap_or("");
-                let uses_front_end = code.contains("pest") || code.contains("clap") || code.contains("crate::syntax") || code.contains("crate::check");
-                let bare_miette = code.contains("miette") && !code.contains("cfg_attr(feature = \"compiler\"");
+                let uses_front_end = code.contains("pest")
+                    || code.contains("clap")
+                    || code.contains("crate::syntax")
+                    || code.contains("crate::check");
+                let bare_miette =
+                    code.contains("miette") && !code.contains("cfg_attr(feature = \"compiler\"");
                 if uses_front_end || bare_miette {
                     offenders.push(format!("{}:{}: {}", path.display(), n + 1, line.trim()));
                 }
             }
         }
     }
-    assert!(offenders.is_empty(), "runtime code that reaches into the front end:\n{}", offenders.join("\n"));
+    assert!(
+        offenders.is_empty(),
+        "runtime code that reaches into the front end:\n{}",
+        offenders.join("\n")
+    );
 }

@@ -100,7 +100,11 @@ pub fn run(args: &Args) -> Exit {
                         println!("main `{}`:", report.main);
                     }
                     for v in &report.verdicts {
-                        let mark = if v.kind() == VerdictKind::Permitted { '✓' } else { v.symbol() };
+                        let mark = if v.kind() == VerdictKind::Permitted {
+                            '✓'
+                        } else {
+                            v.symbol()
+                        };
                         println!("  {mark} {}", v.reason());
                     }
                 }

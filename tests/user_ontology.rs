@@ -1,0 +1,47 @@
+//! A user's ontology (`examples/ontologies/kitchen.sec`, which includes the shipped one) checked
+//! and snapshot-tested exactly the way `docs/snapshot-testing.md` shows.
+
+use secc::Ontology;
+
+fn kitchen() -> Ontology {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/ontologies/kitchen.sec"
+    );
+    let text = std::fs::read_to_string(path).expect("the example ontology exists");
+    match secc::compile_str(&text, path) {
+        Ok(compiled) => {
+            assert!(
+                compiled.warnings.diagnostics.is_empty(),
+                "{}",
+                compiled.warnings
+            );
+            compiled.ontology
+        }
+        Err(report) => panic!("kitchen.sec does not compile:\n{report}"),
+    }
+}
+
+#[test]
+fn kitchen_extends_the_shipped_ontology() {
+    let ontology = kitchen();
+    assert_eq!(
+        ontology.actions.len(),
+        Ontology::builtin().actions.len() + 2
+    );
+    assert!(ontology.role_named("obstacle").is_some());
+}
+
+#[test]
+fn kitchen_actions_snapshot() {
+    // Snapshot only our own actions: the shipped ones have a snapshot of their own.
+    let json = kitchen().to_json();
+    let ours: Vec<_> = json["actions"]
+        .as_array()
+        .expect("actions")
+        .iter()
+        .filter(|a| a["id"] == "slide_past" || a["id"] == "unstack")
+        .cloned()
+        .collect();
+    insta::assert_json_snapshot!("kitchen_actions", ours);
+}
