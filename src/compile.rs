@@ -65,9 +65,11 @@ fn load(
     files: &mut Vec<(SourceFile, syntax::ast::File)>,
     diagnostics: &mut Vec<Diagnostic>,
 ) {
-    let ast = match syntax::parse(&file.text) {
-        Ok(ast) => ast,
-        Err(e) => {
+    let (ast, errors) = syntax::parse_recovering(&file.text);
+    if !errors.is_empty() {
+        // Checking a file with syntax errors would report names the broken declarations
+        // failed to declare: report the syntax errors only.
+        for e in errors {
             let help = (!e.expected.is_empty())
                 .then(|| "see docs/language.md for the grammar".to_string());
             let error = CheckError::Syntax {
@@ -76,9 +78,9 @@ fn load(
                 help,
             };
             diagnostics.push(Diagnostic::new(&file, error));
-            return;
         }
-    };
+        return;
+    }
     let here = PathBuf::from(&file.name);
     stack.push(here.clone());
     for include in &ast.includes {

@@ -42,23 +42,107 @@ impl SyntaxError {
 }
 
 /// Parses a whole ontology file.
-pub fn parse(source: &str) -> Result<File, SyntaxError> {
-    let mut pairs = match SecParser::parse(Rule::file, source) {
-        Ok(pairs) => pairs,
-        Err(_) => {
-            // pest tracks the literal tokens it expected only with error detail on, which slows
-            // every parse; so parse again with it on, only for a file that fails. The flag is
-            // process-wide and never turned off again, so every failing parse reports the same.
-            pest::set_error_detail(true);
-            let error = SecParser::parse(Rule::file, source).err();
-            return Err(match error {
-                Some(e) => syntax_error(source, &e),
-                None => internal(source, 0, "file"),
-            });
+pub fn parse(text: &str) -> Result<File, SyntaxError> {
+    let (file, mut errors) = parse_recovering(text);
+    if errors.is_empty() {
+        Ok(file)
+    } else {
+        Err(errors.remove(0))
+    }
+}
+
+/// Parses a whole file, one top-level declaration at a time: after a syntax error it resumes at
+/// the next line that starts (in column 1) with `role`, `property`, `category`, `action` or
+/// `///`, so one run reports the syntax errors of every declaration. Returns what parsed, and
+/// the errors in source order.
+///
+/// Parsing item by item also keeps pest's token queue the size of one declaration, not of the
+/// file, which is what keeps large ontologies linear.
+pub fn parse_recovering(text: &str) -> (File, Vec<SyntaxError>) {
+    let mut errors = Vec::new();
+    let mut file = File {
+        doc: Vec::new(),
+        includes: Vec::new(),
+        items: Vec::new(),
+    };
+    let whole = Src { text, base: 0 };
+    let mut pos = match parse_rule(Rule::header, whole) {
+        Ok(header) => {
+            let end = header.as_span().end();
+            if let Err(e) = build_header(whole, header, &mut file) {
+                errors.push(e);
+            }
+            end
+        }
+        Err(e) => {
+            errors.push(e);
+            resume_after(text, 0)
         }
     };
-    let file = pairs.next().ok_or_else(|| internal(source, 0, "file"))?;
-    build_file(source, file)
+    while pos < text.len() {
+        let rest = Src {
+            text: &text[pos..],
+            base: pos,
+        };
+        // Whitespace and comments up to the next declaration; `gap` always matches.
+        pos += parse_rule(Rule::gap, rest).map_or(0, |gap| gap.as_span().end());
+        if pos >= text.len() {
+            break;
+        }
+        let rest = Src {
+            text: &text[pos..],
+            base: pos,
+        };
+        match parse_rule(Rule::item, rest).and_then(|item| {
+            let end = item.as_span().end();
+            build_item(rest, item).map(|built| (built, end))
+        }) {
+            Ok((item, end)) => {
+                file.items.push(item);
+                pos += end.max(1);
+            }
+            Err(e) => {
+                let at = e.span.start;
+                errors.push(e);
+                pos = resume_after(text, at);
+            }
+        }
+    }
+    (file, errors)
+}
+
+/// Parses one rule at the start of `source` (not necessarily to its end).
+fn parse_rule(rule: Rule, source: Src<'_>) -> Result<Pair<'_, Rule>, SyntaxError> {
+    match SecParser::parse(rule, source.text) {
+        Ok(mut pairs) => pairs
+            .next()
+            .ok_or_else(|| internal(source, 0, "a declaration")),
+        Err(_) => {
+            // pest tracks the literal tokens it expected only with error detail on, which slows
+            // every parse; so parse again with it on, only for a declaration that fails. The
+            // flag is process-wide and never turned off again, so every failure reports the same.
+            pest::set_error_detail(true);
+            Err(match SecParser::parse(rule, source.text) {
+                Err(e) => syntax_error(source, &e),
+                Ok(_) => internal(source, 0, "a declaration"),
+            })
+        }
+    }
+}
+
+/// Where to resume after a syntax error at byte `at`: the next line that starts a declaration.
+fn resume_after(text: &str, at: usize) -> usize {
+    const STARTS: [&str; 5] = ["role ", "property ", "category ", "action ", "///"];
+    let mut line_start = text[..at.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    loop {
+        let Some(next) = text[line_start..].find('\n') else {
+            return text.len();
+        };
+        line_start += next + 1;
+        if STARTS.iter().any(|s| text[line_start..].starts_with(s)) {
+            return line_start;
+        }
+    }
 }
 
 /// The human name of a grammar rule, for "expected ..." messages.
@@ -100,6 +184,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::need => "a need (`liquid(main)`)",
         Rule::primitive => "a primitive (`move(main, approach)`, `grasp(main)`, ...)",
         Rule::EOI => "the end of the file",
+        Rule::header | Rule::gap => return None,
         Rule::item => "a declaration (`role`, `property`, `category`, `action`)",
         Rule::clause
         | Rule::file
@@ -110,13 +195,28 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
     })
 }
 
-fn syntax_error(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
-    let position = match error.location {
+fn syntax_error(src: Src<'_>, error: &pest::error::Error<Rule>) -> SyntaxError {
+    let source = src.text;
+    let mut position = match error.location {
         pest::error::InputLocation::Pos(p) => p,
         pest::error::InputLocation::Span((s, _)) => s,
     };
+    let attempts = error.parse_attempts();
+    // pest reports where the failing rule began; the literal it tried furthest along is where a
+    // reader has to look (`main primary T T`: the missing `:` before the first `T`). There, only
+    // those literals were expected.
+    let further = attempts
+        .as_ref()
+        .filter(|a| !a.expected_tokens().is_empty())
+        .map(|a| a.max_position)
+        .filter(|&p| p > position);
+    if let Some(p) = further {
+        position = p;
+    }
     let mut expected: Vec<String> = Vec::new();
-    if let pest::error::ErrorVariant::ParsingError { positives, .. } = &error.variant {
+    if let (None, pest::error::ErrorVariant::ParsingError { positives, .. }) =
+        (further, &error.variant)
+    {
         expected.extend(
             positives
                 .iter()
@@ -124,7 +224,7 @@ fn syntax_error(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
                 .map(String::from),
         );
     }
-    if let Some(attempts) = error.parse_attempts() {
+    if let Some(attempts) = attempts {
         for token in attempts.expected_tokens() {
             // pest does not export the token type; its Display is the literal itself, and
             // character ranges (`a..z`) and built-in rules are covered by the rule names.
@@ -163,8 +263,8 @@ fn syntax_error(source: &str, error: &pest::error::Error<Rule>) -> SyntaxError {
     let (found, len) = found_at(source, position);
     SyntaxError {
         span: Span {
-            start: position,
-            end: position + len,
+            start: src.base + position,
+            end: src.base + position + len,
         },
         expected,
         found,
@@ -189,37 +289,45 @@ fn found_at(source: &str, position: usize) -> (String, usize) {
     (format!("`{}`", &rest[..len]), len)
 }
 
-fn internal(source: &str, position: usize, rule: &str) -> SyntaxError {
+fn internal(source: Src<'_>, position: usize, rule: &str) -> SyntaxError {
     // The grammar guarantees the shape of every pair; reaching this is a bug in this module,
     // reported as a syntax error rather than a panic.
-    let (found, len) = found_at(source, position);
+    let (found, len) = found_at(source.text, position);
     SyntaxError {
         span: Span {
-            start: position,
-            end: position + len,
+            start: source.base + position,
+            end: source.base + position + len,
         },
         expected: vec![format!("{rule} (internal error in secc: please report)")],
         found,
     }
 }
 
-fn span_of(pair: &Pair<'_, Rule>) -> Span {
+fn span_of(source: Src<'_>, pair: &Pair<'_, Rule>) -> Span {
     let s = pair.as_span();
     Span {
-        start: s.start(),
-        end: s.end(),
+        start: source.base + s.start(),
+        end: source.base + s.end(),
     }
+}
+
+/// The text pest is parsing (one declaration at a time) and where it starts in the file, so
+/// every span is a byte offset into the whole file.
+#[derive(Clone, Copy)]
+struct Src<'i> {
+    text: &'i str,
+    base: usize,
 }
 
 /// The children of a pair, taken one rule at a time.
 struct Children<'i> {
-    source: &'i str,
+    source: Src<'i>,
     end: usize,
     pairs: Pairs<'i, Rule>,
 }
 
 impl<'i> Children<'i> {
-    fn of(source: &'i str, pair: Pair<'i, Rule>) -> Self {
+    fn of(source: Src<'i>, pair: Pair<'i, Rule>) -> Self {
         let end = pair.as_span().end();
         Children {
             source,
@@ -263,10 +371,10 @@ impl<'i> Children<'i> {
     }
 }
 
-fn ident(pair: Pair<'_, Rule>) -> Ident {
+fn ident(source: Src<'_>, pair: Pair<'_, Rule>) -> Ident {
     Ident {
         name: pair.as_str().to_string(),
-        span: span_of(&pair),
+        span: span_of(source, &pair),
     }
 }
 
@@ -284,46 +392,44 @@ fn docs(pairs: Vec<Pair<'_, Rule>>) -> Vec<String> {
         .collect()
 }
 
-fn build_file(source: &str, file: Pair<'_, Rule>) -> Result<File, SyntaxError> {
-    let mut c = Children::of(source, file);
-    let doc = docs(c.many(Rule::file_doc));
-    let mut includes = Vec::new();
+fn build_header(
+    source: Src<'_>,
+    header: Pair<'_, Rule>,
+    file: &mut File,
+) -> Result<(), SyntaxError> {
+    let mut c = Children::of(source, header);
+    file.doc = docs(c.many(Rule::file_doc));
     for inc in c.many(Rule::include) {
         let string = Children::of(source, inc).expect(Rule::string)?;
         let text = string_text(source, string.clone())?;
-        includes.push(Include {
+        file.includes.push(Include {
             path: text.name,
-            span: span_of(&string),
+            span: span_of(source, &string),
         });
     }
-    let mut items = Vec::new();
-    for item in c.many(Rule::item) {
-        let mut ic = Children::of(source, item);
-        let doc = docs(ic.many(Rule::doc));
-        let Some(pair) = ic.rest().next() else {
-            return Err(internal(source, 0, "declaration"));
-        };
-        let item = match pair.as_rule() {
-            Rule::role_decl => Item::Role(build_role(source, pair, doc)?),
-            Rule::property_decl => Item::Property(PropertyDecl {
-                doc,
-                name: ident(Children::of(source, pair).expect(Rule::ident)?),
-            }),
-            Rule::category_decl => Item::Category(build_category(source, pair, doc)?),
-            Rule::action_decl => Item::Action(build_action(source, pair, doc)?),
-            _ => return Err(internal(source, pair.as_span().start(), "declaration")),
-        };
-        items.push(item);
-    }
-    Ok(File {
-        doc,
-        includes,
-        items,
+    Ok(())
+}
+
+fn build_item(source: Src<'_>, item: Pair<'_, Rule>) -> Result<Item, SyntaxError> {
+    let mut ic = Children::of(source, item);
+    let doc = docs(ic.many(Rule::doc));
+    let Some(pair) = ic.rest().next() else {
+        return Err(internal(source, 0, "declaration"));
+    };
+    Ok(match pair.as_rule() {
+        Rule::role_decl => Item::Role(build_role(source, pair, doc)?),
+        Rule::property_decl => Item::Property(PropertyDecl {
+            doc,
+            name: ident(source, Children::of(source, pair).expect(Rule::ident)?),
+        }),
+        Rule::category_decl => Item::Category(build_category(source, pair, doc)?),
+        Rule::action_decl => Item::Action(build_action(source, pair, doc)?),
+        _ => return Err(internal(source, pair.as_span().start(), "declaration")),
     })
 }
 
-fn string_text(source: &str, string: Pair<'_, Rule>) -> Result<Ident, SyntaxError> {
-    let span = span_of(&string);
+fn string_text(source: Src<'_>, string: Pair<'_, Rule>) -> Result<Ident, SyntaxError> {
+    let span = span_of(source, &string);
     let raw = Children::of(source, string).expect(Rule::string_text)?;
     Ok(Ident {
         name: raw.as_str().replace("\\\"", "\"").replace("\\\\", "\\"),
@@ -332,14 +438,14 @@ fn string_text(source: &str, string: Pair<'_, Rule>) -> Result<Ident, SyntaxErro
 }
 
 fn build_role(
-    source: &str,
+    source: Src<'_>,
     pair: Pair<'_, Rule>,
     doc: Vec<String>,
 ) -> Result<RoleDecl, SyntaxError> {
     let mut c = Children::of(source, pair);
-    let name = ident(c.expect(Rule::ident)?);
+    let name = ident(source, c.expect(Rule::ident)?);
     let param = match c.optional(Rule::role_param) {
-        Some(p) => Some(ident(Children::of(source, p).expect(Rule::ident)?)),
+        Some(p) => Some(ident(source, Children::of(source, p).expect(Rule::ident)?)),
         None => None,
     };
     let robot = c.optional(Rule::robot).is_some();
@@ -358,17 +464,17 @@ fn build_role(
     })
 }
 
-fn build_rule(source: &str, pair: Pair<'_, Rule>) -> Result<Rule_, SyntaxError> {
-    let span = span_of(&pair);
+fn build_rule(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<Rule_, SyntaxError> {
+    let span = span_of(source, &pair);
     let mut c = Children::of(source, pair);
     let a = build_term(source, c.expect(Rule::term)?)?;
     let b = build_term(source, c.expect(Rule::term)?)?;
     let mut patterns = Vec::new();
     for p in c.many(Rule::pattern) {
-        let span = span_of(&p);
+        let span = span_of(source, &p);
         let mut pc = Children::of(source, p);
-        let keyword = ident(pc.expect(Rule::ident)?);
-        let operand = pc.optional(Rule::word).map(ident);
+        let keyword = ident(source, pc.expect(Rule::ident)?);
+        let operand = pc.optional(Rule::word).map(|p| ident(source, p));
         patterns.push(PatternAst {
             keyword,
             operand,
@@ -386,10 +492,10 @@ fn build_rule(source: &str, pair: Pair<'_, Rule>) -> Result<Rule_, SyntaxError> 
 /// `ast::Rule`, renamed here because pest's generated enum is also called `Rule`.
 type Rule_ = ast::Rule;
 
-fn build_term(source: &str, pair: Pair<'_, Rule>) -> Result<TermAst, SyntaxError> {
+fn build_term(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<TermAst, SyntaxError> {
     let mut c = Children::of(source, pair);
     if let Some(any) = c.optional(Rule::any) {
-        return Ok(TermAst::Any(span_of(&any)));
+        return Ok(TermAst::Any(span_of(source, &any)));
     }
     Ok(TermAst::Ref(build_role_ref(
         source,
@@ -397,14 +503,14 @@ fn build_term(source: &str, pair: Pair<'_, Rule>) -> Result<TermAst, SyntaxError
     )?))
 }
 
-fn build_role_ref(source: &str, pair: Pair<'_, Rule>) -> Result<RoleRefAst, SyntaxError> {
-    let span = span_of(&pair);
+fn build_role_ref(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<RoleRefAst, SyntaxError> {
+    let span = span_of(source, &pair);
     let mut c = Children::of(source, pair);
-    let first = ident(c.expect(Rule::ident)?);
+    let first = ident(source, c.expect(Rule::ident)?);
     Ok(match c.optional(Rule::ident) {
         Some(inner) => RoleRefAst {
             function: Some(first),
-            role: ident(inner),
+            role: ident(source, inner),
             span,
         },
         None => RoleRefAst {
@@ -416,17 +522,17 @@ fn build_role_ref(source: &str, pair: Pair<'_, Rule>) -> Result<RoleRefAst, Synt
 }
 
 fn build_category(
-    source: &str,
+    source: Src<'_>,
     pair: Pair<'_, Rule>,
     doc: Vec<String>,
 ) -> Result<CategoryDecl, SyntaxError> {
     let mut c = Children::of(source, pair);
-    let name = ident(c.expect(Rule::ident)?);
+    let name = ident(source, c.expect(Rule::ident)?);
     let mut subcategories = Vec::new();
     for sub in c.many(Rule::subcategory) {
         let mut sc = Children::of(source, sub);
         let doc = docs(sc.many(Rule::doc));
-        subcategories.push((doc, ident(sc.expect(Rule::ident)?)));
+        subcategories.push((doc, ident(source, sc.expect(Rule::ident)?)));
     }
     Ok(CategoryDecl {
         doc,
@@ -436,13 +542,13 @@ fn build_category(
 }
 
 fn build_action(
-    source: &str,
+    source: Src<'_>,
     pair: Pair<'_, Rule>,
     doc: Vec<String>,
 ) -> Result<ActionDecl, SyntaxError> {
-    let span = span_of(&pair);
+    let span = span_of(source, &pair);
     let mut c = Children::of(source, pair);
-    let id = ident(c.expect(Rule::ident)?);
+    let id = ident(source, c.expect(Rule::ident)?);
     let name = string_text(source, c.expect(Rule::string)?)?;
     let mut clauses = Vec::new();
     for clause in c.rest() {
@@ -457,31 +563,35 @@ fn build_action(
     })
 }
 
-fn build_clause(source: &str, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxError> {
-    let span = span_of(&pair);
+fn build_clause(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxError> {
+    let span = span_of(source, &pair);
     let rule = pair.as_rule();
     let mut c = Children::of(source, pair);
     Ok(match rule {
         Rule::category_clause => Clause::Category {
-            category: ident(c.expect(Rule::ident)?),
-            subcategory: ident(c.expect(Rule::ident)?),
+            category: ident(source, c.expect(Rule::ident)?),
+            subcategory: ident(source, c.expect(Rule::ident)?),
             span,
         },
         Rule::roles_clause => {
             let line = c.expect(Rule::ident_line)?;
             Clause::Roles {
-                roles: line.into_inner().map(ident).collect(),
+                roles: line.into_inner().map(|p| ident(source, p)).collect(),
                 span,
             }
         }
         Rule::sec_clause => {
             let mut rows = Vec::new();
             for row in c.many(Rule::sec_row) {
-                let span = span_of(&row);
+                let span = span_of(source, &row);
                 let mut rc = Children::of(source, row);
                 let a = build_role_ref(source, rc.expect(Rule::role_ref)?)?;
                 let b = build_role_ref(source, rc.expect(Rule::role_ref)?)?;
-                let cells = rc.expect(Rule::cells)?.into_inner().map(ident).collect();
+                let cells = rc
+                    .expect(Rule::cells)?
+                    .into_inner()
+                    .map(|p| ident(source, p))
+                    .collect();
                 rows.push(SecRowAst { a, b, cells, span });
             }
             Clause::Sec { rows, span }
@@ -495,15 +605,19 @@ fn build_clause(source: &str, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxErro
         }
         Rule::topology_clause => {
             let role = build_role_ref(source, c.expect(Rule::role_ref)?)?;
-            let cases = c.expect(Rule::word_line)?.into_inner().map(ident).collect();
+            let cases = c
+                .expect(Rule::word_line)?
+                .into_inner()
+                .map(|p| ident(source, p))
+                .collect();
             Clause::Topology { role, cases, span }
         }
         Rule::needs_clause => {
             let mut needs = Vec::new();
             for need in c.many(Rule::need) {
-                let span = span_of(&need);
+                let span = span_of(source, &need);
                 let mut nc = Children::of(source, need);
-                let property = ident(nc.expect(Rule::ident)?);
+                let property = ident(source, nc.expect(Rule::ident)?);
                 let role = build_role_ref(source, nc.expect(Rule::role_ref)?)?;
                 needs.push(NeedAst {
                     property,
@@ -516,11 +630,11 @@ fn build_clause(source: &str, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxErro
         Rule::primitives_clause => {
             let mut primitives = Vec::new();
             for prim in c.many(Rule::primitive) {
-                let span = span_of(&prim);
+                let span = span_of(source, &prim);
                 let mut pc = Children::of(source, prim);
-                let name = ident(pc.expect(Rule::ident)?);
+                let name = ident(source, pc.expect(Rule::ident)?);
                 let object = build_role_ref(source, pc.expect(Rule::role_ref)?)?;
-                let transform = pc.optional(Rule::ident).map(ident);
+                let transform = pc.optional(Rule::ident).map(|p| ident(source, p));
                 primitives.push(PrimitiveAst {
                     name,
                     object,
@@ -534,13 +648,13 @@ fn build_clause(source: &str, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxErro
     })
 }
 
-fn build_constraint(source: &str, pair: Pair<'_, Rule>) -> Result<ConstraintAst, SyntaxError> {
-    let span = span_of(&pair);
+fn build_constraint(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<ConstraintAst, SyntaxError> {
+    let span = span_of(source, &pair);
     let mut c = Children::of(source, pair);
     let negated = c.optional(Rule::not).is_some();
     if let Some(call) = c.optional(Rule::call) {
         let mut cc = Children::of(source, call);
-        let name = ident(cc.expect(Rule::ident)?);
+        let name = ident(source, cc.expect(Rule::ident)?);
         let a = build_role_ref(source, cc.expect(Rule::role_ref)?)?;
         let b = build_role_ref(source, cc.expect(Rule::role_ref)?)?;
         return Ok(ConstraintAst {
