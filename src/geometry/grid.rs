@@ -1,0 +1,209 @@
+//! A uniform hash grid over points: radius and nearest-neighbour queries in O(points nearby).
+//!
+//! Why not a k-d tree (`kiddo`) or parry's BVH: every query of the reasoner has a radius of a few
+//! voxels (normals, the contact band) or starts next to the answer (nearest voxel of a touching
+//! neighbour), and the points are voxel centroids with a known spacing, so a grid with cells of
+//! about the query radius answers each query from 27 cells, is built in one sort, and is
+//! deterministic without extra care. Results never depend on hash-map iteration order: the map
+//! is only used for lookups.
+
+use std::collections::HashMap;
+
+use nalgebra::Point3;
+
+use super::voxel::voxel_key;
+
+/// Points bucketed into cubic cells of edge `cell`.
+#[derive(Debug, Clone)]
+pub struct PointGrid {
+    cell: f64,
+    /// Points sorted by cell key (then by original index).
+    points: Vec<Point3<f64>>,
+    /// `original[i]` is the caller's index of `points[i]`.
+    original: Vec<usize>,
+    /// Cell key -> range into `points`.
+    cells: HashMap<[i64; 3], (usize, usize)>,
+}
+
+impl PointGrid {
+    /// Buckets `points` into cells of edge `cell` (finite, > 0; callers pass validated lengths).
+    pub fn new(points: &[Point3<f64>], cell: f64) -> Self {
+        let cell = if cell.is_finite() && cell > 0.0 {
+            cell
+        } else {
+            1.0
+        };
+        let mut keyed: Vec<([i64; 3], usize)> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (voxel_key(p, cell), i))
+            .collect();
+        keyed.sort_unstable();
+        let mut cells = HashMap::new();
+        let mut start = 0;
+        for i in 1..=keyed.len() {
+            if i == keyed.len() || keyed[i].0 != keyed[start].0 {
+                cells.insert(keyed[start].0, (start, i));
+                start = i;
+            }
+        }
+        Self {
+            cell,
+            points: keyed.iter().map(|&(_, i)| points[i]).collect(),
+            original: keyed.iter().map(|&(_, i)| i).collect(),
+            cells,
+        }
+    }
+
+    /// Number of points in the grid.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Whether the grid holds no point.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Calls `visit(index, point)` for every point within `radius` of `p` (inclusive), in a
+    /// fixed order (cell key, then index).
+    pub fn for_each_within(
+        &self,
+        p: &Point3<f64>,
+        radius: f64,
+        mut visit: impl FnMut(usize, &Point3<f64>),
+    ) {
+        if self.points.is_empty() || radius.is_nan() || radius < 0.0 {
+            return;
+        }
+        let r2 = radius * radius;
+        let lo = voxel_key(&(p - nalgebra::Vector3::repeat(radius)), self.cell);
+        let hi = voxel_key(&(p + nalgebra::Vector3::repeat(radius)), self.cell);
+        let span = |a: i64, b: i64| (b.saturating_sub(a) as u128).saturating_add(1);
+        let n_cells = span(lo[0], hi[0])
+            .saturating_mul(span(lo[1], hi[1]))
+            .saturating_mul(span(lo[2], hi[2]));
+        if n_cells > self.cells.len() as u128 {
+            // A huge radius: scanning every point is cheaper than walking empty cells.
+            for (i, q) in self.points.iter().enumerate() {
+                if (q - p).norm_squared() <= r2 {
+                    visit(self.original[i], q);
+                }
+            }
+            return;
+        }
+        for x in lo[0]..=hi[0] {
+            for y in lo[1]..=hi[1] {
+                for z in lo[2]..=hi[2] {
+                    if let Some(&(s, e)) = self.cells.get(&[x, y, z]) {
+                        for i in s..e {
+                            if (self.points[i] - p).norm_squared() <= r2 {
+                                visit(self.original[i], &self.points[i]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The indices of the points within `radius` of `p`, in the order of [`Self::for_each_within`].
+    pub fn within(&self, p: &Point3<f64>, radius: f64) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.for_each_within(p, radius, |i, _| out.push(i));
+        out
+    }
+
+    /// The nearest point to `p` as `(index, distance)`, ties broken by the smaller index; `None`
+    /// when the grid is empty or nothing lies within `max_distance`.
+    pub fn nearest(&self, p: &Point3<f64>, max_distance: f64) -> Option<(usize, f64)> {
+        if self.points.is_empty() {
+            return None;
+        }
+        let c = voxel_key(p, self.cell);
+        let mut best: Option<(usize, f64)> = None;
+        let consider = |best: &mut Option<(usize, f64)>, i: usize, q: &Point3<f64>| {
+            let d = (q - p).norm();
+            let better = match *best {
+                None => true,
+                Some((bi, bd)) => d < bd || (d == bd && i < bi),
+            };
+            if better {
+                *best = Some((i, d));
+            }
+        };
+        let mut k: i64 = 0;
+        loop {
+            // Shell k = cells at Chebyshev distance k; its cell count grows as k², so fall back
+            // to a full scan once a shell would cost more than the whole grid.
+            let shell_cells = if k == 0 { 1 } else { 24 * k * k + 2 };
+            if shell_cells as usize > self.cells.len() {
+                for (i, q) in self.points.iter().enumerate() {
+                    consider(&mut best, self.original[i], q);
+                }
+                break;
+            }
+            for x in -k..=k {
+                for y in -k..=k {
+                    let on_face = x.abs() == k || y.abs() == k;
+                    let zs: Vec<i64> = if on_face {
+                        (-k..=k).collect()
+                    } else {
+                        vec![-k, k]
+                    };
+                    for z in zs {
+                        let key = [c[0] + x, c[1] + y, c[2] + z];
+                        if let Some(&(s, e)) = self.cells.get(&key) {
+                            for i in s..e {
+                                consider(&mut best, self.original[i], &self.points[i]);
+                            }
+                        }
+                    }
+                }
+            }
+            // Every point beyond shell k is at least k cells away.
+            let reach = k as f64 * self.cell;
+            if best.is_some_and(|(_, d)| d <= reach) || reach > max_distance {
+                break;
+            }
+            k += 1;
+        }
+        best.filter(|&(_, d)| d <= max_distance)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::rng::SplitMix64;
+
+    fn cloud(n: usize, seed: u64) -> Vec<Point3<f64>> {
+        let mut r = SplitMix64::new(seed);
+        (0..n)
+            .map(|_| Point3::new(r.next_f64(), r.next_f64(), r.next_f64() * 0.3))
+            .collect()
+    }
+
+    #[test]
+    fn queries_match_brute_force() {
+        let pts = cloud(500, 1);
+        let grid = PointGrid::new(&pts, 0.05);
+        for q in cloud(50, 2) {
+            let mut brute: Vec<usize> = (0..pts.len())
+                .filter(|&i| (pts[i] - q).norm() <= 0.08)
+                .collect();
+            let mut got = grid.within(&q, 0.08);
+            brute.sort_unstable();
+            got.sort_unstable();
+            assert_eq!(got, brute);
+            let (bi, bd) = (0..pts.len())
+                .map(|i| (i, (pts[i] - q).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            assert_eq!(grid.nearest(&q, f64::INFINITY), Some((bi, bd)));
+        }
+        let far = Point3::new(10.0, 10.0, 10.0);
+        assert_eq!(grid.nearest(&far, 0.5), None);
+        assert!(grid.nearest(&far, f64::INFINITY).is_some());
+    }
+}

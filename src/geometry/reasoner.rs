@@ -1,0 +1,471 @@
+//! The per-neighbour reasoning of §2.3 and its configuration.
+
+use nalgebra::{Point3, Unit, Vector3};
+use rayon::prelude::*;
+
+use super::directions::Cones;
+use super::grid::PointGrid;
+use super::histogram::{Histogram, histogram};
+use super::kmeans::spherical_kmeans;
+use super::normals::{NormalRejection, pca_normal};
+use super::{GeometryError, voxel_downsample};
+
+/// The knobs of the reasoner. Lengths in metres, angles in degrees.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReasonerConfig {
+    /// Voxel edge for downsampling (default 7.5 mm, LCCP's voxel size).
+    pub voxel: f64,
+    /// A neighbour is reasoned about when its nearest voxel is within this distance of A's
+    /// nearest voxel (default 0.15 m: room the hand needs; hardware dependent).
+    pub radius: f64,
+    /// Histogram bins (default 20, as in the thesis).
+    pub bins: usize,
+    /// k of k-means (default 8; over-segmentation is harmless, the paper says).
+    pub k: usize,
+    /// Seed of the k-means++ initialisation.
+    pub seed: u64,
+    /// Clusters holding less than this share of the clustered voxels are dropped (default 0.05).
+    pub min_cluster_share: f64,
+    /// Radius of the PCA neighbourhood of a voxel, within A (default 15 mm = 2 voxels).
+    pub normal_radius: f64,
+    /// Neighbourhoods whose surface variation λ₀/(λ₀+λ₁+λ₂) exceeds this are not flat enough to
+    /// give a normal (default 0.06: flat or gently curved passes, edges and corners do not).
+    pub max_surface_variation: f64,
+    /// Half-angle of the blocked cone around each cluster direction (default 80°: the paper's
+    /// half-sphere, 90°, minus 10° of tolerance for normal noise).
+    pub blocked_half_angle_deg: f64,
+    /// Close voxels are at most this much farther from B than A's nearest voxel (default
+    /// 22.5 mm = 3 voxels), so a large neighbour (a support plane) selects only the contact
+    /// region and not half of A.
+    pub contact_band: f64,
+    /// B's voxels within (distance to B + this) of a voxel of A give the local direction towards
+    /// B (default 30 mm); a centroid is robust where the single nearest voxel is noise (contact).
+    pub reference_radius: f64,
+    /// A close voxel is used only when its normal is within this angle of the direction towards
+    /// B (default 60°): it skips A's faces that run alongside B (the top of a cube next to B).
+    pub facing_angle_deg: f64,
+}
+
+impl Default for ReasonerConfig {
+    fn default() -> Self {
+        Self {
+            voxel: 0.0075,
+            radius: 0.15,
+            bins: 20,
+            k: 8,
+            seed: 0x5ECC,
+            min_cluster_share: 0.05,
+            normal_radius: 0.015,
+            max_surface_variation: 0.06,
+            blocked_half_angle_deg: 80.0,
+            contact_band: 0.0225,
+            reference_radius: 0.03,
+            facing_angle_deg: 60.0,
+        }
+    }
+}
+
+impl ReasonerConfig {
+    /// Checks every field is in range.
+    pub fn validate(&self) -> Result<(), GeometryError> {
+        let positive = |field, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(GeometryError::BadConfig {
+                    field,
+                    value,
+                    expected: "a finite value > 0",
+                })
+            }
+        };
+        positive("voxel", self.voxel)?;
+        positive("normal_radius", self.normal_radius)?;
+        positive("contact_band", self.contact_band)?;
+        positive("reference_radius", self.reference_radius)?;
+        positive("max_surface_variation", self.max_surface_variation)?;
+        if !(self.radius.is_finite() && self.radius >= 0.0) {
+            return Err(GeometryError::BadConfig {
+                field: "radius",
+                value: self.radius,
+                expected: "a finite length >= 0",
+            });
+        }
+        if self.bins == 0 {
+            return Err(GeometryError::BadConfig {
+                field: "bins",
+                value: 0.0,
+                expected: "at least 1",
+            });
+        }
+        if self.k == 0 {
+            return Err(GeometryError::BadConfig {
+                field: "k",
+                value: 0.0,
+                expected: "at least 1",
+            });
+        }
+        if !(0.0..1.0).contains(&self.min_cluster_share) {
+            return Err(GeometryError::BadConfig {
+                field: "min_cluster_share",
+                value: self.min_cluster_share,
+                expected: "a share in [0, 1)",
+            });
+        }
+        for (field, value) in [
+            ("blocked_half_angle_deg", self.blocked_half_angle_deg),
+            ("facing_angle_deg", self.facing_angle_deg),
+        ] {
+            if !(value > 0.0 && value <= 180.0) {
+                return Err(GeometryError::BadConfig {
+                    field,
+                    value,
+                    expected: "an angle in (0, 180] degrees",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One cluster of close-voxel normals: a direction from A towards B.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cluster {
+    /// Unit mean normal of the cluster's voxels, pointing from A towards B.
+    pub direction: Unit<Vector3<f64>>,
+    /// Share of the clustered voxels (those with a usable, B-facing normal) in this cluster.
+    pub weight: f64,
+}
+
+/// How many close voxels gave no normal to cluster, and why.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct NormalStats {
+    /// Fewer than 3 voxels of A in the PCA neighbourhood.
+    pub too_few_points: usize,
+    /// Line-like neighbourhood.
+    pub linear: usize,
+    /// Two nearly equal smallest eigenvalues.
+    pub ambiguous: usize,
+    /// Neighbourhood over an edge or corner.
+    pub not_flat: usize,
+    /// Normal more than `facing_angle_deg` away from the direction towards B.
+    pub not_facing: usize,
+    /// Normals that were clustered.
+    pub clustered: usize,
+}
+
+/// What A can and cannot do with respect to one neighbour B.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NeighbourReasoning {
+    /// Index of B in the `others` slice given to [`reason`].
+    pub index: usize,
+    /// Smallest A–B voxel distance (metres).
+    pub distance: f64,
+    /// Histogram of all A–B voxel distances.
+    pub histogram: Histogram,
+    /// Close voxels are those nearer to B than this (metres).
+    pub close_threshold: f64,
+    /// The close voxels of A (voxel centroids), in voxel-key order.
+    pub close_voxels: Vec<Point3<f64>>,
+    /// What happened to the close voxels' normals.
+    pub normals: NormalStats,
+    /// Kept clusters, heaviest first.
+    pub clusters: Vec<Cluster>,
+    /// Clusters dropped for holding less than `min_cluster_share`.
+    pub dropped_clusters: usize,
+    /// Half-angle of the blocked cone around each cluster, degrees.
+    pub blocked_half_angle_deg: f64,
+}
+
+impl NeighbourReasoning {
+    fn axes(&self) -> Vec<Unit<Vector3<f64>>> {
+        self.clusters.iter().map(|c| c.direction).collect()
+    }
+
+    /// Whether moving A along `dir` does not run into B (zero vectors are never free).
+    pub fn is_free(&self, dir: &Vector3<f64>) -> bool {
+        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
+            c.is_free(dir)
+        })
+    }
+
+    /// Fraction of all directions that B leaves free.
+    pub fn free_fraction(&self) -> f64 {
+        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
+            c.free_fraction()
+        })
+    }
+
+    /// The free direction closest to `preferred` (e.g. +z, "from above"), if any.
+    pub fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
+        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
+            c.best_free(preferred)
+        })
+    }
+}
+
+fn cones_do<T>(
+    axes: &[Unit<Vector3<f64>>],
+    half_angle_deg: f64,
+    f: impl FnOnce(&Cones<'_>) -> T,
+) -> T {
+    f(&Cones {
+        axes,
+        half_angle: half_angle_deg.to_radians(),
+    })
+}
+
+/// The reasoning for all neighbours of A within the radius together.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reasoning {
+    /// One entry per neighbour within the radius, in `others` order.
+    pub neighbours: Vec<NeighbourReasoning>,
+    /// Half-angle of the blocked cones, degrees.
+    pub blocked_half_angle_deg: f64,
+}
+
+impl Reasoning {
+    fn axes(&self) -> Vec<Unit<Vector3<f64>>> {
+        self.neighbours
+            .iter()
+            .flat_map(|n| n.clusters.iter().map(|c| c.direction))
+            .collect()
+    }
+
+    /// Whether `dir` is free of every neighbour.
+    pub fn is_free(&self, dir: &Vector3<f64>) -> bool {
+        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
+            c.is_free(dir)
+        })
+    }
+
+    /// Fraction of all directions free of every neighbour.
+    pub fn free_fraction(&self) -> f64 {
+        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
+            c.free_fraction()
+        })
+    }
+
+    /// The direction free of every neighbour closest to `preferred`, if any.
+    pub fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
+        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
+            c.best_free(preferred)
+        })
+    }
+}
+
+fn check_finite(points: &[Point3<f64>], object: impl Fn() -> String) -> Result<(), GeometryError> {
+    match points
+        .iter()
+        .position(|p| !p.coords.iter().all(|c| c.is_finite()))
+    {
+        Some(index) => Err(GeometryError::NonFinitePoint {
+            object: object(),
+            index,
+            coords: format!("{:?}", points[index].coords.as_slice()),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Axis-aligned bounds of a non-empty set.
+fn bounds(points: &[Point3<f64>]) -> (Vector3<f64>, Vector3<f64>) {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for p in points {
+        lo = lo.inf(&p.coords);
+        hi = hi.sup(&p.coords);
+    }
+    (lo, hi)
+}
+
+/// A lower bound of the distance between two boxes.
+fn box_gap(a: &(Vector3<f64>, Vector3<f64>), b: &(Vector3<f64>, Vector3<f64>)) -> f64 {
+    let gap = (b.0 - a.1).sup(&(a.0 - b.1)).sup(&Vector3::zeros());
+    gap.norm()
+}
+
+/// Reasons about every object of `others` within `config.radius` of `main`.
+///
+/// Neighbours farther away, or with no points, get no entry. Empty `main` gives no neighbours.
+/// Errors on an invalid configuration or a non-finite coordinate.
+pub fn reason(
+    main: &[Point3<f64>],
+    others: &[&[Point3<f64>]],
+    config: &ReasonerConfig,
+) -> Result<Reasoning, GeometryError> {
+    config.validate()?;
+    check_finite(main, || "main".to_owned())?;
+    for (i, o) in others.iter().enumerate() {
+        check_finite(o, || format!("others[{i}]"))?;
+    }
+    let mut reasoning = Reasoning {
+        neighbours: Vec::new(),
+        blocked_half_angle_deg: config.blocked_half_angle_deg,
+    };
+    let a = voxel_downsample(main, config.voxel)?;
+    if a.is_empty() {
+        return Ok(reasoning);
+    }
+    let a_box = bounds(&a);
+    let a_grid = PointGrid::new(&a, config.normal_radius);
+    let a_centroid = a.iter().map(|p| p.coords).sum::<Vector3<f64>>() / a.len() as f64;
+    let context = MainContext {
+        voxels: &a,
+        grid: &a_grid,
+        centroid: a_centroid,
+    };
+    let results: Vec<Option<NeighbourReasoning>> = others
+        .par_iter()
+        .enumerate()
+        .map(|(index, points)| {
+            // The raw points' box bounds the voxels' box, so far objects cost one pass.
+            if points.is_empty() || box_gap(&a_box, &bounds(points)) > config.radius {
+                return Ok(None);
+            }
+            let b = voxel_downsample(points, config.voxel)?;
+            Ok(reason_one(&context, &b, index, config))
+        })
+        .collect::<Result<_, GeometryError>>()?;
+    reasoning.neighbours = results.into_iter().flatten().collect();
+    Ok(reasoning)
+}
+
+/// A's voxels and what is derived from them once for all neighbours.
+struct MainContext<'a> {
+    voxels: &'a [Point3<f64>],
+    grid: &'a PointGrid,
+    centroid: Vector3<f64>,
+}
+
+fn reason_one(
+    main: &MainContext<'_>,
+    b: &[Point3<f64>],
+    index: usize,
+    config: &ReasonerConfig,
+) -> Option<NeighbourReasoning> {
+    let hist = histogram(main.voxels, b, config.bins)?;
+    if hist.min > config.radius {
+        return None;
+    }
+    let threshold = hist.close_threshold()?.min(hist.min + config.contact_band);
+    let b_grid = PointGrid::new(b, config.normal_radius);
+    let mut stats = NormalStats::default();
+    let mut close_voxels = Vec::new();
+    let mut normals = Vec::new();
+    let cos_facing = config.facing_angle_deg.to_radians().cos();
+    for a in main.voxels {
+        let Some((_, d)) = b_grid.nearest(a, threshold) else {
+            continue;
+        };
+        if !(d < threshold || d == hist.min) {
+            continue;
+        }
+        close_voxels.push(*a);
+        let n = match pca_normal(
+            main.grid,
+            a,
+            config.normal_radius,
+            config.max_surface_variation,
+        ) {
+            Ok(n) => n,
+            Err(why) => {
+                match why {
+                    NormalRejection::TooFewPoints => stats.too_few_points += 1,
+                    NormalRejection::Linear => stats.linear += 1,
+                    NormalRejection::Ambiguous => stats.ambiguous += 1,
+                    NormalRejection::NotFlat => stats.not_flat += 1,
+                }
+                continue;
+            }
+        };
+        match orient_towards_b(a, n, d, &b_grid, main.centroid, config, cos_facing) {
+            Some(n) => normals.push(n),
+            None => stats.not_facing += 1,
+        }
+    }
+    stats.clustered = normals.len();
+    let (clusters, dropped_clusters) = cluster_normals(&normals, config);
+    Some(NeighbourReasoning {
+        index,
+        distance: hist.min,
+        histogram: hist,
+        close_threshold: threshold,
+        close_voxels,
+        normals: stats,
+        clusters,
+        dropped_clusters,
+        blocked_half_angle_deg: config.blocked_half_angle_deg,
+    })
+}
+
+/// Orients the normal `n` of voxel `a` (at distance `d` from B) towards B, or `None` when it
+/// does not face B.
+///
+/// The direction towards B is taken to the centroid of B's voxels within `d + reference_radius`
+/// of `a`, not to the single nearest voxel, which is noise when A touches B. When that centroid
+/// is within one voxel of `a` (A touches a B seen only from one side, e.g. a table top) it tells
+/// nothing; then the normal is oriented away from A's centroid (the paper: normals "point away
+/// from the green cube") and kept.
+fn orient_towards_b(
+    a: &Point3<f64>,
+    n: Unit<Vector3<f64>>,
+    d: f64,
+    b_grid: &PointGrid,
+    a_centroid: Vector3<f64>,
+    config: &ReasonerConfig,
+    cos_facing: f64,
+) -> Option<Unit<Vector3<f64>>> {
+    let mut sum = Vector3::zeros();
+    let mut count = 0usize;
+    b_grid.for_each_within(a, d + config.reference_radius, |_, q| {
+        sum += q.coords;
+        count += 1;
+    });
+    let towards = if count > 0 {
+        sum / count as f64 - a.coords
+    } else {
+        Vector3::zeros()
+    };
+    if towards.norm() < config.voxel {
+        let outward = if n.dot(&(a.coords - a_centroid)) >= 0.0 {
+            n
+        } else {
+            -n
+        };
+        return Some(outward);
+    }
+    let cos = n.dot(&towards.normalize());
+    if cos.abs() < cos_facing {
+        return None;
+    }
+    Some(if cos >= 0.0 { n } else { -n })
+}
+
+/// k-means on the normals; clusters below the minimum share are dropped. Kept clusters are
+/// sorted heaviest first, ties by direction (x, y, z), so the order is reproducible.
+fn cluster_normals(
+    normals: &[Unit<Vector3<f64>>],
+    config: &ReasonerConfig,
+) -> (Vec<Cluster>, usize) {
+    let total = normals.len();
+    let mut clusters: Vec<Cluster> = spherical_kmeans(normals, config.k, config.seed)
+        .into_iter()
+        .map(|c| Cluster {
+            direction: c.direction,
+            weight: c.members.len() as f64 / total as f64,
+        })
+        .collect();
+    let before = clusters.len();
+    clusters.retain(|c| c.weight >= config.min_cluster_share);
+    let dropped = before - clusters.len();
+    clusters.sort_by(|p, q| {
+        q.weight.total_cmp(&p.weight).then_with(|| {
+            let (u, v) = (p.direction, q.direction);
+            u.x.total_cmp(&v.x)
+                .then(u.y.total_cmp(&v.y))
+                .then(u.z.total_cmp(&v.z))
+        })
+    });
+    (clusters, dropped)
+}

@@ -1,0 +1,281 @@
+//! A picture of the reasoning, like the paper's Figs. 6 and 8–11: the objects' points seen from
+//! the top (x–y) and the front (x–z), red arrows for the blocked cluster directions (length ∝
+//! weight) and a green arrow for the free direction closest to "up". Deterministic text: fixed
+//! float formatting, objects in input order.
+
+use std::fmt::Write;
+
+use nalgebra::{Point3, Vector3};
+
+use super::Reasoning;
+use super::voxel::voxel_downsample;
+
+/// Size of one projection panel, pixels.
+const PANEL: f64 = 420.0;
+/// Space around and between the panels.
+const MARGIN: f64 = 40.0;
+/// Height of the legend below the panels, per line.
+const LINE: f64 = 18.0;
+/// Colour of the main object.
+const MAIN_COLOUR: &str = "#17becf";
+/// Colours of the other objects, cycled (no red or green: those are the arrows).
+const PALETTE: [&str; 7] = [
+    "#1f77b4", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22",
+];
+const BLOCKED: &str = "#d62728";
+const FREE: &str = "#2ca02c";
+
+/// Which coordinates a panel shows.
+#[derive(Clone, Copy)]
+enum View {
+    /// Looking down: x to the right, y up the page.
+    Top,
+    /// Looking along +y: x to the right, z up the page.
+    Front,
+}
+
+impl View {
+    fn pick(self, v: &Vector3<f64>) -> (f64, f64) {
+        match self {
+            View::Top => (v.x, v.y),
+            View::Front => (v.x, v.z),
+        }
+    }
+    fn title(self) -> &'static str {
+        match self {
+            View::Top => "top (x right, y up)",
+            View::Front => "front (x right, z up)",
+        }
+    }
+}
+
+/// Maps scene coordinates of one view to pixels of one panel.
+struct Frame {
+    left: f64,
+    lo: (f64, f64),
+    scale: f64,
+    view: View,
+}
+
+impl Frame {
+    fn px(&self, p: &Vector3<f64>) -> (f64, f64) {
+        let (u, v) = self.view.pick(p);
+        (
+            self.left + (u - self.lo.0) * self.scale,
+            MARGIN + PANEL - (v - self.lo.1) * self.scale,
+        )
+    }
+}
+
+/// The SVG document for `reasoning` about `main` among `others` (names and points, in the same
+/// order as given to [`super::reason`]).
+pub fn render_svg(
+    main: &[Point3<f64>],
+    others: &[(&str, &[Point3<f64>])],
+    reasoning: &Reasoning,
+    main_name: &str,
+) -> String {
+    let objects: Vec<(&str, &[Point3<f64>], &str)> =
+        std::iter::once((main_name, main, MAIN_COLOUR))
+            .chain(
+                others
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (n, p))| (*n, *p, PALETTE[i % PALETTE.len()])),
+            )
+            .collect();
+    let finite = |p: &&Point3<f64>| p.coords.iter().all(|c| c.is_finite());
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for (_, pts, _) in &objects {
+        for p in pts.iter().filter(finite) {
+            lo = lo.inf(&p.coords);
+            hi = hi.sup(&p.coords);
+        }
+    }
+    let legend_lines = objects.len() + reasoning.neighbours.len() + 2;
+    let width = 2.0 * PANEL + 3.0 * MARGIN;
+    let height = PANEL + 2.0 * MARGIN + LINE * legend_lines as f64;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif" font-size="13">"#
+    );
+    let _ = writeln!(
+        s,
+        r##"<defs><marker id="head-blocked" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="{BLOCKED}"/></marker><marker id="head-free" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="{FREE}"/></marker></defs>"##
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    if lo.x > hi.x {
+        let _ = writeln!(
+            s,
+            r#"<text x="{MARGIN:.0}" y="{MARGIN:.0}">no points</text>"#
+        );
+        s.push_str("</svg>\n");
+        return s;
+    }
+    let extent = (hi - lo).max().max(1e-3);
+    let centre = (lo + hi) / 2.0;
+    let main_centre = centroid(main).unwrap_or(centre);
+    let arrow_length = 0.3 * extent;
+    // Display points on a grid fine enough to show shape but bounded in count.
+    let display_voxel = extent / 150.0;
+    let best = reasoning.best_free(&Vector3::z());
+    for (i, view) in [View::Top, View::Front].into_iter().enumerate() {
+        let left = MARGIN + i as f64 * (PANEL + MARGIN);
+        let (cu, cv) = view.pick(&centre);
+        let frame = Frame {
+            left,
+            lo: (cu - extent / 2.0, cv - extent / 2.0),
+            scale: PANEL / extent,
+            view,
+        };
+        let _ = writeln!(
+            s,
+            r##"<rect x="{left:.1}" y="{MARGIN:.1}" width="{PANEL:.1}" height="{PANEL:.1}" fill="none" stroke="#cccccc"/>"##
+        );
+        let _ = writeln!(
+            s,
+            r#"<text x="{left:.1}" y="{:.1}">{}</text>"#,
+            MARGIN - 8.0,
+            view.title()
+        );
+        for (name, pts, colour) in &objects {
+            let finite_pts: Vec<Point3<f64>> = pts.iter().filter(finite).copied().collect();
+            let shown = voxel_downsample(&finite_pts, display_voxel).unwrap_or_default();
+            let _ = writeln!(
+                s,
+                r#"<g fill="{colour}" fill-opacity="0.55"><title>{}</title>"#,
+                escape(name)
+            );
+            for p in &shown {
+                let (x, y) = frame.px(&p.coords);
+                let _ = writeln!(s, r#"<circle cx="{x:.1}" cy="{y:.1}" r="1.3"/>"#);
+            }
+            s.push_str("</g>\n");
+        }
+        for n in &reasoning.neighbours {
+            for c in &n.clusters {
+                arrow(
+                    &mut s,
+                    &frame,
+                    &main_centre,
+                    &(c.direction.into_inner() * arrow_length * c.weight),
+                    BLOCKED,
+                    "blocked",
+                );
+            }
+        }
+        if let Some(b) = best {
+            arrow(
+                &mut s,
+                &frame,
+                &main_centre,
+                &(b.into_inner() * arrow_length),
+                FREE,
+                "free",
+            );
+        }
+    }
+    let mut y = MARGIN + PANEL + LINE * 1.5;
+    for (name, _, colour) in &objects {
+        let _ = writeln!(
+            s,
+            r#"<rect x="{MARGIN:.1}" y="{:.1}" width="10" height="10" fill="{colour}"/><text x="{:.1}" y="{y:.1}">{}</text>"#,
+            y - 10.0,
+            MARGIN + 16.0,
+            escape(name)
+        );
+        y += LINE;
+    }
+    for n in &reasoning.neighbours {
+        let name = others.get(n.index).map_or("?", |o| o.0);
+        let dirs: Vec<String> = n
+            .clusters
+            .iter()
+            .map(|c| {
+                format!(
+                    "({:.2} {:.2} {:.2}) {:.0}%",
+                    c.direction.x,
+                    c.direction.y,
+                    c.direction.z,
+                    c.weight * 100.0
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            r#"<text x="{MARGIN:.1}" y="{y:.1}" fill="{BLOCKED}">{}: distance {:.3} m, {} close voxels, blocked towards {}{}</text>"#,
+            escape(name),
+            n.distance,
+            n.close_voxels.len(),
+            if dirs.is_empty() {
+                "nothing".to_owned()
+            } else {
+                dirs.join(", ")
+            },
+            if n.dropped_clusters > 0 {
+                format!(" ({} small clusters dropped)", n.dropped_clusters)
+            } else {
+                String::new()
+            }
+        );
+        y += LINE;
+    }
+    let free = match best {
+        Some(b) => format!(
+            "best free direction from above: ({:.2} {:.2} {:.2})",
+            b.x, b.y, b.z
+        ),
+        None => "no free direction".to_owned(),
+    };
+    let _ = writeln!(
+        s,
+        r#"<text x="{MARGIN:.1}" y="{y:.1}" fill="{FREE}">{free}; free fraction {:.1}%</text>"#,
+        reasoning.free_fraction() * 100.0
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+fn centroid(points: &[Point3<f64>]) -> Option<Vector3<f64>> {
+    let finite: Vec<&Point3<f64>> = points
+        .iter()
+        .filter(|p| p.coords.iter().all(|c| c.is_finite()))
+        .collect();
+    if finite.is_empty() {
+        return None;
+    }
+    Some(finite.iter().map(|p| p.coords).sum::<Vector3<f64>>() / finite.len() as f64)
+}
+
+/// An arrow from `from` along `along`; one that points (nearly) at the viewer is a ring.
+fn arrow(
+    s: &mut String,
+    frame: &Frame,
+    from: &Vector3<f64>,
+    along: &Vector3<f64>,
+    colour: &str,
+    head: &str,
+) {
+    let (x0, y0) = frame.px(from);
+    let (x1, y1) = frame.px(&(from + along));
+    if ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt() < 4.0 {
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{x0:.1}" cy="{y0:.1}" r="5" fill="none" stroke="{colour}" stroke-width="2.5"/>"#
+        );
+        return;
+    }
+    let _ = writeln!(
+        s,
+        r#"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y1:.1}" stroke="{colour}" stroke-width="2.5" marker-end="url(#head-{head})"/>"#
+    );
+}
+
+/// Escapes text for SVG content.
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
