@@ -13,19 +13,19 @@ const LATTICE: usize = 4096;
 const STEP_OUT: f64 = 1e-9;
 
 /// A union of open cones: direction `d` is blocked when `d · axis > cos(half_angle)` for some
-/// axis, i.e. when it lies strictly within `half_angle` of an axis.
-#[derive(Debug, Clone, Copy)]
-pub struct Cones<'a> {
+/// axis, i.e. when it lies strictly within `half_angle_deg` of an axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cones {
     /// The cone axes (unit).
-    pub axes: &'a [Unit<Vector3<f64>>],
-    /// The half-angle of every cone, radians.
-    pub half_angle: f64,
+    pub axes: Vec<Unit<Vector3<f64>>>,
+    /// The half-angle of every cone, degrees.
+    pub half_angle_deg: f64,
 }
 
-impl Cones<'_> {
+impl Cones {
     /// Whether the unit direction `u` lies outside every cone.
     fn is_free_unit(&self, u: &Vector3<f64>) -> bool {
-        let c = self.half_angle.cos();
+        let c = self.half_angle_deg.to_radians().cos();
         self.axes.iter().all(|a| a.dot(u) <= c)
     }
 
@@ -56,9 +56,9 @@ impl Cones<'_> {
         if self.is_free_unit(&p) {
             return Some(Unit::new_unchecked(p));
         }
-        let out = self.half_angle + STEP_OUT;
+        let out = self.half_angle_deg.to_radians() + STEP_OUT;
         let mut candidates: Vec<Vector3<f64>> = Vec::new();
-        for a in self.axes {
+        for a in &self.axes {
             let w = p - a.into_inner() * a.dot(&p);
             let w = unit(&w).unwrap_or_else(|| any_perpendicular(a));
             candidates.push(a.into_inner() * out.cos() + w * out.sin());
@@ -142,8 +142,8 @@ mod tests {
     fn hemisphere_fraction_and_best() {
         let axes = [u(0.0, 0.0, -1.0)];
         let cones = Cones {
-            axes: &axes,
-            half_angle: 90f64.to_radians(),
+            axes: axes.to_vec(),
+            half_angle_deg: 90.0,
         };
         assert!((cones.free_fraction() - 0.5).abs() < 0.002);
         assert!(cones.is_free(&Vector3::z()));
@@ -164,8 +164,8 @@ mod tests {
             u(0.0, 0.0, -1.0),
         ];
         let cones = Cones {
-            axes: &axes,
-            half_angle: 80f64.to_radians(),
+            axes: axes.to_vec(),
+            half_angle_deg: 80.0,
         };
         assert!(cones.is_free(&Vector3::z()));
         let tilted = Vector3::new(0.3, 0.0, 1.0);
@@ -185,8 +185,8 @@ mod tests {
     fn fully_blocked_has_no_best() {
         let axes = [u(0.0, 0.0, 1.0), u(0.0, 0.0, -1.0)];
         let cones = Cones {
-            axes: &axes,
-            half_angle: 91f64.to_radians(),
+            axes: axes.to_vec(),
+            half_angle_deg: 91.0,
         };
         assert_eq!(cones.free_fraction(), 0.0);
         assert!(cones.best_free(&Vector3::x()).is_none());

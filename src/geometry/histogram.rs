@@ -73,6 +73,11 @@ fn bin_of(d: f64, min: f64, max: f64, bins: usize) -> usize {
     (t as usize).min(bins - 1)
 }
 
+/// Whether there is at least one distance and one bin.
+fn can_bin(a_points: &[Point3<f64>], b_points: &[Point3<f64>], bins: usize) -> bool {
+    !a_points.is_empty() && !b_points.is_empty() && bins > 0
+}
+
 /// The exact histogram of all `|a - b|`, `a` in `a_points`, `b` in `b_points`, over `bins` bins
 /// spanning `[min, max]` of those distances. Streams the distances twice; never stores them.
 /// `None` when either set is empty or `bins == 0`.
@@ -81,7 +86,7 @@ pub fn histogram(
     b_points: &[Point3<f64>],
     bins: usize,
 ) -> Option<Histogram> {
-    if a_points.is_empty() || b_points.is_empty() || bins == 0 {
+    if !can_bin(a_points, b_points, bins) {
         return None;
     }
     let (min, max) = a_points
@@ -130,7 +135,7 @@ pub fn histogram_naive(
     b_points: &[Point3<f64>],
     bins: usize,
 ) -> Option<Histogram> {
-    if a_points.is_empty() || b_points.is_empty() || bins == 0 {
+    if !can_bin(a_points, b_points, bins) {
         return None;
     }
     let distances: Vec<f64> = a_points

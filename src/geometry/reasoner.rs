@@ -3,7 +3,7 @@
 use nalgebra::{Point3, Unit, Vector3};
 use rayon::prelude::*;
 
-use super::directions::Cones;
+use super::Cones;
 use super::grid::PointGrid;
 use super::histogram::{Histogram, histogram};
 use super::kmeans::spherical_kmeans;
@@ -24,7 +24,8 @@ pub struct ReasonerConfig {
     pub k: usize,
     /// Seed of the k-means++ initialisation.
     pub seed: u64,
-    /// Clusters holding less than this share of the clustered voxels are dropped (default 0.05).
+    /// Clusters holding less than this share of the clustered voxels are dropped (default 0.05):
+    /// a few stray normals must not block a direction. Keep it well below `1 / k`.
     pub min_cluster_share: f64,
     /// Radius of the PCA neighbourhood of a voxel, within A (default 15 mm = 2 voxels).
     pub normal_radius: f64,
@@ -58,7 +59,7 @@ impl Default for ReasonerConfig {
             normal_radius: 0.015,
             max_surface_variation: 0.06,
             blocked_half_angle_deg: 80.0,
-            contact_band: 0.0225,
+            contact_band: 0.01,
             reference_radius: 0.03,
             facing_angle_deg: 60.0,
         }
@@ -178,41 +179,28 @@ pub struct NeighbourReasoning {
 }
 
 impl NeighbourReasoning {
-    fn axes(&self) -> Vec<Unit<Vector3<f64>>> {
-        self.clusters.iter().map(|c| c.direction).collect()
+    /// The directions B blocks: cones around the kept cluster directions.
+    pub fn blocked(&self) -> Cones {
+        Cones {
+            axes: self.clusters.iter().map(|c| c.direction).collect(),
+            half_angle_deg: self.blocked_half_angle_deg,
+        }
     }
 
     /// Whether moving A along `dir` does not run into B (zero vectors are never free).
     pub fn is_free(&self, dir: &Vector3<f64>) -> bool {
-        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
-            c.is_free(dir)
-        })
+        self.blocked().is_free(dir)
     }
 
     /// Fraction of all directions that B leaves free.
     pub fn free_fraction(&self) -> f64 {
-        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
-            c.free_fraction()
-        })
+        self.blocked().free_fraction()
     }
 
     /// The free direction closest to `preferred` (e.g. +z, "from above"), if any.
     pub fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
-        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
-            c.best_free(preferred)
-        })
+        self.blocked().best_free(preferred)
     }
-}
-
-fn cones_do<T>(
-    axes: &[Unit<Vector3<f64>>],
-    half_angle_deg: f64,
-    f: impl FnOnce(&Cones<'_>) -> T,
-) -> T {
-    f(&Cones {
-        axes,
-        half_angle: half_angle_deg.to_radians(),
-    })
 }
 
 /// The reasoning for all neighbours of A within the radius together.
@@ -225,32 +213,31 @@ pub struct Reasoning {
 }
 
 impl Reasoning {
-    fn axes(&self) -> Vec<Unit<Vector3<f64>>> {
-        self.neighbours
-            .iter()
-            .flat_map(|n| n.clusters.iter().map(|c| c.direction))
-            .collect()
+    /// The directions any neighbour blocks: the union of all neighbours' cones.
+    pub fn blocked(&self) -> Cones {
+        Cones {
+            axes: self
+                .neighbours
+                .iter()
+                .flat_map(|n| n.clusters.iter().map(|c| c.direction))
+                .collect(),
+            half_angle_deg: self.blocked_half_angle_deg,
+        }
     }
 
     /// Whether `dir` is free of every neighbour.
     pub fn is_free(&self, dir: &Vector3<f64>) -> bool {
-        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
-            c.is_free(dir)
-        })
+        self.blocked().is_free(dir)
     }
 
     /// Fraction of all directions free of every neighbour.
     pub fn free_fraction(&self) -> f64 {
-        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
-            c.free_fraction()
-        })
+        self.blocked().free_fraction()
     }
 
     /// The direction free of every neighbour closest to `preferred`, if any.
     pub fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
-        cones_do(&self.axes(), self.blocked_half_angle_deg, |c| {
-            c.best_free(preferred)
-        })
+        self.blocked().best_free(preferred)
     }
 }
 

@@ -1,0 +1,315 @@
+//! Ground truth for the geometric reasoner: synthetic scenes whose free and blocked directions
+//! are known, plus the exactness, determinism and edge-case guarantees of the API.
+
+use nalgebra::{Point3, Vector3};
+use secc::geometry::synth::{Sampling, Shape, sample};
+use secc::geometry::{
+    NeighbourReasoning, ReasonerConfig, Reasoning, histogram, histogram_naive, kmeans, reason,
+    render_svg, rng::SplitMix64, voxel_downsample,
+};
+
+/// Surface points per object: about 3 per voxel on a 6 cm cube, like a Kinect at ~1 m.
+const POINTS: usize = 8000;
+
+fn cube(center: [f64; 3], half: [f64; 3], seed: u64) -> Vec<Point3<f64>> {
+    let shape = Shape::Box {
+        center: Point3::from(center),
+        half_extents: Vector3::from(half),
+    };
+    sample(&shape, &Sampling::new(POINTS, seed))
+}
+
+fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.normalize()
+        .dot(&b.normalize())
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
+}
+
+fn run(main: &[Point3<f64>], others: &[&[Point3<f64>]]) -> Reasoning {
+    reason(main, others, &ReasonerConfig::default()).unwrap()
+}
+
+fn describe(n: &NeighbourReasoning) -> String {
+    format!(
+        "neighbour {} d={:.4} close={} stats={:?} clusters={:?} dropped={}",
+        n.index,
+        n.distance,
+        n.close_voxels.len(),
+        n.normals,
+        n.clusters
+            .iter()
+            .map(|c| (c.direction.x, c.direction.y, c.direction.z, c.weight))
+            .collect::<Vec<_>>(),
+        n.dropped_clusters
+    )
+}
+
+fn only(r: &Reasoning) -> &NeighbourReasoning {
+    assert_eq!(
+        r.neighbours.len(),
+        1,
+        "{:?}",
+        r.neighbours.iter().map(describe).collect::<Vec<_>>()
+    );
+    &r.neighbours[0]
+}
+
+#[test]
+fn two_cubes_side_by_side_fig6() {
+    let a = cube([0.0, 0.0, 0.03], [0.03; 3], 1);
+    let b = cube([0.07, 0.0, 0.03], [0.03; 3], 2);
+    let r = run(&a, &[&b]);
+    let n = only(&r);
+    eprintln!("{}", describe(n));
+    let heaviest = &n.clusters[0];
+    assert!(
+        angle_deg(&heaviest.direction, &Vector3::x()) < 10.0,
+        "{}",
+        describe(n)
+    );
+    assert!(!n.is_free(&Vector3::x()));
+    assert!(n.is_free(&-Vector3::x()));
+    assert!(n.is_free(&Vector3::z()));
+    assert!((n.distance - 0.01).abs() < 0.005);
+}
+
+#[test]
+fn sphere_resting_on_a_plate() {
+    let sphere = sample(
+        &Shape::Sphere {
+            center: Point3::new(0.0, 0.0, 0.05),
+            radius: 0.05,
+        },
+        &Sampling::new(POINTS, 3),
+    );
+    let plate = cube([0.0, 0.0, -0.005], [0.15, 0.15, 0.005], 4);
+    let r = run(&sphere, &[&plate]);
+    let n = only(&r);
+    eprintln!("{}", describe(n));
+    assert!(!n.is_free(&-Vector3::z()));
+    assert!(n.is_free(&Vector3::z()));
+    let best = r.best_free(&Vector3::z()).unwrap();
+    assert!(angle_deg(&best, &Vector3::z()) < 1e-9);
+}
+
+#[test]
+fn cube_with_another_on_top() {
+    let a = cube([0.0, 0.0, 0.03], [0.03; 3], 5);
+    let top = cube([0.0, 0.0, 0.09], [0.03; 3], 6);
+    let r = run(&a, &[&top]);
+    let n = only(&r);
+    eprintln!("{}", describe(n));
+    assert!(angle_deg(&n.clusters[0].direction, &Vector3::z()) < 10.0);
+    assert!(!n.is_free(&Vector3::z()));
+    assert!(n.is_free(&-Vector3::z()));
+}
+
+#[test]
+fn boxed_in_by_four_neighbours_and_support_only_up_is_free() {
+    let a = cube([0.0, 0.0, 0.03], [0.03; 3], 7);
+    let gap = 0.005;
+    let walls = [
+        cube([0.03 + gap + 0.02, 0.0, 0.04], [0.02, 0.06, 0.04], 8),
+        cube([-0.03 - gap - 0.02, 0.0, 0.04], [0.02, 0.06, 0.04], 9),
+        cube([0.0, 0.03 + gap + 0.02, 0.04], [0.06, 0.02, 0.04], 10),
+        cube([0.0, -0.03 - gap - 0.02, 0.04], [0.06, 0.02, 0.04], 11),
+        cube([0.0, 0.0, -0.005 - gap], [0.15, 0.15, 0.005], 12),
+    ];
+    let others: Vec<&[Point3<f64>]> = walls.iter().map(|w| w.as_slice()).collect();
+    let r = run(&a, &others);
+    for n in &r.neighbours {
+        eprintln!("{}", describe(n));
+    }
+    assert_eq!(r.neighbours.len(), 5);
+    let best = r.best_free(&Vector3::z()).unwrap();
+    assert!(angle_deg(&best, &Vector3::z()) < 10.0, "{best:?}");
+    for side in [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        -Vector3::z(),
+    ] {
+        assert!(!r.is_free(&side), "{side:?} should be blocked");
+    }
+    assert!(r.free_fraction() < 0.05, "{}", r.free_fraction());
+}
+
+#[test]
+fn cup_touching_a_box() {
+    let cup = sample(
+        &Shape::Cylinder {
+            base: Point3::new(0.0, 0.0, 0.0),
+            radius: 0.04,
+            height: 0.1,
+            top: false,
+            bottom: true,
+        },
+        &Sampling::new(POINTS, 13),
+    );
+    let b = cube([0.04 + 0.003 + 0.04, 0.0, 0.05], [0.04, 0.08, 0.05], 14);
+    let r = run(&cup, &[&b]);
+    let n = only(&r);
+    eprintln!("{}", describe(n));
+    // A line contact: the close strip's normals fan out around +x, so no single cluster is
+    // the answer, but their weighted mean is.
+    let mean: Vector3<f64> = n
+        .clusters
+        .iter()
+        .map(|c| c.direction.into_inner() * c.weight)
+        .sum();
+    assert!(angle_deg(&mean, &Vector3::x()) < 10.0, "{}", describe(n));
+    assert!(
+        n.clusters
+            .iter()
+            .all(|c| angle_deg(&c.direction, &Vector3::x()) < 45.0)
+    );
+    assert!(!n.is_free(&Vector3::x()));
+    assert!(n.is_free(&-Vector3::x()));
+    assert!(n.is_free(&Vector3::z()));
+}
+
+fn random_cloud(n: usize, seed: u64, offset: f64) -> Vec<Point3<f64>> {
+    let mut r = SplitMix64::new(seed);
+    (0..n)
+        .map(|_| Point3::new(r.next_f64() + offset, r.next_f64(), r.next_f64() * 0.5))
+        .collect()
+}
+
+#[test]
+fn streamed_histogram_equals_naive() {
+    for (na, nb, bins, seed) in [
+        (1, 1, 20, 1),
+        (300, 170, 20, 2),
+        (1000, 777, 7, 3),
+        (65, 129, 1, 4),
+    ] {
+        let a = random_cloud(na, seed, 0.0);
+        let b = random_cloud(nb, seed + 100, 0.3);
+        let fast = histogram(&a, &b, bins).unwrap();
+        let naive = histogram_naive(&a, &b, bins).unwrap();
+        assert_eq!(fast, naive);
+        assert_eq!(fast.counts.iter().sum::<u64>(), (na * nb) as u64);
+    }
+    assert!(histogram(&[], &random_cloud(3, 1, 0.0), 20).is_none());
+    assert!(histogram(&random_cloud(3, 1, 0.0), &random_cloud(3, 2, 0.0), 0).is_none());
+}
+
+/// One object's points.
+type Cloud = Vec<Point3<f64>>;
+
+fn fig6_scene() -> (Cloud, Cloud, Cloud) {
+    let a = cube([0.0, 0.0, 0.03], [0.03; 3], 21);
+    let b = cube([0.07, 0.0, 0.03], [0.03; 3], 22);
+    let table = cube([0.0, 0.0, -0.005], [0.2, 0.15, 0.005], 23);
+    (a, b, table)
+}
+
+#[test]
+fn runs_are_identical_including_svg_bytes() {
+    let (a, b, table) = fig6_scene();
+    let others: [&[Point3<f64>]; 2] = [&b, &table];
+    let named = [("blue cube", b.as_slice()), ("table", table.as_slice())];
+    let first = run(&a, &others);
+    let second = run(&a, &others);
+    assert_eq!(first, second);
+    let svg1 = render_svg(&a, &named, &first, "green cube");
+    let svg2 = render_svg(&a, &named, &second, "green cube");
+    assert_eq!(svg1, svg2);
+    assert!(svg1.starts_with("<svg") && svg1.trim_end().ends_with("</svg>"));
+    assert!(svg1.contains("blue cube") && svg1.contains("table") && svg1.contains("green cube"));
+    // Resampling with another seed gives a different cloud but the same answer.
+    let a2 = cube([0.0, 0.0, 0.03], [0.03; 3], 31);
+    let again = run(&a2, &others);
+    assert!(again.is_free(&Vector3::z()) && !again.is_free(&Vector3::x()));
+}
+
+#[test]
+fn kmeans_with_more_clusters_than_points() {
+    let dirs: Vec<_> = [Vector3::x(), Vector3::y(), -Vector3::x()]
+        .iter()
+        .map(|v| nalgebra::Unit::new_normalize(*v))
+        .collect();
+    let clusters = kmeans::spherical_kmeans(&dirs, 8, 5);
+    assert_eq!(clusters.len(), 3);
+    let mut members: Vec<usize> = clusters.iter().flat_map(|c| c.members.clone()).collect();
+    members.sort_unstable();
+    assert_eq!(members, vec![0, 1, 2]);
+    // More clusters than close voxels: k is clamped, every voxel is its own cluster. The share
+    // filter must then be off, or it drops them all — and says so.
+    let (a, b, _) = fig6_scene();
+    let config = ReasonerConfig {
+        k: 1000,
+        min_cluster_share: 0.0,
+        ..ReasonerConfig::default()
+    };
+    let r = reason(&a, &[&b], &config).unwrap();
+    let n = only(&r);
+    assert_eq!(n.clusters.len(), n.normals.clustered);
+    assert_eq!(n.dropped_clusters, 0);
+    assert!(!r.is_free(&Vector3::x()) && r.is_free(&-Vector3::x()));
+    let config = ReasonerConfig {
+        k: 1000,
+        ..ReasonerConfig::default()
+    };
+    let n = reason(&a, &[&b], &config).unwrap().neighbours.remove(0);
+    assert!(n.clusters.is_empty());
+    assert_eq!(n.dropped_clusters, n.normals.clustered);
+}
+
+#[test]
+fn empty_inputs_give_empty_results() {
+    let (a, b, _) = fig6_scene();
+    let config = ReasonerConfig::default();
+    let r = reason(&[], &[&b], &config).unwrap();
+    assert!(r.neighbours.is_empty());
+    assert_eq!(r.free_fraction(), 1.0);
+    assert_eq!(
+        r.best_free(&Vector3::z()).map(|d| d.into_inner()),
+        Some(Vector3::z())
+    );
+    let r = reason(&a, &[], &config).unwrap();
+    assert!(r.neighbours.is_empty());
+    let r = reason(&a, &[&[]], &config).unwrap();
+    assert!(r.neighbours.is_empty());
+    assert!(voxel_downsample(&[], 0.01).unwrap().is_empty());
+    let svg = render_svg(&[], &[], &r, "nothing");
+    assert!(svg.contains("no points"));
+    assert!(!r.is_free(&Vector3::zeros()));
+}
+
+#[test]
+fn far_objects_are_not_neighbours() {
+    let (a, b, _) = fig6_scene();
+    let far = cube([0.5, 0.0, 0.03], [0.03; 3], 41);
+    let r = run(&a, &[&far, &b]);
+    assert_eq!(r.neighbours.len(), 1);
+    assert_eq!(r.neighbours[0].index, 1);
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_panic() {
+    let (a, b, _) = fig6_scene();
+    for config in [
+        ReasonerConfig {
+            voxel: -1.0,
+            ..ReasonerConfig::default()
+        },
+        ReasonerConfig {
+            bins: 0,
+            ..ReasonerConfig::default()
+        },
+        ReasonerConfig {
+            blocked_half_angle_deg: f64::NAN,
+            ..ReasonerConfig::default()
+        },
+    ] {
+        assert!(reason(&a, &[&b], &config).is_err(), "{config:?}");
+    }
+    let mut bad = b.clone();
+    bad[3] = Point3::new(f64::NAN, 0.0, 0.0);
+    let err = reason(&a, &[&b, &bad], &ReasonerConfig::default()).unwrap_err();
+    assert!(err.to_string().contains("point 3 of others[1]"), "{err}");
+}
