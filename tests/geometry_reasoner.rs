@@ -12,11 +12,19 @@ use secc::geometry::{
 const POINTS: usize = 8000;
 
 fn cube(center: [f64; 3], half: [f64; 3], seed: u64) -> Vec<Point3<f64>> {
+    noisy_cube(center, half, seed, 0.001)
+}
+
+fn noisy_cube(center: [f64; 3], half: [f64; 3], seed: u64, noise: f64) -> Vec<Point3<f64>> {
     let shape = Shape::Box {
         center: Point3::from(center),
         half_extents: Vector3::from(half),
     };
-    sample(&shape, &Sampling::new(POINTS, seed))
+    let sampling = Sampling {
+        noise,
+        ..Sampling::new(POINTS, seed)
+    };
+    sample(&shape, &sampling)
 }
 
 fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -106,19 +114,37 @@ fn cube_with_another_on_top() {
     assert!(n.is_free(&-Vector3::z()));
 }
 
-#[test]
-fn boxed_in_by_four_neighbours_and_support_only_up_is_free() {
-    let a = cube([0.0, 0.0, 0.03], [0.03; 3], 7);
+/// The main cube in a pit: four walls 5 mm away and the table 5 mm below.
+fn boxed_in(noise: f64) -> Reasoning {
+    let a = noisy_cube([0.0, 0.0, 0.03], [0.03; 3], 7, noise);
     let gap = 0.005;
     let walls = [
-        cube([0.03 + gap + 0.02, 0.0, 0.04], [0.02, 0.06, 0.04], 8),
-        cube([-0.03 - gap - 0.02, 0.0, 0.04], [0.02, 0.06, 0.04], 9),
-        cube([0.0, 0.03 + gap + 0.02, 0.04], [0.06, 0.02, 0.04], 10),
-        cube([0.0, -0.03 - gap - 0.02, 0.04], [0.06, 0.02, 0.04], 11),
-        cube([0.0, 0.0, -0.005 - gap], [0.15, 0.15, 0.005], 12),
+        noisy_cube([0.03 + gap + 0.02, 0.0, 0.04], [0.02, 0.06, 0.04], 8, noise),
+        noisy_cube(
+            [-0.03 - gap - 0.02, 0.0, 0.04],
+            [0.02, 0.06, 0.04],
+            9,
+            noise,
+        ),
+        noisy_cube(
+            [0.0, 0.03 + gap + 0.02, 0.04],
+            [0.06, 0.02, 0.04],
+            10,
+            noise,
+        ),
+        noisy_cube(
+            [0.0, -0.03 - gap - 0.02, 0.04],
+            [0.06, 0.02, 0.04],
+            11,
+            noise,
+        ),
+        noisy_cube([0.0, 0.0, -0.005 - gap], [0.15, 0.15, 0.005], 12, noise),
     ];
     let others: Vec<&[Point3<f64>]> = walls.iter().map(|w| w.as_slice()).collect();
-    let r = run(&a, &others);
+    run(&a, &others)
+}
+
+fn assert_only_up_is_free(r: &Reasoning) {
     for n in &r.neighbours {
         eprintln!("{}", describe(n));
     }
@@ -134,7 +160,20 @@ fn boxed_in_by_four_neighbours_and_support_only_up_is_free() {
     ] {
         assert!(!r.is_free(&side), "{side:?} should be blocked");
     }
-    assert!(r.free_fraction() < 0.05, "{}", r.free_fraction());
+    // Only a cap of at most 10° around "up" remains: 1 - cos 10° over 2 = 0.76 % of the sphere.
+    assert!(r.free_fraction() < 0.01, "{}", r.free_fraction());
+}
+
+#[test]
+fn boxed_in_by_four_neighbours_and_support_only_up_is_free() {
+    assert_only_up_is_free(&boxed_in(0.001));
+}
+
+#[test]
+fn boxed_in_with_kinect_like_noise() {
+    // 3 mm: a Kinect at about 1.5 m. The normals scatter; merged clusters still do not tilt
+    // far enough to close the cap above the cube.
+    assert_only_up_is_free(&boxed_in(0.003));
 }
 
 #[test]
@@ -237,26 +276,27 @@ fn kmeans_with_more_clusters_than_points() {
     let mut members: Vec<usize> = clusters.iter().flat_map(|c| c.members.clone()).collect();
     members.sort_unstable();
     assert_eq!(members, vec![0, 1, 2]);
-    // More clusters than close voxels: k is clamped, every voxel is its own cluster. The share
-    // filter must then be off, or it drops them all — and says so.
+    // More clusters than close voxels: k is clamped, every voxel is its own cluster, and the
+    // merging of near-parallel clusters gives the face back.
     let (a, b, _) = fig6_scene();
     let config = ReasonerConfig {
         k: 1000,
-        min_cluster_share: 0.0,
         ..ReasonerConfig::default()
     };
     let r = reason(&a, &[&b], &config).unwrap();
     let n = only(&r);
-    assert_eq!(n.clusters.len(), n.normals.clustered);
-    assert_eq!(n.dropped_clusters, 0);
-    assert!(!r.is_free(&Vector3::x()) && r.is_free(&-Vector3::x()));
+    assert!(n.merged_clusters > 0);
+    assert!(!r.is_free(&Vector3::x()) && r.is_free(&-Vector3::x()) && r.is_free(&Vector3::z()));
+    // Without merging, each voxel's cluster is below the minimum share: all are dropped, and
+    // the result says so rather than pretending B blocks nothing for a reason.
     let config = ReasonerConfig {
         k: 1000,
+        merge_angle_deg: 1e-9,
         ..ReasonerConfig::default()
     };
     let n = reason(&a, &[&b], &config).unwrap().neighbours.remove(0);
     assert!(n.clusters.is_empty());
-    assert_eq!(n.dropped_clusters, n.normals.clustered);
+    assert_eq!(n.dropped_clusters + n.merged_clusters, n.normals.clustered);
 }
 
 #[test]

@@ -7,7 +7,7 @@ use super::Cones;
 use super::grid::PointGrid;
 use super::histogram::{Histogram, histogram};
 use super::kmeans::spherical_kmeans;
-use super::normals::{NormalRejection, pca_normal};
+use super::normals::{NormalRejection, PlaneFit, pca_normal};
 use super::{GeometryError, voxel_downsample};
 
 /// The knobs of the reasoner. Lengths in metres, angles in degrees.
@@ -29,9 +29,17 @@ pub struct ReasonerConfig {
     pub min_cluster_share: f64,
     /// Radius of the PCA neighbourhood of a voxel, within A (default 15 mm = 2 voxels).
     pub normal_radius: f64,
-    /// Neighbourhoods whose surface variation λ₀/(λ₀+λ₁+λ₂) exceeds this are not flat enough to
-    /// give a normal (default 0.06: flat or gently curved passes, edges and corners do not).
-    pub max_surface_variation: f64,
+    /// Voxels farther than this from a voxel's fitted plane are outliers of its normal fit
+    /// (default 3.75 mm = half a voxel: more than sensor noise after voxel averaging and the
+    /// sag of a 5 cm sphere over the neighbourhood, less than a neighbouring face's offset).
+    pub plane_tolerance: f64,
+    /// Share of the PCA neighbourhood that must lie on the refitted plane (default 0.7); below
+    /// it the voxel is on an edge or corner and gives no normal.
+    pub min_plane_share: f64,
+    /// k-means clusters whose directions are within this angle are merged (default 20°):
+    /// k ≈ 8 over-segments on purpose, and the sub-clusters of one noisy face sit in the tails
+    /// of its normal distribution, tilted by the noise; merged, they give the face's normal.
+    pub merge_angle_deg: f64,
     /// Half-angle of the blocked cone around each cluster direction (default 80°: the paper's
     /// half-sphere, 90°, minus 10° of tolerance for normal noise).
     pub blocked_half_angle_deg: f64,
@@ -57,11 +65,13 @@ impl Default for ReasonerConfig {
             seed: 0x5ECC,
             min_cluster_share: 0.05,
             normal_radius: 0.015,
-            max_surface_variation: 0.06,
+            plane_tolerance: 0.00375,
+            min_plane_share: 0.7,
+            merge_angle_deg: 20.0,
             blocked_half_angle_deg: 80.0,
             contact_band: 0.01,
             reference_radius: 0.03,
-            facing_angle_deg: 60.0,
+            facing_angle_deg: 30.0,
         }
     }
 }
@@ -84,7 +94,8 @@ impl ReasonerConfig {
         positive("normal_radius", self.normal_radius)?;
         positive("contact_band", self.contact_band)?;
         positive("reference_radius", self.reference_radius)?;
-        positive("max_surface_variation", self.max_surface_variation)?;
+        positive("plane_tolerance", self.plane_tolerance)?;
+        positive("min_plane_share", self.min_plane_share)?;
         if !(self.radius.is_finite() && self.radius >= 0.0) {
             return Err(GeometryError::BadConfig {
                 field: "radius",
@@ -116,6 +127,7 @@ impl ReasonerConfig {
         for (field, value) in [
             ("blocked_half_angle_deg", self.blocked_half_angle_deg),
             ("facing_angle_deg", self.facing_angle_deg),
+            ("merge_angle_deg", self.merge_angle_deg),
         ] {
             if !(value > 0.0 && value <= 180.0) {
                 return Err(GeometryError::BadConfig {
@@ -172,7 +184,9 @@ pub struct NeighbourReasoning {
     pub normals: NormalStats,
     /// Kept clusters, heaviest first.
     pub clusters: Vec<Cluster>,
-    /// Clusters dropped for holding less than `min_cluster_share`.
+    /// k-means clusters merged into a neighbour within `merge_angle_deg`.
+    pub merged_clusters: usize,
+    /// Clusters dropped (after merging) for holding less than `min_cluster_share`.
     pub dropped_clusters: usize,
     /// Half-angle of the blocked cone around each cluster, degrees.
     pub blocked_half_angle_deg: f64,
@@ -341,6 +355,11 @@ fn reason_one(
     let mut close_voxels = Vec::new();
     let mut normals = Vec::new();
     let cos_facing = config.facing_angle_deg.to_radians().cos();
+    let fit = PlaneFit {
+        radius: config.normal_radius,
+        tolerance: config.plane_tolerance,
+        min_inlier_share: config.min_plane_share,
+    };
     for a in main.voxels {
         let Some((_, d)) = b_grid.nearest(a, threshold) else {
             continue;
@@ -349,12 +368,7 @@ fn reason_one(
             continue;
         }
         close_voxels.push(*a);
-        let n = match pca_normal(
-            main.grid,
-            a,
-            config.normal_radius,
-            config.max_surface_variation,
-        ) {
+        let n = match pca_normal(main.grid, a, &fit) {
             Ok(n) => n,
             Err(why) => {
                 match why {
@@ -372,7 +386,7 @@ fn reason_one(
         }
     }
     stats.clustered = normals.len();
-    let (clusters, dropped_clusters) = cluster_normals(&normals, config);
+    let outcome = cluster_normals(&normals, config);
     Some(NeighbourReasoning {
         index,
         distance: hist.min,
@@ -380,8 +394,9 @@ fn reason_one(
         close_threshold: threshold,
         close_voxels,
         normals: stats,
-        clusters,
-        dropped_clusters,
+        clusters: outcome.clusters,
+        merged_clusters: outcome.merged,
+        dropped_clusters: outcome.dropped,
         blocked_half_angle_deg: config.blocked_half_angle_deg,
     })
 }
@@ -431,16 +446,31 @@ fn orient_towards_b(
 
 /// k-means on the normals; clusters below the minimum share are dropped. Kept clusters are
 /// sorted heaviest first, ties by direction (x, y, z), so the order is reproducible.
-fn cluster_normals(
-    normals: &[Unit<Vector3<f64>>],
-    config: &ReasonerConfig,
-) -> (Vec<Cluster>, usize) {
+fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> ClusterOutcome {
     let total = normals.len();
-    let mut clusters: Vec<Cluster> = spherical_kmeans(normals, config.k, config.seed)
+    // Each group as (sum of member normals, member count): merging adds both.
+    let mut groups: Vec<(Vector3<f64>, usize)> = spherical_kmeans(normals, config.k, config.seed)
         .into_iter()
-        .map(|c| Cluster {
-            direction: c.direction,
-            weight: c.members.len() as f64 / total as f64,
+        .map(|c| {
+            let sum = c.members.iter().map(|&i| normals[i].into_inner()).sum();
+            (sum, c.members.len())
+        })
+        .collect();
+    let from_kmeans = groups.len();
+    let cos_merge = config.merge_angle_deg.to_radians().cos();
+    while let Some((i, j)) = closest_pair(&groups, cos_merge) {
+        let (sum, n) = groups.remove(j);
+        groups[i].0 += sum;
+        groups[i].1 += n;
+    }
+    let merged = from_kmeans - groups.len();
+    let mut clusters: Vec<Cluster> = groups
+        .iter()
+        .filter_map(|(sum, n)| {
+            Some(Cluster {
+                direction: Unit::try_new(*sum, 1e-12)?,
+                weight: *n as f64 / total as f64,
+            })
         })
         .collect();
     let before = clusters.len();
@@ -454,5 +484,35 @@ fn cluster_normals(
                 .then(u.z.total_cmp(&v.z))
         })
     });
-    (clusters, dropped)
+    ClusterOutcome {
+        clusters,
+        merged,
+        dropped,
+    }
+}
+
+/// What clustering produced: the kept clusters and how many were merged away or dropped.
+struct ClusterOutcome {
+    clusters: Vec<Cluster>,
+    merged: usize,
+    dropped: usize,
+}
+
+/// The two groups with the most similar mean directions, if their cosine is at least
+/// `cos_merge` (`i < j`; the first such pair in index order wins ties).
+fn closest_pair(groups: &[(Vector3<f64>, usize)], cos_merge: f64) -> Option<(usize, usize)> {
+    let dirs: Vec<Vector3<f64>> = groups
+        .iter()
+        .map(|(s, _)| s.try_normalize(1e-12).unwrap_or_else(Vector3::zeros))
+        .collect();
+    let mut best: Option<(usize, usize, f64)> = None;
+    for i in 0..dirs.len() {
+        for j in i + 1..dirs.len() {
+            let c = dirs[i].dot(&dirs[j]);
+            if c >= cos_merge && best.is_none_or(|(_, _, b)| c > b) {
+                best = Some((i, j, c));
+            }
+        }
+    }
+    best.map(|(i, j, _)| (i, j))
 }

@@ -3,12 +3,12 @@
 //! weight) and a green arrow for the free direction closest to "up". Deterministic text: fixed
 //! float formatting, objects in input order.
 
+use std::collections::BTreeSet;
 use std::fmt::Write;
 
 use nalgebra::{Point3, Vector3};
 
 use super::Reasoning;
-use super::voxel::voxel_downsample;
 
 /// Size of one projection panel, pixels.
 const PANEL: f64 = 420.0;
@@ -16,6 +16,8 @@ const PANEL: f64 = 420.0;
 const MARGIN: f64 = 40.0;
 /// Height of the legend below the panels, per line.
 const LINE: f64 = 18.0;
+/// Edge of the pixel cells that hold one dot each.
+const DOT_CELL: f64 = 2.0;
 /// Colour of the main object.
 const MAIN_COLOUR: &str = "#17becf";
 /// Colours of the other objects, cycled (no red or green: those are the arrows).
@@ -118,8 +120,6 @@ pub fn render_svg(
     let centre = (lo + hi) / 2.0;
     let main_centre = centroid(main).unwrap_or(centre);
     let arrow_length = 0.3 * extent;
-    // Display points on a grid fine enough to show shape but bounded in count.
-    let display_voxel = extent / 150.0;
     let best = reasoning.best_free(&Vector3::z());
     for (i, view) in [View::Top, View::Front].into_iter().enumerate() {
         let left = MARGIN + i as f64 * (PANEL + MARGIN);
@@ -140,16 +140,14 @@ pub fn render_svg(
             MARGIN - 8.0,
             view.title()
         );
-        for (name, pts, colour) in &objects {
-            let finite_pts: Vec<Point3<f64>> = pts.iter().filter(finite).copied().collect();
-            let shown = voxel_downsample(&finite_pts, display_voxel).unwrap_or_default();
+        // Others first, the main last, so the main is drawn on top.
+        for (name, pts, colour) in objects.iter().skip(1).chain(objects.iter().take(1)) {
             let _ = writeln!(
                 s,
-                r#"<g fill="{colour}" fill-opacity="0.55"><title>{}</title>"#,
+                r#"<g fill="{colour}" fill-opacity="0.6"><title>{}</title>"#,
                 escape(name)
             );
-            for p in &shown {
-                let (x, y) = frame.px(&p.coords);
+            for (x, y) in dots(&frame, pts) {
                 let _ = writeln!(s, r#"<circle cx="{x:.1}" cy="{y:.1}" r="1.3"/>"#);
             }
             s.push_str("</g>\n");
@@ -236,6 +234,23 @@ pub fn render_svg(
     );
     s.push_str("</svg>\n");
     s
+}
+
+/// One dot per occupied 2-pixel cell of the panel: the picture looks the same as drawing every
+/// point, at a size bounded by the panel's area instead of the cloud's.
+fn dots(frame: &Frame, points: &[Point3<f64>]) -> Vec<(f64, f64)> {
+    let cells: BTreeSet<(i64, i64)> = points
+        .iter()
+        .filter(|p| p.coords.iter().all(|c| c.is_finite()))
+        .map(|p| {
+            let (x, y) = frame.px(&p.coords);
+            ((x / DOT_CELL).floor() as i64, (y / DOT_CELL).floor() as i64)
+        })
+        .collect();
+    cells
+        .into_iter()
+        .map(|(i, j)| ((i as f64 + 0.5) * DOT_CELL, (j as f64 + 0.5) * DOT_CELL))
+        .collect()
 }
 
 fn centroid(points: &[Point3<f64>]) -> Option<Vector3<f64>> {
