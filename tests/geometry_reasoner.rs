@@ -254,6 +254,9 @@ fn runs_are_identical_including_svg_bytes() {
     let first = run(&a, &others);
     let second = run(&a, &others);
     assert_eq!(first, second);
+    // On the table, the far side and "up" stay free: the table blocks only downwards.
+    assert!(first.is_free(&-Vector3::x()) && first.is_free(&Vector3::z()));
+    assert!(!first.is_free(&-Vector3::z()) && !first.is_free(&Vector3::x()));
     let svg1 = render_svg(&a, &named, &first, "green cube");
     let svg2 = render_svg(&a, &named, &second, "green cube");
     assert_eq!(svg1, svg2);

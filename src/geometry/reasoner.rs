@@ -354,14 +354,21 @@ fn reason_one(
     let mut stats = NormalStats::default();
     let mut close_voxels = Vec::new();
     let mut normals = Vec::new();
-    let cos_facing = config.facing_angle_deg.to_radians().cos();
     let fit = PlaneFit {
         radius: config.normal_radius,
         tolerance: config.plane_tolerance,
         min_inlier_share: config.min_plane_share,
     };
+    let facing = Facing {
+        b_grid: &b_grid,
+        a_centroid: main.centroid,
+        fit,
+        reference_radius: config.reference_radius,
+        voxel: config.voxel,
+        cos_facing: config.facing_angle_deg.to_radians().cos(),
+    };
     for a in main.voxels {
-        let Some((_, d)) = b_grid.nearest(a, threshold) else {
+        let Some((b_index, d)) = b_grid.nearest(a, threshold) else {
             continue;
         };
         if !(d < threshold || d == hist.min) {
@@ -380,7 +387,7 @@ fn reason_one(
                 continue;
             }
         };
-        match orient_towards_b(a, n, d, &b_grid, main.centroid, config, cos_facing) {
+        match facing.orient(a, n, &b[b_index], d) {
             Some(n) => normals.push(n),
             None => stats.not_facing += 1,
         }
@@ -401,47 +408,59 @@ fn reason_one(
     })
 }
 
-/// Orients the normal `n` of voxel `a` (at distance `d` from B) towards B, or `None` when it
-/// does not face B.
-///
-/// The direction towards B is taken to the centroid of B's voxels within `d + reference_radius`
-/// of `a`, not to the single nearest voxel, which is noise when A touches B. When that centroid
-/// is within one voxel of `a` (A touches a B seen only from one side, e.g. a table top) it tells
-/// nothing; then the normal is oriented away from A's centroid (the paper: normals "point away
-/// from the green cube") and kept.
-fn orient_towards_b(
-    a: &Point3<f64>,
-    n: Unit<Vector3<f64>>,
-    d: f64,
-    b_grid: &PointGrid,
+/// What the facing test needs to know about B and the configuration.
+struct Facing<'a> {
+    b_grid: &'a PointGrid,
     a_centroid: Vector3<f64>,
-    config: &ReasonerConfig,
+    fit: PlaneFit,
+    reference_radius: f64,
+    voxel: f64,
     cos_facing: f64,
-) -> Option<Unit<Vector3<f64>>> {
-    let mut sum = Vector3::zeros();
-    let mut count = 0usize;
-    b_grid.for_each_within(a, d + config.reference_radius, |_, q| {
-        sum += q.coords;
-        count += 1;
-    });
-    let towards = if count > 0 {
-        sum / count as f64 - a.coords
-    } else {
-        Vector3::zeros()
-    };
-    if towards.norm() < config.voxel {
-        let outward = if n.dot(&(a.coords - a_centroid)) >= 0.0 {
-            n
+}
+
+impl Facing<'_> {
+    /// Orients the normal `n` of voxel `a` towards B, or `None` when it does not face B; `b` is
+    /// B's voxel nearest to `a`, at distance `d`.
+    ///
+    /// The direction towards B is taken to the centroid of B's voxels within
+    /// `d + reference_radius` of `a`, not to the single nearest voxel, which is noise when A
+    /// touches B. When that centroid is within one voxel of `a` (A touches a B seen only from one
+    /// side, e.g. a table top) it tells nothing; then `a` faces B when its normal is parallel to
+    /// B's own normal at `b` within the facing angle (two touching surfaces), and the normal is
+    /// oriented away from A's centroid (the paper: normals "point away from the green cube").
+    fn orient(
+        &self,
+        a: &Point3<f64>,
+        n: Unit<Vector3<f64>>,
+        b: &Point3<f64>,
+        d: f64,
+    ) -> Option<Unit<Vector3<f64>>> {
+        let mut sum = Vector3::zeros();
+        let mut count = 0usize;
+        self.b_grid
+            .for_each_within(a, d + self.reference_radius, |_, q| {
+                sum += q.coords;
+                count += 1;
+            });
+        let towards = if count > 0 {
+            sum / count as f64 - a.coords
         } else {
-            -n
+            Vector3::zeros()
         };
-        return Some(outward);
+        if towards.norm() < self.voxel {
+            let b_normal = pca_normal(self.b_grid, b, &self.fit).ok()?;
+            if b_normal.dot(&n).abs() < self.cos_facing {
+                return None;
+            }
+            let outward = n.dot(&(a.coords - self.a_centroid)) >= 0.0;
+            return Some(if outward { n } else { -n });
+        }
+        let cos = n.dot(&towards.normalize());
+        if cos.abs() < self.cos_facing {
+            return None;
+        }
+        Some(if cos >= 0.0 { n } else { -n })
     }
-    let cos = n.dot(&towards.normalize());
-    if cos.abs() < cos_facing {
-        return None;
-    }
-    Some(if cos >= 0.0 { n } else { -n })
 }
 
 /// k-means on the normals; clusters below the minimum share are dropped. Kept clusters are

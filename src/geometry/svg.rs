@@ -1,6 +1,6 @@
 //! A picture of the reasoning, like the paper's Figs. 6 and 8–11: the objects' points seen from
 //! the top (x–y) and the front (x–z), red arrows for the blocked cluster directions (length ∝
-//! weight) and a green arrow for the free direction closest to "up". Deterministic text: fixed
+//! weight, the heaviest cluster at full length) and a green arrow for the free direction closest to "up". Deterministic text: fixed
 //! float formatting, objects in input order.
 
 use std::collections::BTreeSet;
@@ -95,7 +95,7 @@ pub fn render_svg(
             hi = hi.sup(&p.coords);
         }
     }
-    let legend_lines = objects.len() + reasoning.neighbours.len() + 2;
+    let legend_lines = objects.len() + 2 * reasoning.neighbours.len() + 2;
     let width = 2.0 * PANEL + 3.0 * MARGIN;
     let height = PANEL + 2.0 * MARGIN + LINE * legend_lines as f64;
     let mut s = String::new();
@@ -121,6 +121,12 @@ pub fn render_svg(
     let main_centre = centroid(main).unwrap_or(centre);
     let arrow_length = 0.3 * extent;
     let best = reasoning.best_free(&Vector3::z());
+    // The heaviest cluster gets the full length, so light scenes are still readable.
+    let heaviest = reasoning
+        .neighbours
+        .iter()
+        .flat_map(|n| n.clusters.iter().map(|c| c.weight))
+        .fold(0.0, f64::max);
     for (i, view) in [View::Top, View::Front].into_iter().enumerate() {
         let left = MARGIN + i as f64 * (PANEL + MARGIN);
         let (cu, cv) = view.pick(&centre);
@@ -140,6 +146,7 @@ pub fn render_svg(
             MARGIN - 8.0,
             view.title()
         );
+        scale_bar(&mut s, &frame, extent);
         // Others first, the main last, so the main is drawn on top.
         for (name, pts, colour) in objects.iter().skip(1).chain(objects.iter().take(1)) {
             let _ = writeln!(
@@ -158,7 +165,7 @@ pub fn render_svg(
                     &mut s,
                     &frame,
                     &main_centre,
-                    &(c.direction.into_inner() * arrow_length * c.weight),
+                    &(c.direction.into_inner() * arrow_length * c.weight / heaviest),
                     BLOCKED,
                     "blocked",
                 );
@@ -188,9 +195,11 @@ pub fn render_svg(
     }
     for n in &reasoning.neighbours {
         let name = others.get(n.index).map_or("?", |o| o.0);
-        let dirs: Vec<String> = n
+        // The three heaviest clusters keep the line within the picture's width.
+        let mut dirs: Vec<String> = n
             .clusters
             .iter()
+            .take(3)
             .map(|c| {
                 format!(
                     "({:.2} {:.2} {:.2}) {:.0}%",
@@ -201,23 +210,26 @@ pub fn render_svg(
                 )
             })
             .collect();
+        if n.clusters.len() > 3 {
+            dirs.push(format!("{} more", n.clusters.len() - 3));
+        }
+        let blocked = if dirs.is_empty() {
+            "nothing".to_owned()
+        } else {
+            dirs.join(", ")
+        };
         let _ = writeln!(
             s,
-            r#"<text x="{MARGIN:.1}" y="{y:.1}" fill="{BLOCKED}">{}: distance {:.3} m, {} close voxels, blocked towards {}{}</text>"#,
+            r#"<text x="{MARGIN:.1}" y="{y:.1}" fill="{BLOCKED}">{}: {:.3} m away, {} close voxels, {} clusters merged, {} dropped</text><text x="{:.1}" y="{:.1}" fill="{BLOCKED}">blocks {blocked}</text>"#,
             escape(name),
             n.distance,
             n.close_voxels.len(),
-            if dirs.is_empty() {
-                "nothing".to_owned()
-            } else {
-                dirs.join(", ")
-            },
-            if n.dropped_clusters > 0 {
-                format!(" ({} small clusters dropped)", n.dropped_clusters)
-            } else {
-                String::new()
-            }
+            n.merged_clusters,
+            n.dropped_clusters,
+            MARGIN + 16.0,
+            y + LINE,
         );
+        y += LINE;
         y += LINE;
     }
     let free = match best {
@@ -262,6 +274,31 @@ fn centroid(points: &[Point3<f64>]) -> Option<Vector3<f64>> {
         return None;
     }
     Some(finite.iter().map(|p| p.coords).sum::<Vector3<f64>>() / finite.len() as f64)
+}
+
+/// A bar of a round length (1, 2 or 5 × 10ⁿ m, about a fifth of the panel) at the panel's
+/// bottom left.
+fn scale_bar(s: &mut String, frame: &Frame, extent: f64) {
+    let target = extent / 5.0;
+    let decade = 10f64.powf(target.log10().floor());
+    let length = [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&l| l <= target)
+        .unwrap_or(decade);
+    let x0 = frame.left + 10.0;
+    let y0 = MARGIN + PANEL - 10.0;
+    let x1 = x0 + length * frame.scale;
+    let label = if length >= 0.01 {
+        format!("{:.0} cm", length * 100.0)
+    } else {
+        format!("{:.0} mm", length * 1000.0)
+    };
+    let _ = writeln!(
+        s,
+        r#"<line x1="{x0:.1}" y1="{y0:.1}" x2="{x1:.1}" y2="{y0:.1}" stroke="black" stroke-width="2"/><text x="{x0:.1}" y="{:.1}">{label}</text>"#,
+        y0 - 5.0
+    );
 }
 
 /// An arrow from `from` along `along`; one that points (nearly) at the viewer is a ring.
