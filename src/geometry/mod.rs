@@ -8,9 +8,10 @@
 //! 2. The exact [`histogram`] of all A–B voxel distances (20 bins over `[min, max]`).
 //! 3. The *close* voxels of A: those whose distance to the nearest B voxel lies in the bins
 //!    strictly below the histogram's first maximum, capped at `min + contact_band`.
-//! 4. Their normals by PCA ([`normals::pca_normal`]), oriented towards B; voxels whose normal
-//!    does not face B are skipped.
-//! 5. Spherical k-means on those normals ([`kmeans::spherical_kmeans`]); small clusters dropped.
+//! 4. Their normals by PCA with one outlier refit ([`normals::pca_normal`]; edges and corners
+//!    give none), oriented towards B; normals more than 30° off the direction to B are skipped.
+//! 5. Spherical k-means on those normals ([`kmeans::spherical_kmeans`], k = 8); clusters within
+//!    20° merged, clusters under 5 % of the voxels dropped (both counted in the result).
 //! 6. Blocked = union of cones of half-angle `blocked_half_angle_deg` around the cluster
 //!    directions (the paper's half-spheres, narrowed a little so noisy normals of a side
 //!    neighbour do not block "up"); everything else is free.

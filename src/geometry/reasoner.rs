@@ -44,8 +44,9 @@ pub struct ReasonerConfig {
     /// half-sphere, 90°, minus 10° of tolerance for normal noise).
     pub blocked_half_angle_deg: f64,
     /// Close voxels are at most this much farther from B than A's nearest voxel (default
-    /// 22.5 mm = 3 voxels), so a large neighbour (a support plane) selects only the contact
-    /// region and not half of A.
+    /// 10 mm ≈ 1.3 voxels: a flat face's voxels differ by voxel quantisation and noise, a few
+    /// mm), so a large neighbour (a support plane) selects only the contact region and not half
+    /// of A, and a curved A (radius R) only a cap of half-angle acos(1 − band/R).
     pub contact_band: f64,
     /// B's voxels within (distance to B + this) of a voxel of A give the local direction towards
     /// B (default 30 mm); a centroid is robust where the single nearest voxel is noise (contact).
