@@ -8,10 +8,45 @@
 //! is only used for lookups.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use nalgebra::Point3;
 
 use super::voxel::voxel_key;
+
+/// A multiplicative hash for cell keys: SipHash's DoS resistance buys nothing for coordinates
+/// and cost a tenth of the reasoning time in lookups.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        // `[i64; 3]` hashes as one 24-byte slice: take it 8 bytes at a time.
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, n: u64) {
+        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x517C_C1B7_2722_0A95);
+    }
+
+    fn write_i64(&mut self, n: i64) {
+        self.write_u64(n as u64);
+    }
+
+    fn write_usize(&mut self, n: usize) {
+        self.write_u64(n as u64);
+    }
+}
+
+type CellMap = HashMap<[i64; 3], (usize, usize), BuildHasherDefault<CellHasher>>;
 
 /// Points bucketed into cubic cells of edge `cell`.
 #[derive(Debug, Clone)]
@@ -22,7 +57,7 @@ pub struct PointGrid {
     /// `original[i]` is the caller's index of `points[i]`.
     original: Vec<usize>,
     /// Cell key -> range into `points`.
-    cells: HashMap<[i64; 3], (usize, usize)>,
+    cells: CellMap,
 }
 
 impl PointGrid {
@@ -38,8 +73,8 @@ impl PointGrid {
             .enumerate()
             .map(|(i, p)| (voxel_key(p, cell), i))
             .collect();
-        keyed.sort_unstable();
-        let mut cells = HashMap::new();
+        super::voxel::sort_keyed(&mut keyed);
+        let mut cells = CellMap::default();
         let mut start = 0;
         for i in 1..=keyed.len() {
             if i == keyed.len() || keyed[i].0 != keyed[start].0 {
@@ -145,13 +180,10 @@ impl PointGrid {
             }
             for x in -k..=k {
                 for y in -k..=k {
+                    // Inside the shell's x–y square only the z = ±k caps belong to the shell.
                     let on_face = x.abs() == k || y.abs() == k;
-                    let zs: Vec<i64> = if on_face {
-                        (-k..=k).collect()
-                    } else {
-                        vec![-k, k]
-                    };
-                    for z in zs {
+                    let step = if on_face || k == 0 { 1 } else { 2 * k as usize };
+                    for z in (-k..=k).step_by(step) {
                         let key = [c[0] + x, c[1] + y, c[2] + z];
                         if let Some(&(s, e)) = self.cells.get(&key) {
                             for i in s..e {

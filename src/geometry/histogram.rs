@@ -64,13 +64,159 @@ impl Histogram {
     }
 }
 
-/// The bin of distance `d`: both histogram builders call this, so they agree bit for bit.
-fn bin_of(d: f64, min: f64, max: f64, bins: usize) -> usize {
-    if max <= min {
-        return 0;
+/// Maps a distance to its bin; both histogram builders use it, so they agree bit for bit.
+#[derive(Clone, Copy)]
+struct Binner {
+    min: f64,
+    /// Bins per metre (0 when all distances are equal: everything goes to bin 0).
+    scale: f64,
+    last: usize,
+}
+
+impl Binner {
+    fn new(min: f64, max: f64, bins: usize) -> Self {
+        let scale = if max > min {
+            bins as f64 / (max - min)
+        } else {
+            0.0
+        };
+        Self {
+            min,
+            scale,
+            last: bins - 1,
+        }
     }
-    let t = (d - min) / (max - min) * bins as f64;
-    (t as usize).min(bins - 1)
+
+    #[inline]
+    fn bin(&self, d: f64) -> usize {
+        // `as` saturates, so rounding just below `min` lands in bin 0.
+        (((d - self.min) * self.scale) as usize).min(self.last)
+    }
+}
+
+/// Squared distance, one expression for every builder (so their distances are identical).
+#[inline]
+fn dist2(ax: f64, ay: f64, az: f64, bx: f64, by: f64, bz: f64) -> f64 {
+    let (dx, dy, dz) = (ax - bx, ay - by, az - bz);
+    dx * dx + dy * dy + dz * dz
+}
+
+/// B's coordinates as three arrays, so the inner loops over B vectorise.
+struct Columns {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Columns {
+    fn new(points: &[Point3<f64>]) -> Self {
+        Self {
+            x: points.iter().map(|p| p.x).collect(),
+            y: points.iter().map(|p| p.y).collect(),
+            z: points.iter().map(|p| p.z).collect(),
+        }
+    }
+
+    /// `out[j] = |a - b_j|`.
+    fn distances_from(&self, a: &Point3<f64>, out: &mut [f64]) {
+        for (((o, &bx), &by), &bz) in out.iter_mut().zip(&self.x).zip(&self.y).zip(&self.z) {
+            *o = dist2(a.x, a.y, a.z, bx, by, bz).sqrt();
+        }
+    }
+}
+
+/// B's points in compact groups with their bounding boxes, for the exact range pass: a group
+/// whose distance bounds from `a` cannot beat the current minimum or maximum is skipped, and
+/// since the bounds are computed with the same monotone floating-point operations as the
+/// distances, skipping never changes the result.
+struct Boxes {
+    /// Points ordered by coarse cell, so consecutive runs are compact.
+    points: Vec<Point3<f64>>,
+    /// `(lo, hi, start, end)` per group of at most `GROUP` points.
+    groups: Vec<(Point3<f64>, Point3<f64>, usize, usize)>,
+}
+
+/// Points per group of [`Boxes`].
+const GROUP: usize = 32;
+
+impl Boxes {
+    fn new(points: &[Point3<f64>]) -> Self {
+        let mut lo = points[0];
+        let mut hi = points[0];
+        for p in points {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        // About 8 coarse cells along the longest side.
+        let cell = ((hi - lo).max() / 8.0).max(1e-9);
+        let mut keyed: Vec<([i64; 3], usize)> = points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (super::voxel::voxel_key(p, cell), i))
+            .collect();
+        super::voxel::sort_keyed(&mut keyed);
+        let ordered: Vec<Point3<f64>> = keyed.iter().map(|&(_, i)| points[i]).collect();
+        let groups = (0..ordered.len())
+            .step_by(GROUP)
+            .map(|start| {
+                let end = (start + GROUP).min(ordered.len());
+                let mut lo = ordered[start];
+                let mut hi = ordered[start];
+                for p in &ordered[start..end] {
+                    lo = lo.inf(p);
+                    hi = hi.sup(p);
+                }
+                (lo, hi, start, end)
+            })
+            .collect();
+        Self {
+            points: ordered,
+            groups,
+        }
+    }
+
+    /// Smallest and largest squared distance from any of `block` to B.
+    fn range2(&self, block: &[Point3<f64>]) -> (f64, f64) {
+        let mut min2 = f64::INFINITY;
+        let mut max2 = f64::NEG_INFINITY;
+        for a in block {
+            for (lo, hi, start, end) in &self.groups {
+                let (near, far) = box_bounds2(a, lo, hi);
+                if near >= min2 && far <= max2 {
+                    continue;
+                }
+                for b in &self.points[*start..*end] {
+                    let d = dist2(a.x, a.y, a.z, b.x, b.y, b.z);
+                    min2 = min2.min(d);
+                    max2 = max2.max(d);
+                }
+            }
+        }
+        (min2, max2)
+    }
+}
+
+/// Lower and upper bounds of the squared distance from `a` to any point of the box `[lo, hi]`,
+/// using per-axis differences of the same kind as [`dist2`], so `near <= dist2 <= far` holds
+/// in floating point too.
+fn box_bounds2(a: &Point3<f64>, lo: &Point3<f64>, hi: &Point3<f64>) -> (f64, f64) {
+    let mut near = [0.0; 3];
+    let mut far = [0.0; 3];
+    for k in 0..3 {
+        let (to_lo, to_hi) = ((a[k] - lo[k]).abs(), (a[k] - hi[k]).abs());
+        near[k] = if a[k] < lo[k] {
+            to_lo
+        } else if a[k] > hi[k] {
+            to_hi
+        } else {
+            0.0
+        };
+        far[k] = to_lo.max(to_hi);
+    }
+    (
+        near[0] * near[0] + near[1] * near[1] + near[2] * near[2],
+        far[0] * far[0] + far[1] * far[1] + far[2] * far[2],
+    )
 }
 
 /// Whether there is at least one distance and one bin.
@@ -79,8 +225,11 @@ fn can_bin(a_points: &[Point3<f64>], b_points: &[Point3<f64>], bins: usize) -> b
 }
 
 /// The exact histogram of all `|a - b|`, `a` in `a_points`, `b` in `b_points`, over `bins` bins
-/// spanning `[min, max]` of those distances. Streams the distances twice; never stores them.
-/// `None` when either set is empty or `bins == 0`.
+/// spanning `[min, max]` of those distances. Streams the distances twice — the first pass on
+/// squared distances (the square root is monotone and correctly rounded, so
+/// `sqrt(min d²) = min d` exactly), the second binning them — in parallel blocks of A, keeping one
+/// row of M distances per task and never the N×M matrix. Never samples. `None` when either set
+/// is empty or `bins == 0`.
 pub fn histogram(
     a_points: &[Point3<f64>],
     b_points: &[Point3<f64>],
@@ -89,34 +238,30 @@ pub fn histogram(
     if !can_bin(a_points, b_points, bins) {
         return None;
     }
-    let (min, max) = a_points
+    let b = Columns::new(b_points);
+    let boxes = Boxes::new(b_points);
+    let (min2, max2) = a_points
         .par_chunks(BLOCK)
-        .map(|block| {
-            let mut lo = f64::INFINITY;
-            let mut hi = f64::NEG_INFINITY;
-            for a in block {
-                for b in b_points {
-                    let d = (a - b).norm();
-                    lo = lo.min(d);
-                    hi = hi.max(d);
-                }
-            }
-            (lo, hi)
-        })
+        .map(|block| boxes.range2(block))
         .reduce(
             || (f64::INFINITY, f64::NEG_INFINITY),
             |x, y| (x.0.min(y.0), x.1.max(y.1)),
         );
+    let (min, max) = (min2.sqrt(), max2.sqrt());
+    let binner = Binner::new(min, max, bins);
     let counts = a_points
         .par_chunks(BLOCK)
         .map(|block| {
-            let mut counts = vec![0u64; bins];
+            // Four interleaved sub-histograms: consecutive equal bins do not wait on each other.
+            let mut sub = vec![[0u64; 4]; bins];
+            let mut row = vec![0.0; b_points.len()];
             for a in block {
-                for b in b_points {
-                    counts[bin_of((a - b).norm(), min, max, bins)] += 1;
+                b.distances_from(a, &mut row);
+                for (j, &d) in row.iter().enumerate() {
+                    sub[binner.bin(d)][j & 3] += 1;
                 }
             }
-            counts
+            sub.iter().map(|s| s.iter().sum()).collect::<Vec<u64>>()
         })
         .reduce(
             || vec![0u64; bins],
@@ -140,13 +285,18 @@ pub fn histogram_naive(
     }
     let distances: Vec<f64> = a_points
         .iter()
-        .flat_map(|a| b_points.iter().map(move |b| (a - b).norm()))
+        .flat_map(|a| {
+            b_points
+                .iter()
+                .map(move |b| dist2(a.x, a.y, a.z, b.x, b.y, b.z).sqrt())
+        })
         .collect();
     let min = distances.iter().copied().fold(f64::INFINITY, f64::min);
     let max = distances.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let binner = Binner::new(min, max, bins);
     let mut counts = vec![0u64; bins];
     for d in distances {
-        counts[bin_of(d, min, max, bins)] += 1;
+        counts[binner.bin(d)] += 1;
     }
     Some(Histogram { min, max, counts })
 }
@@ -176,9 +326,11 @@ mod tests {
 
     #[test]
     fn bins_cover_the_range() {
-        assert_eq!(bin_of(0.0, 0.0, 1.0, 4), 0);
-        assert_eq!(bin_of(1.0, 0.0, 1.0, 4), 3);
-        assert_eq!(bin_of(0.5, 0.0, 1.0, 4), 2);
-        assert_eq!(bin_of(3.0, 3.0, 3.0, 4), 0);
+        let b = Binner::new(0.0, 1.0, 4);
+        assert_eq!(b.bin(0.0), 0);
+        assert_eq!(b.bin(1.0), 3);
+        assert_eq!(b.bin(0.5), 2);
+        assert_eq!(b.bin(-1e-18), 0);
+        assert_eq!(Binner::new(3.0, 3.0, 4).bin(3.0), 0);
     }
 }

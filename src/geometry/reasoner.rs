@@ -368,7 +368,12 @@ fn reason_one(
         voxel: config.voxel,
         cos_facing: config.facing_angle_deg.to_radians().cos(),
     };
+    let b_box = bounds(b);
     for a in main.voxels {
+        // Most of A is far from B: one box test spares the grid search.
+        if box_gap(&(a.coords, a.coords), &b_box) > threshold {
+            continue;
+        }
         let Some((b_index, d)) = b_grid.nearest(a, threshold) else {
             continue;
         };

@@ -16,7 +16,7 @@ pub(crate) fn voxel_key(p: &Point3<f64>, voxel: f64) -> [i64; 3] {
 /// Replaces the points in each occupied cube of edge `voxel` (metres, grid anchored at the
 /// origin) by their centroid. The output is sorted by voxel key (x, then y, then z index), so it
 /// does not depend on the input order except through floating-point summation order, which is
-/// fixed by a stable sort.
+/// fixed: input order within a voxel.
 ///
 /// Non-finite points are skipped (they carry no position); `voxel` must be finite and positive.
 pub fn voxel_downsample(
@@ -30,13 +30,13 @@ pub fn voxel_downsample(
             expected: "a finite length > 0 in metres",
         });
     }
-    let mut keyed: Vec<([i64; 3], Point3<f64>)> = points
+    let mut keyed: Vec<([i64; 3], usize)> = points
         .iter()
-        .filter(|p| p.coords.iter().all(|c| c.is_finite()))
-        .map(|p| (voxel_key(p, voxel), *p))
+        .enumerate()
+        .filter(|(_, p)| p.coords.iter().all(|c| c.is_finite()))
+        .map(|(i, p)| (voxel_key(p, voxel), i))
         .collect();
-    // Stable: points of one voxel are summed in input order, so the output is reproducible.
-    keyed.sort_by_key(|(k, _)| *k);
+    sort_keyed(&mut keyed);
     let mut out = Vec::new();
     let mut i = 0;
     while i < keyed.len() {
@@ -44,13 +44,43 @@ pub fn voxel_downsample(
         let mut sum = nalgebra::Vector3::zeros();
         let mut n = 0usize;
         while i < keyed.len() && keyed[i].0 == key {
-            sum += keyed[i].1.coords;
+            sum += points[keyed[i].1].coords;
             n += 1;
             i += 1;
         }
         out.push(Point3::from(sum / n as f64));
     }
     Ok(out)
+}
+
+/// Sorts by (key, index). The index makes the entries unique, so an unstable (faster) sort gives
+/// the stable order, and the points of one voxel are summed in input order. Keys within ±2²⁰
+/// voxels of the origin (±7.8 km at 7.5 mm) are packed into one `u64` first: sorting 16-byte
+/// entries by one integer is about twice as fast, and the order is the same.
+pub(crate) fn sort_keyed(keyed: &mut Vec<([i64; 3], usize)>) {
+    const HALF: i64 = 1 << 20;
+    let fits = keyed
+        .iter()
+        .all(|(k, i)| k.iter().all(|c| (-HALF..HALF).contains(c)) && *i <= u32::MAX as usize);
+    if !fits {
+        keyed.sort_unstable();
+        return;
+    }
+    let pack = |k: &[i64; 3]| {
+        k.iter()
+            .fold(0u64, |acc, &c| (acc << 21) | (c + HALF) as u64)
+    };
+    let mut packed: Vec<(u64, u32)> = keyed.iter().map(|(k, i)| (pack(k), *i as u32)).collect();
+    packed.sort_unstable();
+    let unpack = |p: u64| {
+        let mask = (1u64 << 21) - 1;
+        [
+            ((p >> 42) & mask) as i64 - HALF,
+            ((p >> 21) & mask) as i64 - HALF,
+            (p & mask) as i64 - HALF,
+        ]
+    };
+    *keyed = packed.iter().map(|&(p, i)| (unpack(p), i as usize)).collect();
 }
 
 #[cfg(test)]
@@ -69,6 +99,24 @@ mod tests {
         assert_eq!(v.len(), 2);
         assert!((v[0] - Point3::new(0.02, 0.02, 0.02)).norm() < 1e-12);
         assert_eq!(v[1], Point3::new(0.15, 0.0, 0.0));
+    }
+
+    #[test]
+    fn packed_sort_is_the_plain_sort() {
+        let mut r = crate::geometry::rng::SplitMix64::new(9);
+        let mut keyed: Vec<([i64; 3], usize)> = (0..500)
+            .map(|i| {
+                let mut c = || (r.next_u64() % 11) as i64 - 5;
+                ([c(), c(), c()], i)
+            })
+            .collect();
+        let mut plain = keyed.clone();
+        plain.sort_unstable();
+        sort_keyed(&mut keyed);
+        assert_eq!(keyed, plain);
+        let mut far = vec![([1i64 << 40, 0, 0], 1), ([0, 0, 0], 0)];
+        sort_keyed(&mut far);
+        assert_eq!(far[0].1, 0);
     }
 
     #[test]
