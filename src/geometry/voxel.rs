@@ -80,7 +80,10 @@ pub(crate) fn sort_keyed(keyed: &mut Vec<([i64; 3], usize)>) {
             (p & mask) as i64 - HALF,
         ]
     };
-    *keyed = packed.iter().map(|&(p, i)| (unpack(p), i as usize)).collect();
+    *keyed = packed
+        .iter()
+        .map(|&(p, i)| (unpack(p), i as usize))
+        .collect();
 }
 
 #[cfg(test)]
