@@ -356,3 +356,32 @@ fn bad_input_is_an_error_not_a_panic() {
     let err = reason(&a, &[&b, &bad], &ReasonerConfig::default()).unwrap_err();
     assert!(err.to_string().contains("point 3 of others[1]"), "{err}");
 }
+
+#[test]
+fn a_cup_diagonal_to_a_box_leaves_up_free() {
+    // From the benchmark's table-top scene: a single stray voxel normal of the box, tilted up,
+    // made a cluster of 1/12 of the close voxels and blocked "up".
+    let main = sample(
+        &Shape::Box {
+            center: Point3::new(0.0, -0.06, 0.04),
+            half_extents: Vector3::new(0.05, 0.04, 0.04),
+        },
+        &Sampling::new(15_000, 209),
+    );
+    let cup = sample(
+        &Shape::Cylinder {
+            base: Point3::new(0.12, 0.06, 0.0),
+            radius: 0.04,
+            height: 0.1,
+            top: false,
+            bottom: true,
+        },
+        &Sampling::new(15_000, 214),
+    );
+    let r = run(&main, &[&cup]);
+    let n = only(&r);
+    eprintln!("{}", describe(n));
+    assert!(n.is_free(&Vector3::z()));
+    assert!(!n.is_free(&Vector3::new(1.0, 1.0, 0.0)));
+    assert!(n.is_free(&Vector3::new(-1.0, -1.0, 0.0)));
+}

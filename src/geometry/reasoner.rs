@@ -36,6 +36,9 @@ pub struct ReasonerConfig {
     /// Share of the PCA neighbourhood that must lie on the refitted plane (default 0.7); below
     /// it the voxel is on an edge or corner and gives no normal.
     pub min_plane_share: f64,
+    /// Clusters of fewer voxels than this are dropped too (default 3): with few close voxels one
+    /// stray normal is already more than `min_cluster_share`.
+    pub min_cluster_voxels: usize,
     /// k-means clusters whose directions are within this angle are merged (default 20°):
     /// k ≈ 8 over-segments on purpose, and the sub-clusters of one noisy face sit in the tails
     /// of its normal distribution, tilted by the noise; merged, they give the face's normal.
@@ -68,6 +71,7 @@ impl Default for ReasonerConfig {
             normal_radius: 0.015,
             plane_tolerance: 0.00375,
             min_plane_share: 0.7,
+            min_cluster_voxels: 3,
             merge_angle_deg: 20.0,
             blocked_half_angle_deg: 80.0,
             contact_band: 0.01,
@@ -187,7 +191,8 @@ pub struct NeighbourReasoning {
     pub clusters: Vec<Cluster>,
     /// k-means clusters merged into a neighbour within `merge_angle_deg`.
     pub merged_clusters: usize,
-    /// Clusters dropped (after merging) for holding less than `min_cluster_share`.
+    /// Clusters dropped (after merging) for holding less than `min_cluster_share` or fewer than
+    /// `min_cluster_voxels` voxels.
     pub dropped_clusters: usize,
     /// Half-angle of the blocked cone around each cluster, degrees.
     pub blocked_half_angle_deg: f64,
@@ -489,8 +494,10 @@ fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> C
         groups[i].1 += n;
     }
     let merged = from_kmeans - groups.len();
+    let before = groups.len();
     let mut clusters: Vec<Cluster> = groups
         .iter()
+        .filter(|(_, n)| *n >= config.min_cluster_voxels)
         .filter_map(|(sum, n)| {
             Some(Cluster {
                 direction: Unit::try_new(*sum, 1e-12)?,
@@ -498,7 +505,6 @@ fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> C
             })
         })
         .collect();
-    let before = clusters.len();
     clusters.retain(|c| c.weight >= config.min_cluster_share);
     let dropped = before - clusters.len();
     clusters.sort_by(|p, q| {
