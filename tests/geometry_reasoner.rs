@@ -290,16 +290,16 @@ fn kmeans_with_more_clusters_than_points() {
     let n = only(&r);
     assert!(n.merged_clusters > 0);
     assert!(!r.is_free(&Vector3::x()) && r.is_free(&-Vector3::x()) && r.is_free(&Vector3::z()));
-    // Without merging, each voxel's cluster is below the minimum share: all are dropped, and
-    // the result says so rather than pretending B blocks nothing for a reason.
+    // Without merging, most single-voxel clusters are below the minimum share: they are
+    // dropped, and the result says how many instead of pretending B blocks less for no reason.
     let config = ReasonerConfig {
         k: 1000,
         merge_angle_deg: 1e-9,
         ..ReasonerConfig::default()
     };
     let n = reason(&a, &[&b], &config).unwrap().neighbours.remove(0);
-    assert!(n.clusters.is_empty());
-    assert_eq!(n.dropped_clusters + n.merged_clusters, n.normals.clustered);
+    assert!(n.dropped_clusters > 0);
+    assert!(n.clusters.iter().all(|c| c.weight >= 0.05));
 }
 
 #[test]
@@ -384,4 +384,66 @@ fn a_cup_diagonal_to_a_box_leaves_up_free() {
     assert!(n.is_free(&Vector3::z()));
     assert!(!n.is_free(&Vector3::new(1.0, 1.0, 0.0)));
     assert!(n.is_free(&Vector3::new(-1.0, -1.0, 0.0)));
+}
+
+/// Only the surfaces facing `viewpoint` (a depth camera's one-sided view).
+fn seen_from(shape: Shape, seed: u64, viewpoint: [f64; 3]) -> Vec<Point3<f64>> {
+    let sampling = Sampling {
+        viewpoint: Some(Point3::from(viewpoint)),
+        ..Sampling::new(12_000, seed)
+    };
+    sample(&shape, &sampling)
+}
+
+#[test]
+fn one_sided_views_hide_the_contacts_but_the_neighbours_surfaces_still_block() {
+    // Seen from the front and above: the faces between the cubes, the cubes' bottoms and the
+    // sphere's underside are not visible at all.
+    let camera = [0.0, -1.0, 1.0];
+    let a = seen_from(
+        Shape::Box {
+            center: Point3::new(0.0, 0.0, 0.03),
+            half_extents: Vector3::repeat(0.03),
+        },
+        51,
+        camera,
+    );
+    let b = seen_from(
+        Shape::Box {
+            center: Point3::new(0.07, 0.0, 0.03),
+            half_extents: Vector3::repeat(0.03),
+        },
+        52,
+        camera,
+    );
+    let table = seen_from(
+        Shape::Box {
+            center: Point3::new(0.0, 0.0, -0.005),
+            half_extents: Vector3::new(0.2, 0.15, 0.005),
+        },
+        53,
+        camera,
+    );
+    let r = run(&a, &[&b, &table]);
+    for n in &r.neighbours {
+        eprintln!("{}", describe(n));
+    }
+    assert_eq!(r.neighbours.len(), 2);
+    let (cube, support) = (&r.neighbours[0], &r.neighbours[1]);
+    assert!(!cube.is_free(&Vector3::x()) && cube.is_free(&-Vector3::x()));
+    assert!(!support.is_free(&-Vector3::z()));
+    assert!(r.is_free(&Vector3::z()) && r.is_free(&-Vector3::x()));
+    let sphere = seen_from(
+        Shape::Sphere {
+            center: Point3::new(0.0, 0.0, 0.05),
+            radius: 0.05,
+        },
+        54,
+        camera,
+    );
+    let r = run(&sphere, &[&table]);
+    let n = only(&r);
+    eprintln!("{}", describe(n));
+    assert!(!n.is_free(&-Vector3::z()) && n.is_free(&Vector3::z()));
+    assert!(n.normals.from_neighbour > 0);
 }

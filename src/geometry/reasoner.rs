@@ -168,7 +168,10 @@ pub struct NormalStats {
     pub not_flat: usize,
     /// Normal more than `facing_angle_deg` away from the direction towards B.
     pub not_facing: usize,
-    /// Normals that were clustered.
+    /// Of the voxels above, those that took B's surface normal instead (see
+    /// `docs/geometry.md`, one-sided views).
+    pub from_neighbour: usize,
+    /// Normals that were clustered (A's own plus those from B).
     pub clustered: usize,
 }
 
@@ -367,6 +370,7 @@ fn reason_one(
     };
     let facing = Facing {
         b_grid: &b_grid,
+        a_grid: main.grid,
         a_centroid: main.centroid,
         fit,
         reference_radius: config.reference_radius,
@@ -386,8 +390,14 @@ fn reason_one(
             continue;
         }
         close_voxels.push(*a);
-        let n = match pca_normal(main.grid, a, &fit) {
-            Ok(n) => n,
+        let own = match pca_normal(main.grid, a, &fit) {
+            Ok(n) => {
+                let oriented = facing.orient(a, n, &b[b_index], d);
+                if oriented.is_none() {
+                    stats.not_facing += 1;
+                }
+                oriented
+            }
             Err(why) => {
                 match why {
                     NormalRejection::TooFewPoints => stats.too_few_points += 1,
@@ -395,12 +405,17 @@ fn reason_one(
                     NormalRejection::Ambiguous => stats.ambiguous += 1,
                     NormalRejection::NotFlat => stats.not_flat += 1,
                 }
-                continue;
+                None
             }
         };
-        match facing.orient(a, n, &b[b_index], d) {
+        match own {
             Some(n) => normals.push(n),
-            None => stats.not_facing += 1,
+            None => {
+                if let Some(n) = facing.borrow_from_b(a, &b[b_index]) {
+                    stats.from_neighbour += 1;
+                    normals.push(n);
+                }
+            }
         }
     }
     stats.clustered = normals.len();
@@ -422,6 +437,7 @@ fn reason_one(
 /// What the facing test needs to know about B and the configuration.
 struct Facing<'a> {
     b_grid: &'a PointGrid,
+    a_grid: &'a PointGrid,
     a_centroid: Vector3<f64>,
     fit: PlaneFit,
     reference_radius: f64,
@@ -471,6 +487,36 @@ impl Facing<'_> {
             return None;
         }
         Some(if cos >= 0.0 { n } else { -n })
+    }
+
+    /// For a close voxel `a` without a usable B-facing normal of its own: B's surface normal at
+    /// `b` (B's voxel nearest to `a`), when A lies squarely in front of that surface — the
+    /// direction from `b` to the centroid of A's voxels within `reference_radius` of `a` is
+    /// within the facing angle of it. The blocked direction is then into B's surface.
+    ///
+    /// This is what a one-sided view needs: a cube on a table seen from the front shows no
+    /// bottom face, but the table's top, right below the cube's front face, says "down".
+    fn borrow_from_b(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<Unit<Vector3<f64>>> {
+        let b_normal = pca_normal(self.b_grid, b, &self.fit).ok()?;
+        let mut sum = Vector3::zeros();
+        let mut count = 0usize;
+        self.a_grid
+            .for_each_within(a, self.reference_radius, |_, q| {
+                sum += q.coords;
+                count += 1;
+            });
+        if count == 0 {
+            return None;
+        }
+        let from_b = sum / count as f64 - b.coords;
+        if from_b.norm() < self.voxel {
+            return None;
+        }
+        let cos = b_normal.dot(&from_b.normalize());
+        if cos.abs() < self.cos_facing {
+            return None;
+        }
+        Some(if cos > 0.0 { -b_normal } else { b_normal })
     }
 }
 
