@@ -220,17 +220,17 @@ pub fn render_svg(
         };
         let _ = writeln!(
             s,
-            r#"<text x="{MARGIN:.1}" y="{y:.1}" fill="{BLOCKED}">{}: {:.3} m away, {} close voxels, {} clusters merged, {} dropped</text><text x="{:.1}" y="{:.1}" fill="{BLOCKED}">blocks {blocked}</text>"#,
+            r#"<text x="{MARGIN:.1}" y="{y:.1}" fill="{BLOCKED}">{}: {:.3} m away, {} close voxels; clusters: {} kept, {} merged, {} dropped</text><text x="{:.1}" y="{:.1}" fill="{BLOCKED}">blocks {blocked}</text>"#,
             escape(name),
             n.distance,
             n.close_voxels.len(),
+            n.clusters.len(),
             n.merged_clusters,
             n.dropped_clusters,
             MARGIN + 16.0,
             y + LINE,
         );
-        y += LINE;
-        y += LINE;
+        y += 2.0 * LINE;
     }
     let free = match best {
         Some(b) => format!(
