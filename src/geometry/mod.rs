@@ -5,7 +5,7 @@
 //! would run into B. Steps (details and definitions in `docs/geometry.md`):
 //!
 //! 1. [`voxel_downsample`] every object (7.5 mm voxels, as LCCP).
-//! 2. The exact [`histogram`] of all A–B voxel distances (20 bins over `[min, max]`).
+//! 2. The exact [`histogram()`] of all A–B voxel distances (20 bins over `[min, max]`).
 //! 3. The *close* voxels of A: those whose distance to the nearest B voxel lies in the bins
 //!    strictly below the histogram's first maximum, capped at `min + contact_band`.
 //! 4. Their normals by PCA with one outlier refit ([`normals::pca_normal`]; edges and corners
