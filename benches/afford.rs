@@ -1,11 +1,12 @@
-//! The affordance engine: `--all` on generated scenes of 100 to 100,000 objects (34 actions),
-//! and single queries on the paper's scenes.
+//! The affordance engine with the shipped ontology (34 actions): `--all` on generated scenes of
+//! 100 to 100,000 objects, and single queries on the paper's scenes.
 //!
 //! Run: `cargo bench --bench afford`.
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use secc::Ontology;
 use secc::afford::{Engine, Query};
 use secc::scene::generate;
 
@@ -13,8 +14,7 @@ use secc::scene::generate;
 mod support;
 
 fn all_mains(c: &mut Criterion) {
-    let ontology = support::bench_ontology();
-    let engine = Engine::new(&ontology).expect("the bench ontology prepares");
+    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
     let mut group = c.benchmark_group("afford_all_mains");
     for objects in [100, 1_000, 10_000, 100_000] {
         let scene = generate::scene(objects).expect("generated scenes are valid");
@@ -33,8 +33,7 @@ fn all_mains(c: &mut Criterion) {
 }
 
 fn single_query(c: &mut Criterion) {
-    let ontology = support::paper_ontology();
-    let engine = Engine::new(&ontology).expect("the paper ontology prepares");
+    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
     let scene2 = support::example_scene("scene2");
     let given = Query::main("apple")
         .with_primary("yellow_pedestal")
@@ -59,7 +58,7 @@ fn single_query(c: &mut Criterion) {
     });
     group.bench_function("prepare_engine", |b| {
         b.iter(|| {
-            Engine::new(black_box(&ontology))
+            Engine::new(black_box(Ontology::builtin()))
                 .expect("prepares")
                 .ontology()
                 .actions

@@ -1,12 +1,13 @@
-//! The affordance engine on hand-built ontologies: Table 2, the layers one by one, knowledge,
-//! binding search, errors and JSON.
+//! The affordance engine: Table 2 and the paper's actions on the shipped ontology, and small
+//! hand-built ontologies for the layers one by one, knowledge, binding search, errors and JSON.
 
 mod support;
 
 use secc::afford::{
     AffordError, Denial, Engine, Outcome, Query, Stage, VerdictKind, afford, afford_one,
 };
-use secc::ontology::{ActionId, Ontology, Primitive, Relation, Topology, Transform};
+use secc::generated::{ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY};
+use secc::ontology::{ActionId, Ontology, Primitive, Relation, RoleRef, Topology, Transform};
 use secc::scene::Scene;
 use support::*;
 
@@ -31,7 +32,7 @@ fn verdict_of(
 
 #[test]
 fn table2_is_reproduced_cell_by_cell() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let engine = Engine::new(&ontology).expect("the paper ontology prepares");
     let (columns, rows) = table2();
     assert_eq!(columns.len(), 5);
@@ -73,7 +74,7 @@ fn table2_is_reproduced_cell_by_cell() {
 
 #[test]
 fn cut_is_denied_at_layer_2_when_the_apple_has_a_neighbour() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let query = Query::main("apple").with_primary("green_plate");
     let (kind, reason) = verdict_of(&ontology, &scene2, &query, "cut");
@@ -87,7 +88,7 @@ fn cut_is_denied_at_layer_2_when_the_apple_has_a_neighbour() {
 
 #[test]
 fn cut_binds_the_board_itself_when_no_primary_is_given() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene3 = example_scene("scene3");
     let action = ontology
         .action_named("scissor_cut")
@@ -95,7 +96,7 @@ fn cut_binds_the_board_itself_when_no_primary_is_given() {
         .id;
     let v = afford_one(&ontology, &scene3, &Query::main("orange"), action).expect("a valid query");
     assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
-    let primary = v.binding().get(PRIMARY).map(|o| scene3.id(o));
+    let primary = v.binding().get(ROLE_PRIMARY).map(|o| scene3.id(o));
     assert_eq!(
         primary,
         Some("board"),
@@ -105,7 +106,7 @@ fn cut_binds_the_board_itself_when_no_primary_is_given() {
 
 #[test]
 fn a_given_primary_is_used_even_when_the_action_wants_another() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene1 = example_scene("scene1");
     let (kind, reason) = verdict_of(
         &ontology,
@@ -122,7 +123,7 @@ fn a_given_primary_is_used_even_when_the_action_wants_another() {
 
 #[test]
 fn push_is_denied_for_a_tower_and_says_which_object_is_on_top() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let (kind, reason) = verdict_of(&ontology, &scene2, &Query::main("yellow_pedestal"), "push");
     assert_eq!(kind, VerdictKind::Denied);
@@ -135,7 +136,7 @@ fn push_is_denied_for_a_tower_and_says_which_object_is_on_top() {
 
 #[test]
 fn the_table_has_no_support_so_push_fails_at_binding() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let empty = scene(r#"{"name": "empty", "objects": [{"id": "table"}]}"#);
     let action = ontology.action_named("push").expect("push").id;
     let v = afford_one(&ontology, &empty, &Query::main("table"), action).expect("a valid query");
@@ -148,7 +149,7 @@ fn the_table_has_no_support_so_push_fails_at_binding() {
 
 #[test]
 fn an_empty_table_has_no_primary_to_offer() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let table =
         scene(r#"{"name": "t", "objects": [{"id": "table"}, {"id": "apple", "on": "table"}]}"#);
     let (kind, reason) = verdict_of(&ontology, &table, &Query::main("apple"), "push apart");
@@ -174,7 +175,7 @@ fn an_empty_table_has_no_primary_to_offer() {
 
 #[test]
 fn a_stack_of_three_blocks() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let stack = scene(
         r#"{"name": "stack", "objects": [{"id": "table"}, {"id": "b1", "on": "table"},
             {"id": "b2", "on": "b1"}, {"id": "b3", "on": "b2"}]}"#,
@@ -205,7 +206,7 @@ fn a_stack_of_three_blocks() {
 
 #[test]
 fn an_object_boxed_in_by_neighbours() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let boxed = scene(
         r#"{"name": "boxed", "objects": [{"id": "table"}, {"id": "left", "on": "table"},
             {"id": "middle", "on": "table"}, {"id": "right", "on": "table"}, {"id": "far", "on": "table"}],
@@ -220,7 +221,10 @@ fn an_object_boxed_in_by_neighbours() {
     let action = ontology.action_named("push apart").expect("push apart").id;
     let v = afford_one(&ontology, &boxed, &middle, action).expect("a valid query");
     assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
-    assert_eq!(v.binding().get(PRIMARY).map(|o| boxed.id(o)), Some("left"));
+    assert_eq!(
+        v.binding().get(ROLE_PRIMARY).map(|o| boxed.id(o)),
+        Some("left")
+    );
     // Push together wants main single: middle is not.
     assert_eq!(
         kind("push together", &middle.clone().with_secondary("right")),
@@ -240,7 +244,7 @@ const KITCHEN: &str = r#"{"name": "kitchen", "objects": [
 
 #[test]
 fn stir_is_decided_once_the_scene_says_what_is_liquid() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let kitchen = scene(KITCHEN);
     let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("water"), "stir");
     assert_eq!(kind, VerdictKind::Permitted, "{reason}");
@@ -268,7 +272,7 @@ fn stir_is_decided_once_the_scene_says_what_is_liquid() {
 
 #[test]
 fn unknown_wins_over_layer_denials_as_table_2_prints_it() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene3 = example_scene("scene3");
     // The orange is single, stir permits only neighbour, yet Table 2 prints n.
     let (kind, reason) = verdict_of(&ontology, &scene3, &Query::main("orange"), "stir");
@@ -281,7 +285,7 @@ fn unknown_wins_over_layer_denials_as_table_2_prints_it() {
 
 #[test]
 fn layer_3_binds_every_primitive_to_an_object() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let query = Query::main("apple")
         .with_primary("yellow_pedestal")
@@ -298,27 +302,34 @@ fn layer_3_binds_every_primitive_to_an_object() {
         vec![
             (
                 Primitive::Move {
-                    object: r(MAIN),
+                    object: RoleRef::Role(ROLE_MAIN),
                     transform: Transform::Approach
                 },
                 Some("apple")
             ),
-            (Primitive::Grasp(r(MAIN)), Some("apple")),
+            (Primitive::Grasp(RoleRef::Role(ROLE_MAIN)), Some("apple")),
             (
                 Primitive::Move {
-                    object: r(MAIN),
+                    object: RoleRef::Role(ROLE_MAIN),
                     transform: Transform::Lift
                 },
                 Some("apple")
             ),
             (
                 Primitive::Move {
-                    object: r(SECONDARY),
+                    object: RoleRef::Role(ROLE_SECONDARY),
                     transform: Transform::PlaceOnTop
                 },
                 Some("blue_plate")
             ),
-            (Primitive::Release(r(MAIN)), Some("apple")),
+            (Primitive::Release(RoleRef::Role(ROLE_MAIN)), Some("apple")),
+            (
+                Primitive::Move {
+                    object: RoleRef::Role(ROLE_MAIN),
+                    transform: Transform::Retreat,
+                },
+                Some("apple"),
+            ),
             (Primitive::Home, None),
         ]
     );
@@ -330,7 +341,7 @@ fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
     // the secondary from the jar's neighbourhood in a fixed order: the green plate carries a
     // tower (the apple does not touch the table), the table has no support (towers), the apple
     // is the first that passes.
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let action = ontology.action_named("put on top").expect("put on top").id;
     let v = afford_one(&ontology, &scene2, &Query::main("jar"), action).expect("a valid query");
@@ -343,24 +354,27 @@ fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
 
 #[test]
 fn pour_binds_the_load_resting_in_the_main() {
-    let ontology = bench_ontology();
+    let ontology = Ontology::builtin().clone();
     let kitchen = scene(
         r#"{"name": "pour", "objects": [{"id": "table"},
-            {"id": "jug", "on": "table", "attributes": []},
+            {"id": "jug", "on": "table", "attributes": ["container"]},
             {"id": "milk", "on": "jug", "attributes": ["liquid"]},
-            {"id": "bowl", "on": "table", "attributes": ["container"]}]}"#,
+            {"id": "bowl", "on": "table", "attributes": ["container"]},
+            {"id": "tray", "on": "table"}]}"#,
     );
+    // The shipped pour also puts the jug down on a secondary at the end (the recorded SEC).
     let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("jug"), "pour");
     assert_eq!(kind, VerdictKind::Permitted, "{reason}");
     assert_eq!(
         reason,
-        "pour: permitted with main `jug`, load `milk`, support(load) `jug`, container `bowl`"
+        "pour: permitted with main `jug`, support(main) `table`, primary `table`, load `milk`, \
+         support(load) `jug`, container `bowl`, secondary `tray`"
     );
 }
 
 #[test]
 fn engine_errors_name_the_problem() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene1 = example_scene("scene1");
     let err = afford(&ontology, &scene1, &Query::main("cupp")).expect_err("an unknown id");
     assert!(
@@ -392,7 +406,7 @@ fn engine_errors_name_the_problem() {
         .expect_err("no action 99");
     assert_eq!(
         err.to_string(),
-        "the ontology has 29 actions, there is no action 99"
+        "the ontology has 34 actions, there is no action 99"
     );
 }
 
@@ -439,7 +453,7 @@ fn a_role_absent_at_the_start_is_not_bound() {
 
 #[test]
 fn all_mains_answers_every_object() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let engine = Engine::new(&ontology).expect("prepares");
     let reports: Vec<_> = engine.afford_all_mains(&scene2).expect("valid").collect();
@@ -460,7 +474,7 @@ fn all_mains_answers_every_object() {
 #[test]
 fn generated_scenes_are_answered_the_same_for_every_table() {
     // Every table of a generated scene has the same layout, so each main's verdicts repeat.
-    let ontology = bench_ontology();
+    let ontology = Ontology::builtin().clone();
     let engine = Engine::new(&ontology).expect("prepares");
     let per_table = secc::scene::generate::OBJECTS_PER_TABLE;
     let scene = secc::scene::generate::scene(3 * per_table).expect("generated scenes are valid");
@@ -486,7 +500,7 @@ fn generated_scenes_are_answered_the_same_for_every_table() {
 
 #[test]
 fn report_json_snapshot() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let engine = Engine::new(&ontology).expect("prepares");
     let query = Query::main("apple")
@@ -524,7 +538,7 @@ fn topologies_of_the_paper_scenes() {
 
 #[test]
 fn outcome_is_structured_data() {
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let action = ontology.action_named("cut").expect("cut").id;
     let v = afford_one(
@@ -601,7 +615,7 @@ fn roles_joined_by_equality_may_share_an_object() {
 
 #[test]
 fn verdicts_and_json_are_deterministic() {
-    let ontology = bench_ontology();
+    let ontology = Ontology::builtin().clone();
     let scene = secc::scene::generate::scene(200).expect("valid");
     let json = || {
         let engine = Engine::new(&ontology).expect("prepares");
@@ -616,7 +630,7 @@ fn verdicts_and_json_are_deterministic() {
 #[test]
 fn table_2_as_text() {
     // The rendering the CLI prints; the cells are checked against table2.tsv above.
-    let ontology = paper_ontology();
+    let ontology = Ontology::builtin().clone();
     let engine = Engine::new(&ontology).expect("prepares");
     let (columns, _) = table2();
     let scenes: Vec<Scene> = columns.iter().map(|c| example_scene(&c.scene)).collect();

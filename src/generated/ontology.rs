@@ -1277,28 +1277,29 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(31),
         ident: B("pour"),
         name: B("pour"),
-        doc: B("Pick up the main, which holds the load, pour the load into the container and put the main\ndown on the secondary (the recorded SEC)."),
+        doc: B("Pick up the main, which holds the load, pour the load into the container and put the main\ndown on the secondary (the recorded SEC). Touching relations cannot tell a jug holding milk\nfrom a pedestal holding a jar: the main must be known to be a container."),
         category: B("load_and_container"),
         subcategory: B("unloading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_LOAD, ROLE_CONTAINER, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 570 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 571 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 572 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 573 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 574 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 571 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 572 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 573 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 574 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 575 },
             ]),
             keyframes: 7,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 576 },
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 576 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 577 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 577 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 577 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 579 },
         ]),
         needs: B(&[
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 580 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1311,32 +1312,33 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 566,
+        line: 567,
     },
     // drop
     Action {
         id: ActionId(32),
         ident: B("drop"),
         name: B("drop"),
-        doc: B("Hold the main over the container and let the load drop from it."),
+        doc: B("Hold the main over the container and let the load drop from it. The container must be known\nto be one: any object nearby could be bound to the role otherwise."),
         category: B("load_and_container"),
         subcategory: B("unloading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 588 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 589 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 590 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 592 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 593 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 594 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 592 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 596 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 593 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 598 },
         ]),
         needs: B(&[
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 599 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1348,7 +1350,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 584,
+        line: 588,
     },
     // pipetting
     Action {
@@ -1361,20 +1363,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 604 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 605 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 606 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 610 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 611 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 612 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 608 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 614 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 609 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 615 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 610 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 616 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1386,7 +1388,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 600,
+        line: 606,
     },
 ];
 
