@@ -276,3 +276,93 @@ fn graph_prints_dot_with_support_arrows() {
     );
     assert!(dot.contains("\"apple\" -- \"yellow_pedestal\";"), "{dot}");
 }
+
+/// A labelled PCD of the paper's Fig. 6: two 6 cm cubes 1 cm apart on a table, in a temp dir.
+fn fig6_cloud() -> (std::path::PathBuf, std::path::PathBuf) {
+    use nalgebra::{Point3, Vector3};
+    use secc::geometry::synth::{Sampling, Shape, sample};
+    let boxes = [
+        (1u32, [0.0, 0.0, 0.03], [0.03; 3]),
+        (2, [0.07, 0.0, 0.03], [0.03; 3]),
+        (3, [0.0, 0.0, -0.005], [0.2, 0.15, 0.005]),
+    ];
+    let mut cloud = secc::cloud::LabelledCloud {
+        points: Vec::new(),
+        labels: Vec::new(),
+        colors: None,
+        skipped_non_finite: 0,
+    };
+    for (label, center, half) in boxes {
+        let shape = Shape::Box {
+            center: Point3::from(center),
+            half_extents: Vector3::from(half),
+        };
+        for p in sample(&shape, &Sampling::new(4000, u64::from(label))) {
+            cloud.points.push(p);
+            cloud.labels.push(label);
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("secc-reason-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let pcd = dir.join("fig6.pcd");
+    std::fs::write(
+        &pcd,
+        secc::cloud::write_pcd(&cloud, secc::cloud::PcdData::BinaryCompressed),
+    )
+    .expect("write");
+    let labels = dir.join("fig6.labels.json");
+    std::fs::write(
+        &labels,
+        r#"{"1": "green_cube", "2": "blue_cube", "3": "table"}"#,
+    )
+    .expect("write");
+    (pcd, labels)
+}
+
+#[test]
+fn reason_on_a_cloud_finds_the_blocked_side() {
+    let (pcd, labels) = fig6_cloud();
+    let svg = pcd.with_extension("svg");
+    let (pcd, labels, svg) = (
+        pcd.display().to_string(),
+        labels.display().to_string(),
+        svg.display().to_string(),
+    );
+    let o = secc(&[
+        "reason",
+        &pcd,
+        "--labels",
+        &labels,
+        "--main",
+        "green_cube",
+        "--format",
+        "json",
+        "--svg",
+        &svg,
+    ]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(doc["main"], "green_cube");
+    let cube = doc["neighbours"]
+        .as_array()
+        .and_then(|n| n.iter().find(|n| n["id"] == "blue_cube"))
+        .expect("blue cube");
+    let d = &cube["clusters"][0]["direction"];
+    let x = d[0].as_f64().expect("x");
+    // Blocked towards the other cube (+x) within 10 degrees.
+    assert!(x > 10f64.to_radians().cos(), "{d}");
+    assert!((cube["distance"].as_f64().expect("distance") - 0.01).abs() < 0.005);
+    // With the cube beside it and the table below, up is the best free direction.
+    let up = doc["best_free"][2].as_f64().expect("best free");
+    assert!(up > 0.98, "{}", doc["best_free"]);
+    let picture = std::fs::read_to_string(&svg).expect("the SVG was written");
+    assert!(
+        picture.starts_with("<svg") || picture.starts_with("<?xml"),
+        "{}",
+        &picture[..40.min(picture.len())]
+    );
+
+    let unknown = secc(&["reason", &pcd, "--labels", &labels, "--main", "green_cub"]);
+    assert_eq!(code(&unknown), 2);
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("did you mean `green_cube`?"));
+}

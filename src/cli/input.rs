@@ -51,3 +51,80 @@ pub fn ontology(path: Option<&Path>) -> Result<std::borrow::Cow<'static, Ontolog
         }
     }
 }
+
+/// Options for reading point clouds, shared by every command that takes a scene.
+#[derive(clap::Args, Debug, Default)]
+pub struct CloudArgs {
+    /// Names for the labels of a point cloud: a JSON file `{"1": "apple", "2": "table"}`;
+    /// unnamed labels are called `label_<n>`.
+    #[arg(long)]
+    pub labels: Option<std::path::PathBuf>,
+    /// The PLY vertex property that holds the segment label.
+    #[arg(long)]
+    pub label_field: Option<String>,
+}
+
+/// `did you mean `x`?` or the list of ids.
+pub fn did_you_mean(word: &str, ids: &[&str]) -> String {
+    let best = ids
+        .iter()
+        .map(|id| (strsim::osa_distance(word, id), *id))
+        .filter(|(d, _)| *d <= (word.chars().count() / 3).max(1))
+        .min();
+    match best {
+        Some((_, id)) => format!("did you mean `{id}`?"),
+        None => format!("the objects are: {}", ids.join(", ")),
+    }
+}
+
+/// Whether a path names a point cloud (by its extension).
+pub fn is_cloud(path: &Path) -> bool {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    matches!(ext.as_deref(), Some("pcd" | "ply"))
+}
+
+/// Every object's id with its points.
+pub type ObjectPoints = Vec<(String, Vec<nalgebra::Point3<f64>>)>;
+
+/// The points of every object of a labelled cloud, named by `--labels`, in label order.
+pub fn object_points(path: &Path, args: &CloudArgs) -> Result<ObjectPoints, Exit> {
+    if !is_cloud(path) {
+        eprintln!(
+            "error: `{}` is not a point cloud: give a `.pcd` or `.ply` file",
+            path.display()
+        );
+        return Err(Exit::Usage);
+    }
+    let cloud = secc::cloud::read_path(path, args.label_field.as_deref()).map_err(|e| {
+        report(&e);
+        Exit::Usage
+    })?;
+    let names = match &args.labels {
+        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| {
+            report(&e);
+            Exit::Usage
+        })?,
+        None => secc::cloud::LabelNames::default(),
+    };
+    names
+        .check_segments(&cloud, &path.display().to_string())
+        .map_err(|e| {
+            report(&e);
+            Exit::Usage
+        })?;
+    if cloud.skipped_non_finite > 0 {
+        eprintln!(
+            "warning: `{}`: skipped {} point(s) with NaN or infinite coordinates",
+            path.display(),
+            cloud.skipped_non_finite
+        );
+    }
+    Ok(cloud
+        .segments()
+        .into_iter()
+        .map(|(label, points)| (names.name(label), points))
+        .collect())
+}

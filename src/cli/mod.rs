@@ -6,6 +6,7 @@ pub mod check;
 pub mod compile;
 pub mod graph;
 mod input;
+pub mod reason;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -47,6 +48,8 @@ pub enum Command {
     Afford(afford::Args),
     /// The touch graph of a scene, as DOT.
     Graph(graph::Args),
+    /// Free and blocked directions around an object (geometric reasoning on points).
+    Reason(reason::Args),
 }
 
 /// Runs a parsed command line.
@@ -56,5 +59,6 @@ pub fn run(cli: Cli) -> Exit {
         Command::Compile(args) => compile::run(&args),
         Command::Afford(args) => afford::run(&args),
         Command::Graph(args) => graph::run(&args),
+        Command::Reason(args) => reason::run(&args),
     }
 }

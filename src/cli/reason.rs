@@ -1,0 +1,190 @@
+//! `secc reason SCENE_OR_CLOUD --main ID`: the directions in which the main can be approached or
+//! moved, and what blocks the others (the paper's §2.3).
+
+use super::{Exit, input};
+use nalgebra::{Point3, Vector3};
+use secc::geometry::{ReasonerConfig, Reasoning, reason, render_svg};
+use serde_json::json;
+use std::path::PathBuf;
+
+/// Arguments of `secc reason`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A labelled point cloud (`.pcd`, `.ply`) or a scene file whose objects have shapes.
+    pub input: PathBuf,
+    /// The object whose free directions are wanted.
+    #[arg(long)]
+    pub main: String,
+    /// Only these neighbours (repeatable); default: every object within `--radius`.
+    #[arg(long = "other")]
+    pub others: Vec<String>,
+    /// How far from the main a neighbour is considered, in metres.
+    #[arg(long, default_value_t = ReasonerConfig::default().radius)]
+    pub radius: f64,
+    /// How to print the result.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Also draw the points and the directions (top and front views) into this SVG file.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Point-cloud options.
+    #[command(flatten)]
+    pub cloud: input::CloudArgs,
+}
+
+/// Output formats of `secc reason`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Readable text.
+    Text,
+    /// A JSON document.
+    Json,
+}
+
+/// Runs `secc reason`.
+pub fn run(args: &Args) -> Exit {
+    let objects = match input::object_points(&args.input, &args.cloud) {
+        Ok(o) => o,
+        Err(exit) => return exit,
+    };
+    let Some(main_index) = objects.iter().position(|(id, _)| *id == args.main) else {
+        let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
+        eprintln!(
+            "error: `{}` has no object `{}`",
+            args.input.display(),
+            args.main
+        );
+        eprintln!("  help: {}", input::did_you_mean(&args.main, &ids));
+        return Exit::Usage;
+    };
+    for other in &args.others {
+        if !objects.iter().any(|(id, _)| id == other) {
+            let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
+            eprintln!(
+                "error: `{}` has no object `{other}` (given as --other)",
+                args.input.display()
+            );
+            eprintln!("  help: {}", input::did_you_mean(other, &ids));
+            return Exit::Usage;
+        }
+    }
+    let main = &objects[main_index].1;
+    let others: Vec<(&str, &[Point3<f64>])> = objects
+        .iter()
+        .enumerate()
+        .filter(|(i, (id, _))| {
+            *i != main_index && (args.others.is_empty() || args.others.contains(id))
+        })
+        .map(|(_, (id, points))| (id.as_str(), points.as_slice()))
+        .collect();
+    let config = ReasonerConfig {
+        radius: args.radius,
+        ..ReasonerConfig::default()
+    };
+    let point_sets: Vec<&[Point3<f64>]> = others.iter().map(|(_, p)| *p).collect();
+    let reasoning = match reason(main, &point_sets, &config) {
+        Ok(r) => r,
+        Err(e) => {
+            input::report(&e);
+            return Exit::Usage;
+        }
+    };
+    if let Some(path) = &args.svg {
+        let svg = render_svg(main, &others, &reasoning, &args.main);
+        if let Err(e) = std::fs::write(path, svg) {
+            eprintln!("error: cannot write `{}`: {e}", path.display());
+            return Exit::Usage;
+        }
+    }
+    let names: Vec<&str> = others.iter().map(|(id, _)| *id).collect();
+    match args.format {
+        Format::Json => println!(
+            "{}",
+            serde_json::to_string_pretty(&to_json(&args.main, &names, &reasoning))
+                .unwrap_or_default()
+        ),
+        Format::Text => print!("{}", to_text(&args.main, &names, &reasoning)),
+    }
+    Exit::Success
+}
+
+const UP: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+
+/// Rounds to 4 decimals (0.1 mm, 0.0001 of a unit vector): stable, readable output.
+fn round(x: f64) -> f64 {
+    let r = (x * 1e4).round() / 1e4;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+fn vector(v: &Vector3<f64>) -> serde_json::Value {
+    json!([round(v.x), round(v.y), round(v.z)])
+}
+
+fn to_json(main: &str, names: &[&str], reasoning: &Reasoning) -> serde_json::Value {
+    let neighbours: Vec<_> = reasoning
+        .neighbours
+        .iter()
+        .map(|n| {
+            let clusters: Vec<_> = n
+                .clusters
+                .iter()
+                .map(|c| json!({"direction": vector(&c.direction), "weight": round(c.weight)}))
+                .collect();
+            json!({
+                "id": names.get(n.index).copied().unwrap_or("?"),
+                "distance": round(n.distance),
+                "clusters": clusters,
+                "dropped_clusters": n.dropped_clusters,
+                "free_fraction": round(n.free_fraction()),
+                "best_free": n.best_free(&UP).map(|d| vector(&d)),
+            })
+        })
+        .collect();
+    json!({
+        "main": main,
+        "free_fraction": round(reasoning.free_fraction()),
+        "best_free": reasoning.best_free(&UP).map(|d| vector(&d)),
+        "blocked_half_angle_deg": reasoning.blocked_half_angle_deg,
+        "neighbours": neighbours,
+    })
+}
+
+fn text_vector(v: &Vector3<f64>) -> String {
+    format!("({:+.3}, {:+.3}, {:+.3})", v.x, v.y, v.z)
+}
+
+fn to_text(main: &str, names: &[&str], reasoning: &Reasoning) -> String {
+    let best =
+        |b: Option<nalgebra::Unit<Vector3<f64>>>| b.map_or("none".to_string(), |d| text_vector(&d));
+    let mut out = format!(
+        "{main}: {:.1}% of directions free, best free direction (closest to up) {}\n",
+        100.0 * reasoning.free_fraction(),
+        best(reasoning.best_free(&UP))
+    );
+    if reasoning.neighbours.is_empty() {
+        out.push_str("  no neighbour within the radius\n");
+    }
+    for n in &reasoning.neighbours {
+        let id = names.get(n.index).copied().unwrap_or("?");
+        out.push_str(&format!(
+            "  {id}: {:.4} m away, {:.1}% free, best free {}\n",
+            n.distance,
+            100.0 * n.free_fraction(),
+            best(n.best_free(&UP))
+        ));
+        for c in &n.clusters {
+            out.push_str(&format!(
+                "    blocked towards {} (weight {:.2})\n",
+                text_vector(&c.direction),
+                c.weight
+            ));
+        }
+        if n.dropped_clusters > 0 {
+            out.push_str(&format!(
+                "    ({} small cluster(s) dropped)\n",
+                n.dropped_clusters
+            ));
+        }
+    }
+    out
+}
