@@ -1048,7 +1048,8 @@ impl<'a> ActionCheck<'a> {
             };
             let cell_span = ast_row.cells.first().map_or(ast_row.span, |c| c.span);
             let (a, b) = (classes.find(row.a), classes.find(row.b));
-            let row_text = format!("{} {}", ast_row.a.text(), ast_row.b.text());
+            // Only on the error paths: most rows agree with the constraints.
+            let row_text = || format!("{} {}", ast_row.a.text(), ast_row.b.text());
             if first == Cell::N
                 && (classes.same(a, support_of(b)) || classes.same(b, support_of(a)))
             {
@@ -1057,7 +1058,7 @@ impl<'a> ActionCheck<'a> {
                     .find(|l| l.constraint.relation == Relation::Same)
                 {
                     self.report(CheckError::RequireContradictsSec {
-                        row: row_text.clone(),
+                        row: row_text(),
                         constraint: self.constraint_text(&l.constraint),
                         cell: span(cell_span),
                         span: span(l.span),
@@ -1077,7 +1078,7 @@ impl<'a> ActionCheck<'a> {
                 if (first == Cell::T) != c.holds {
                     let want = if c.holds { 'T' } else { 'N' };
                     self.report(CheckError::RequireContradictsSec {
-                        row: row_text.clone(),
+                        row: row_text(),
                         constraint: self.constraint_text(&l.constraint),
                         cell: span(cell_span),
                         span: span(l.span),

@@ -2,13 +2,15 @@
 
 use crate::ontology::RoleId;
 use crate::syntax::ast::Span;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// Every declared name by kind (`role`, `property`, `category`, `action`, `display name`), with
 /// its declaration index within the kind and where it stands.
 #[derive(Default)]
 pub(super) struct Names {
     by_kind: BTreeMap<&'static str, BTreeMap<String, (usize, usize, Span)>>,
+    /// Roles again, hashed: the checker looks one up for every role reference.
+    roles: HashMap<String, RoleId>,
     derived: Vec<String>,
 }
 
@@ -27,6 +29,10 @@ impl Names {
         }
         let index = table.len();
         table.insert(name.to_string(), (index, file, span));
+        if kind == "role" {
+            let id = RoleId(u32::try_from(index).unwrap_or(u32::MAX));
+            self.roles.insert(name.to_string(), id);
+        }
         None
     }
 
@@ -42,9 +48,7 @@ impl Names {
 
     /// A role's id.
     pub(super) fn role(&self, name: &str) -> Option<RoleId> {
-        self.index("role", name)
-            .and_then(|i| u32::try_from(i).ok())
-            .map(RoleId)
+        self.roles.get(name).copied()
     }
 
     /// Whether a name is a derived role.
