@@ -10,11 +10,19 @@ mod error;
 pub mod generate;
 mod graph;
 mod parse;
+mod shape;
 
 use std::path::Path;
 
+use nalgebra::Isometry3;
+
 pub use error::SceneError;
 pub use graph::{Contact, TouchGraph};
+pub use shape::Shape;
+
+/// Contacts are derived between shapes at most this far apart (metres) unless the file sets
+/// `tolerance`.
+pub const DEFAULT_TOLERANCE: f64 = 0.005;
 
 /// Index of an object in [`Scene::objects`] (file order); also its node index in the graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -46,7 +54,7 @@ pub struct Attribute {
 }
 
 /// An object of the scene.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// Its id, unique in the scene.
     pub id: String,
@@ -55,6 +63,11 @@ pub struct Object {
     /// Its known properties. `Some` means the list is complete (a property absent from it is
     /// known not to hold); `None` means the scene says nothing about this object's properties.
     pub attributes: Option<Vec<Attribute>>,
+    /// Its shape in its own frame, if the scene gives geometry.
+    pub shape: Option<Shape>,
+    /// Where it is: the transform from its frame to the scene's (metres, +z up); given with
+    /// `shape`.
+    pub pose: Option<Isometry3<f64>>,
     /// Where its `{` was written.
     pub at: Location,
 }
@@ -78,6 +91,8 @@ pub struct Scene {
     /// Object indices sorted by id, for binary search.
     by_id: Vec<ObjectIndex>,
     graph: TouchGraph,
+    /// Distance (metres) under which shapes touch.
+    tolerance: f64,
 }
 
 impl Scene {
@@ -101,6 +116,7 @@ impl Scene {
             by_id,
             graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
             name: parts.name,
+            tolerance: parts.tolerance,
             file: file_name.to_string(),
             objects: parts.objects,
         })
@@ -174,6 +190,24 @@ impl Scene {
     /// order.
     pub fn neighbours(&self, object: ObjectIndex) -> &[ObjectIndex] {
         self.graph.neighbours(object)
+    }
+
+    /// An object's shape and pose, if the scene gives geometry.
+    pub fn geometry(&self, object: ObjectIndex) -> Option<(&Shape, &Isometry3<f64>)> {
+        let o = &self.objects[object.get()];
+        o.shape.as_ref().zip(o.pose.as_ref())
+    }
+
+    /// Whether every object has a shape and a pose (and there is at least one object): then the
+    /// touch graph was derived from, or checked against, the shapes.
+    pub fn has_geometry(&self) -> bool {
+        !self.objects.is_empty() && self.indices().all(|o| self.geometry(o).is_some())
+    }
+
+    /// The distance (metres) within which two shapes touch: the file's `tolerance`, else
+    /// [`DEFAULT_TOLERANCE`].
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     /// The touch graph.

@@ -19,6 +19,7 @@ pub(super) struct Parts {
     pub objects: Vec<Object>,
     pub supports: Vec<Option<ObjectIndex>>,
     pub contacts: Vec<(ObjectIndex, ObjectIndex)>,
+    pub tolerance: f64,
 }
 
 const ROOT_FIELDS: [&str; 3] = ["name", "objects", "touches"];
@@ -160,6 +161,7 @@ impl<'t> Ctx<'t> {
             objects: declared.into_iter().map(|d| d.object).collect(),
             supports,
             contacts,
+            tolerance: super::DEFAULT_TOLERANCE,
         })
     }
 
@@ -218,6 +220,8 @@ impl<'t> Ctx<'t> {
                 id: id.to_string(),
                 name,
                 attributes,
+                shape: None,
+                pose: None,
                 at: self.loc(obj.range.start),
             },
             id_offset: id_value.range().start,
