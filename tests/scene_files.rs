@@ -239,22 +239,18 @@ fn wrong_types_missing_and_unknown_fields() {
 }
 
 #[test]
-fn unknown_fields_get_help_and_shape_is_not_silently_ignored() {
+fn unknown_fields_get_help() {
     let help = |json: &str| match Scene::from_json_str(json, "s.json") {
         Err(SceneError::UnknownField { help, .. }) => help,
         other => panic!("expected an unknown field, got {other:?}"),
     };
     assert_eq!(
         help(r#"{"name": "s", "objects": [{"id": "a", "oon": "b"}]}"#),
-        "did you mean `on`? the fields here are `id`, `name`, `on`, `attributes`"
+        "did you mean `on`? the fields here are `id`, `name`, `on`, `attributes`, `shape`, `pose`"
     );
     assert_eq!(
-        help(r#"{"name": "s", "objects": [{"id": "a", "shape": {"box": [1, 1, 1]}}]}"#),
-        "`shape` (object geometry (box, sphere, cylinder, convex hull)) is not supported by this version of secc yet; remove it"
-    );
-    assert!(
-        help(r#"{"name": "s", "objects": [{"id": "a", "pose": {}}]}"#)
-            .starts_with("`pose` (object pose")
+        help(r#"{"name": "s", "objects": [{"id": "a", "shape": {"spere": 0.1}}]}"#),
+        "did you mean `sphere`? the fields here are `box`, `sphere`, `cylinder`, `hull`"
     );
 }
 

@@ -343,4 +343,198 @@ pub enum SceneError {
         /// The attribute.
         attribute: String,
     },
+
+    /// A number is out of range: a size that is not positive, a coordinate that is not finite.
+    #[error("{file}:{line}:{column}: bad number `{value}` at `{path}`: expected {expected}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::bad_number), help("write {expected}"))
+    )]
+    BadNumber {
+        /// The file.
+        file: String,
+        /// Line of the number.
+        line: usize,
+        /// Column of the number.
+        column: usize,
+        /// JSON path of the number.
+        path: String,
+        /// The number as written.
+        value: String,
+        /// What is allowed, e.g. `a length > 0 in metres`.
+        expected: &'static str,
+    },
+
+    /// An array of numbers has the wrong length.
+    #[error("{file}:{line}:{column}: expected {expected} at `{path}`, found {len} values")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::wrong_length), help("write {expected}"))
+    )]
+    WrongLength {
+        /// The file.
+        file: String,
+        /// Line of the array.
+        line: usize,
+        /// Column of the array.
+        column: usize,
+        /// JSON path of the array.
+        path: String,
+        /// What is wanted, e.g. `3 numbers [x, y, z]`.
+        expected: &'static str,
+        /// How many values it has.
+        len: usize,
+    },
+
+    /// A `shape` names no kind or several.
+    #[error("{file}:{line}:{column}: a shape names {count} kinds at `{path}`, expected 1")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::shape_kind),
+            help(
+                "write exactly one of `{{\"box\": [hx, hy, hz]}}`, `{{\"sphere\": r}}`, `{{\"cylinder\": {{\"radius\": r, \"half_height\": h}}}}`, `{{\"hull\": [[x, y, z], ...]}}`"
+            )
+        )
+    )]
+    ShapeKindCount {
+        /// The file.
+        file: String,
+        /// Line of the shape.
+        line: usize,
+        /// Column of the shape.
+        column: usize,
+        /// JSON path of the shape.
+        path: String,
+        /// How many kinds it names.
+        count: usize,
+    },
+
+    /// An orientation is not a unit quaternion.
+    #[error(
+        "{file}:{line}:{column}: orientation at `{path}` has norm {norm}, expected a unit quaternion [w, x, y, z]"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::bad_quaternion),
+            help(
+                "write [w, x, y, z] with w first and w² + x² + y² + z² = 1 (within 1e-3); [1, 0, 0, 0] is no rotation"
+            )
+        )
+    )]
+    BadQuaternion {
+        /// The file.
+        file: String,
+        /// Line of the orientation.
+        line: usize,
+        /// Column of the orientation.
+        column: usize,
+        /// JSON path of the orientation.
+        path: String,
+        /// Its norm, rounded for the message.
+        norm: String,
+    },
+
+    /// A convex hull has too few points, or all of them lie in one plane.
+    #[error("{file}:{line}:{column}: degenerate hull at `{path}`: {reason}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::degenerate_hull),
+            help(
+                "a hull needs at least 4 points that are not all in one plane (it must enclose a volume)"
+            )
+        )
+    )]
+    DegenerateHull {
+        /// The file.
+        file: String,
+        /// Line of the hull.
+        line: usize,
+        /// Column of the hull.
+        column: usize,
+        /// JSON path of the hull.
+        path: String,
+        /// What is wrong, e.g. `3 points`.
+        reason: String,
+    },
+
+    /// Some objects have geometry and this one has not (or it has a shape and no pose, or the
+    /// reverse).
+    #[error("{file}:{line}:{column}: missing `{field}` in `{path}`: {why}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::missing_geometry),
+            help(
+                "give every object both a `shape` and a `pose`, or give none any (a symbolic scene)"
+            )
+        )
+    )]
+    MissingGeometry {
+        /// The file.
+        file: String,
+        /// Line of the object.
+        line: usize,
+        /// Column of the object.
+        column: usize,
+        /// JSON path of the object.
+        path: String,
+        /// The missing field, `shape` or `pose`.
+        field: &'static str,
+        /// Why it is needed, e.g. `` `cup` has a `shape` ``.
+        why: String,
+    },
+
+    /// Two shapes interpenetrate by more than the tolerance.
+    #[error(
+        "{file}:{line}:{column}: the shapes of `{a}` and `{b}` overlap by {depth:.3} m at `{path}`"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::shapes_overlap),
+            help(
+                "solid objects cannot interpenetrate: move one pose apart, or raise `tolerance` if the sizes are rough"
+            )
+        )
+    )]
+    ShapesOverlap {
+        /// The file.
+        file: String,
+        /// Line of the second object's pose.
+        line: usize,
+        /// Column of that pose.
+        column: usize,
+        /// JSON path of that pose.
+        path: String,
+        /// The first object (file order).
+        a: String,
+        /// The second object.
+        b: String,
+        /// The penetration depth (metres).
+        depth: f64,
+    },
+
+    /// An `on` or a `touches` pair contradicts the shapes.
+    #[error("{file}:{line}:{column}: {message} at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::contradicts_shapes), help("{help}"))
+    )]
+    ContradictsShapes {
+        /// The file.
+        file: String,
+        /// Line of the `on` value or the pair.
+        line: usize,
+        /// Column of it.
+        column: usize,
+        /// JSON path of it.
+        path: String,
+        /// What contradicts what, e.g. `` `apple` is `on` `green_plate`, but their shapes are 0.120 m apart ``.
+        message: String,
+        /// How to fix it.
+        help: String,
+    },
 }

@@ -5,6 +5,7 @@
 //! validates it, remembers where each object was written (for later diagnostics), and answers
 //! the graph queries the affordance engine needs in constant or logarithmic time.
 
+mod contacts;
 mod dot;
 mod error;
 pub mod generate;
@@ -16,6 +17,7 @@ use std::path::Path;
 
 use nalgebra::Isometry3;
 
+pub use contacts::SUPPORT_CONE_DEG;
 pub use error::SceneError;
 pub use graph::{Contact, TouchGraph};
 pub use shape::Shape;

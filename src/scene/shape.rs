@@ -119,7 +119,6 @@ impl Shape {
     }
 
     /// The lowest and highest world z of the shape placed at `pose` (exact for every kind).
-    #[allow(dead_code)] // used by contact derivation, next commit
     pub(crate) fn z_range(&self, pose: &Isometry3<f64>) -> (f64, f64) {
         let up = Vector3::z();
         let centre = pose.translation.vector.z;
