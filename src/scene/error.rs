@@ -537,4 +537,87 @@ pub enum SceneError {
         /// How to fix it.
         help: String,
     },
+
+    /// A sampling spacing that is not a positive length.
+    #[error("sampling spacing `{spacing}` is not a length > 0 in metres")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::bad_spacing),
+            help("pass a finite spacing > 0, e.g. 0.005 for one point per 5 mm × 5 mm")
+        )
+    )]
+    BadSpacing {
+        /// The spacing given.
+        spacing: f64,
+    },
+
+    /// A [`CloudOptions`](super::CloudOptions) field is out of range.
+    #[error("cloud option `{option}` is `{value}`, expected {expected}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::bad_cloud_option), help("pass {expected}"))
+    )]
+    BadCloudOption {
+        /// The option.
+        option: &'static str,
+        /// Its value.
+        value: String,
+        /// What is allowed.
+        expected: &'static str,
+    },
+
+    /// A cloud's points and labels differ in length.
+    #[error("the cloud has {points} points but {labels} labels")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::ragged_cloud),
+            help("give every point exactly one label (the readers always do)")
+        )
+    )]
+    RaggedCloud {
+        /// Number of points.
+        points: usize,
+        /// Number of labels.
+        labels: usize,
+    },
+
+    /// A label has no finite point (a named label absent from the cloud, or only NaN points).
+    #[error("segment {label} (`{name}`) has no points")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::empty_segment),
+            help(
+                "check that the label file belongs to this cloud, or drop the name of label {label}"
+            )
+        )
+    )]
+    EmptySegment {
+        /// The label.
+        label: u32,
+        /// Its name (`label_<n>` when unnamed).
+        name: String,
+    },
+
+    /// Two label names become the same object id.
+    #[error("labels {first} and {second} both become object id `{id}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::label_id_clash),
+            help(
+                "object ids keep letters, digits, `_`, `-` and `.` and turn the rest into `_`; rename one label"
+            )
+        )
+    )]
+    LabelIdClash {
+        /// The id.
+        id: String,
+        /// The first label.
+        first: u32,
+        /// The second label.
+        second: u32,
+    },
 }

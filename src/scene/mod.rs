@@ -8,18 +8,24 @@
 mod contacts;
 mod dot;
 mod error;
+mod from_cloud;
 pub mod generate;
 mod graph;
 mod parse;
+mod sample;
 mod shape;
 
 use std::path::Path;
 
 use nalgebra::Isometry3;
 
+use parse::Parts;
+
 pub use contacts::SUPPORT_CONE_DEG;
 pub use error::SceneError;
+pub use from_cloud::CloudOptions;
 pub use graph::{Contact, TouchGraph};
+pub use sample::add_noise;
 pub use shape::Shape;
 
 /// Contacts are derived between shapes at most this far apart (metres) unless the file sets
@@ -110,18 +116,34 @@ impl Scene {
 
     /// Validates a scene given as JSON text; `file_name` is used in error messages.
     pub fn from_json_str(src: &str, file_name: &str) -> Result<Scene, SceneError> {
-        let parts = parse::parse(src, file_name)?;
+        Ok(Scene::assemble(parse::parse(src, file_name)?, file_name))
+    }
+
+    /// A scene from a segmented cloud: one object per label (ids from `names`, `label_<n>` for
+    /// labels without a name), supports and contacts from the voxels (see [`CloudOptions`] and
+    /// `docs/scenes.md`). Errors: bad options, a named or present label without finite points,
+    /// two names that make the same id, points and labels of different lengths.
+    pub fn from_cloud(
+        cloud: &crate::cloud::LabelledCloud,
+        names: &crate::cloud::LabelNames,
+        options: &CloudOptions,
+    ) -> Result<Scene, SceneError> {
+        from_cloud::from_cloud(cloud, names, options)
+    }
+
+    /// A scene from validated parts.
+    fn assemble(parts: Parts, file_name: &str) -> Scene {
         let mut by_id: Vec<ObjectIndex> =
             (0..parts.objects.len() as u32).map(ObjectIndex).collect();
         by_id.sort_unstable_by(|&a, &b| parts.objects[a.get()].id.cmp(&parts.objects[b.get()].id));
-        Ok(Scene {
+        Scene {
             by_id,
             graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
             name: parts.name,
             tolerance: parts.tolerance,
             file: file_name.to_string(),
             objects: parts.objects,
-        })
+        }
     }
 
     /// The scene's name (its `name` field).
@@ -210,6 +232,18 @@ impl Scene {
     /// [`DEFAULT_TOLERANCE`].
     pub fn tolerance(&self) -> f64 {
         self.tolerance
+    }
+
+    /// Surface points of every shaped object, labelled with the object's index + 1 (label 0 is
+    /// left for "unsegmented"): one random point per surface cell of about `spacing` × `spacing`
+    /// metres (stratified sampling), drawn from `seed`. Same scene, spacing and seed: the same
+    /// cloud, bit for bit. Objects without geometry contribute no points.
+    pub fn sample_cloud(
+        &self,
+        spacing: f64,
+        seed: u64,
+    ) -> Result<crate::cloud::LabelledCloud, SceneError> {
+        sample::sample_cloud(self, spacing, seed)
     }
 
     /// The touch graph.

@@ -17,7 +17,7 @@ use super::contacts::{self, Placed, Touch};
 use super::{Attribute, Location, Object, ObjectIndex, SceneError, closest};
 
 /// A scene file's content, validated, before the graph is built.
-pub(super) struct Parts {
+pub(crate) struct Parts {
     pub name: String,
     pub objects: Vec<Object>,
     pub supports: Vec<Option<ObjectIndex>>,

@@ -1,0 +1,145 @@
+//! Surface points of a shaped scene: stratified samples (one random point per surface cell of
+//! about `spacing` × `spacing`), so coverage has no holes wider than two cells and no grid
+//! pattern for voxel grids to alias with.
+
+use std::f64::consts::{PI, TAU};
+
+use nalgebra::Point3;
+use parry3d::shape::ConvexPolyhedron;
+
+use super::{Scene, SceneError, Shape};
+use crate::cloud::LabelledCloud;
+use crate::geometry::rng::SplitMix64;
+
+/// The surface points of every shaped object of `scene`, labelled object index + 1.
+pub(super) fn sample_cloud(
+    scene: &Scene,
+    spacing: f64,
+    seed: u64,
+) -> Result<LabelledCloud, SceneError> {
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(SceneError::BadSpacing { spacing });
+    }
+    let mut cloud = LabelledCloud::default();
+    for o in scene.indices() {
+        let Some((shape, pose)) = scene.geometry(o) else {
+            continue;
+        };
+        // One stream per object: an object's points do not depend on the objects before it.
+        let mut rng =
+            SplitMix64::new(seed ^ (u64::from(o.0) + 1).wrapping_mul(0xD134_2543_DE82_EF95));
+        surface(shape, spacing, &mut rng, &mut |p| {
+            cloud.points.push(pose * p)
+        });
+        cloud
+            .labels
+            .resize(cloud.points.len(), o.0.saturating_add(1));
+    }
+    Ok(cloud)
+}
+
+/// How many cells of about `spacing` cover `length` (at least one).
+fn cells(length: f64, spacing: f64) -> usize {
+    (length / spacing).ceil().max(1.0) as usize
+}
+
+/// Calls `emit` with stratified surface points of `shape` in its local frame.
+fn surface(shape: &Shape, spacing: f64, rng: &mut SplitMix64, emit: &mut dyn FnMut(Point3<f64>)) {
+    match shape {
+        Shape::Box { half_extents: h } => {
+            for axis in 0..3 {
+                let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+                for side in [-1.0, 1.0] {
+                    grid(2.0 * h[u], 2.0 * h[v], spacing, rng, &mut |a, b| {
+                        let mut p = Point3::origin();
+                        p[axis] = side * h[axis];
+                        p[u] = a - h[u];
+                        p[v] = b - h[v];
+                        emit(p);
+                    });
+                }
+            }
+        }
+        Shape::Sphere { radius: r } => {
+            // Uniform in (z, angle) is uniform on the sphere (Archimedes): equal-area cells.
+            grid(2.0 * r, TAU * r, spacing, rng, &mut |a, b| {
+                let z = a - r;
+                let rho = (r * r - z * z).max(0.0).sqrt();
+                let phi = b / r;
+                emit(Point3::new(rho * phi.cos(), rho * phi.sin(), z));
+            });
+        }
+        Shape::Cylinder {
+            radius: r,
+            half_height: h,
+        } => {
+            grid(TAU * r, 2.0 * h, spacing, rng, &mut |a, b| {
+                let phi = a / r;
+                emit(Point3::new(r * phi.cos(), r * phi.sin(), b - h));
+            });
+            for z in [-*h, *h] {
+                // Uniform in (r², angle) is uniform on the disc.
+                grid(*r, PI * r, spacing, rng, &mut |a, b| {
+                    let rho = r * (a / r).sqrt();
+                    let phi = b / (0.5 * r);
+                    emit(Point3::new(rho * phi.cos(), rho * phi.sin(), z));
+                });
+            }
+        }
+        Shape::ConvexHull { points } => {
+            let points: Vec<Point3<f32>> = points.iter().map(|p| p.cast::<f32>()).collect();
+            let Some(hull) = ConvexPolyhedron::from_convex_hull(&points) else {
+                return;
+            };
+            let (vertices, triangles) = hull.to_trimesh();
+            for [i, j, k] in triangles {
+                let corner = |i: u32| vertices[i as usize].cast::<f64>();
+                let (a, b, c) = (corner(i), corner(j), corner(k));
+                let area = (b - a).cross(&(c - a)).norm() / 2.0;
+                let n = (area / (spacing * spacing)).ceil() as usize;
+                for _ in 0..n {
+                    // Uniform in a triangle: fold the unit square onto it.
+                    let (mut s, mut t) = (rng.next_f64(), rng.next_f64());
+                    if s + t > 1.0 {
+                        (s, t) = (1.0 - s, 1.0 - t);
+                    }
+                    emit(a + (b - a) * s + (c - a) * t);
+                }
+            }
+        }
+    }
+}
+
+/// One random point in each cell of a `width` × `height` rectangle cut into cells of about
+/// `spacing`; `emit(a, b)` with `a` in `[0, width)`, `b` in `[0, height)`.
+fn grid(
+    width: f64,
+    height: f64,
+    spacing: f64,
+    rng: &mut SplitMix64,
+    emit: &mut dyn FnMut(f64, f64),
+) {
+    let (nu, nv) = (cells(width, spacing), cells(height, spacing));
+    let (du, dv) = (width / nu as f64, height / nv as f64);
+    for i in 0..nu {
+        for j in 0..nv {
+            emit(
+                (i as f64 + rng.next_f64()) * du,
+                (j as f64 + rng.next_f64()) * dv,
+            );
+        }
+    }
+}
+
+/// Adds seeded isotropic Gaussian noise of standard deviation `sigma` (metres) to every point.
+pub fn add_noise(cloud: &mut LabelledCloud, sigma: f64, seed: u64) {
+    let mut rng = SplitMix64::new(seed);
+    for p in &mut cloud.points {
+        let d = nalgebra::Vector3::new(
+            rng.next_gaussian(),
+            rng.next_gaussian(),
+            rng.next_gaussian(),
+        );
+        *p += d * sigma;
+    }
+}

@@ -1,0 +1,307 @@
+//! Scenes from segmented clouds: the touch graph of the shipped example clouds equals their
+//! scenes'; the example clouds are regenerated bit for bit from the shaped scenes; options and
+//! bad clouds are errors.
+//!
+//! `SECC_UPDATE_CLOUDS=1 cargo test --test cloud_scene` rewrites `examples/clouds/`.
+
+use std::path::PathBuf;
+
+use nalgebra::{Point3, Vector3};
+use secc::cloud::{LabelNames, LabelledCloud, PcdData, read_path, write_pcd};
+use secc::scene::{CloudOptions, Scene, SceneError, add_noise};
+
+/// One point per 6 mm × 6 mm of surface, 1 mm of noise: under 1 MB per file, and still more than
+/// one point per 7.5 mm voxel.
+const SPACING: f64 = 0.006;
+const NOISE: f64 = 0.001;
+const SEED: u64 = 2018;
+
+/// The example clouds: (cloud stem, shaped scene it is sampled from, scene to compare with).
+const EXAMPLES: [(&str, &str, &str); 3] = [
+    ("scene2", "scene2_shapes", "scene2"),
+    ("two_cubes", "two_cubes_shapes", "two_cubes_shapes"),
+    ("boxed_in", "boxed_in_shapes", "boxed_in_shapes"),
+];
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scene(name: &str) -> Scene {
+    let path = root().join(format!("examples/scenes/{name}.json"));
+    Scene::from_path(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Every support and contact by id, sorted.
+fn relations(scene: &Scene) -> Vec<(String, String, &'static str)> {
+    let mut out = Vec::new();
+    for a in scene.indices() {
+        for b in scene.indices() {
+            if scene.support_of(a) == Some(b) {
+                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "on"));
+            } else if a < b && scene.touching(a, b) && scene.support_of(b) != Some(a) {
+                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "touches"));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The label file of a shaped scene: label = object index + 1, name = id.
+fn labels_json(scene: &Scene) -> String {
+    let entries: Vec<String> = scene
+        .indices()
+        .map(|o| format!("  \"{}\": \"{}\"", o.0 + 1, scene.id(o)))
+        .collect();
+    format!("{{\n{}\n}}\n", entries.join(",\n"))
+}
+
+fn generate(shaped: &Scene) -> LabelledCloud {
+    let mut cloud = shaped.sample_cloud(SPACING, SEED).expect("a valid spacing");
+    add_noise(&mut cloud, NOISE, SEED);
+    cloud
+}
+
+#[test]
+fn example_clouds_are_regenerated_bit_for_bit() {
+    let update = std::env::var_os("SECC_UPDATE_CLOUDS").is_some();
+    for (stem, shaped, _) in EXAMPLES {
+        let shaped = scene(shaped);
+        let pcd = write_pcd(&generate(&shaped), PcdData::BinaryCompressed);
+        let labels = labels_json(&shaped);
+        let pcd_path = root().join(format!("examples/clouds/{stem}.pcd"));
+        let labels_path = root().join(format!("examples/clouds/{stem}.labels.json"));
+        if update {
+            std::fs::create_dir_all(root().join("examples/clouds")).expect("mkdir");
+            std::fs::write(&pcd_path, &pcd).expect("write the cloud");
+            std::fs::write(&labels_path, &labels).expect("write the labels");
+        }
+        assert!(pcd.len() < 1 << 20, "{stem}.pcd is {} bytes", pcd.len());
+        assert!(
+            pcd == write_pcd(&generate(&shaped), PcdData::BinaryCompressed),
+            "deterministic"
+        );
+        // Points are compared to a micrometre rather than bytewise: libm's sin and cos may differ
+        // in the last bit between platforms.
+        let shipped = read_path(&pcd_path, None).unwrap_or_else(|e| panic!("{e}"));
+        let fresh =
+            secc::cloud::read_pcd(&pcd, "fresh.pcd", None).unwrap_or_else(|e| panic!("{e}"));
+        let stale = "is stale: SECC_UPDATE_CLOUDS=1 cargo test --test cloud_scene";
+        assert_eq!(shipped.labels, fresh.labels, "{stem}.pcd {stale}");
+        let far = shipped
+            .points
+            .iter()
+            .zip(&fresh.points)
+            .filter(|(a, b)| (*a - *b).norm() > 1e-6)
+            .count();
+        assert_eq!(far, 0, "{stem}.pcd {stale}");
+        let shipped = std::fs::read_to_string(&labels_path).expect("the shipped labels");
+        assert_eq!(shipped, labels, "{stem}.labels.json {stale}");
+    }
+}
+
+#[test]
+fn example_clouds_give_their_scenes_touch_graph() {
+    for (stem, _, expected) in EXAMPLES {
+        let path = root().join(format!("examples/clouds/{stem}.pcd"));
+        let cloud = read_path(&path, None).unwrap_or_else(|e| panic!("{e}"));
+        let names =
+            LabelNames::from_path(&root().join(format!("examples/clouds/{stem}.labels.json")))
+                .unwrap_or_else(|e| panic!("{e}"));
+        let options = CloudOptions {
+            name: stem.to_string(),
+            ..CloudOptions::default()
+        };
+        let from_cloud =
+            Scene::from_cloud(&cloud, &names, &options).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            relations(&from_cloud),
+            relations(&scene(expected)),
+            "{stem}"
+        );
+    }
+}
+
+fn names(json: &str) -> LabelNames {
+    LabelNames::from_json_str(json, "labels.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A cloud sampled from a shaped scene given as JSON, without noise.
+fn sampled(json: &str) -> LabelledCloud {
+    Scene::from_json_str(json, "s.json")
+        .unwrap_or_else(|e| panic!("{e}"))
+        .sample_cloud(0.004, 7)
+        .expect("a valid spacing")
+}
+
+const TWO_BOXES: &str = r#"{"name": "s", "objects": [
+    {"id": "table", "shape": {"box": [0.3, 0.3, 0.01]}, "pose": {"position": [0, 0, -0.01]}},
+    {"id": "a", "shape": {"box": [0.04, 0.04, 0.04]}, "pose": {"position": [0, 0, 0.04]}},
+    {"id": "b", "shape": {"box": [0.04, 0.04, 0.04]}, "pose": {"position": [GAP, 0, 0.04]}}]}"#;
+
+fn two_boxes(gap: f64) -> Scene {
+    let cloud = sampled(&TWO_BOXES.replace("GAP", &(0.08 + gap).to_string()));
+    Scene::from_cloud(
+        &cloud,
+        &names(r#"{"1": "table", "2": "a", "3": "b"}"#),
+        &CloudOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn contacts_reach_two_voxels_and_no_further() {
+    let expected = |side: bool| {
+        let mut r = vec![
+            ("a".to_string(), "table".to_string(), "on"),
+            ("b".to_string(), "table".to_string(), "on"),
+        ];
+        if side {
+            r.insert(0, ("a".to_string(), "b".to_string(), "touches"));
+        }
+        r
+    };
+    assert_eq!(relations(&two_boxes(0.0)), expected(true));
+    assert_eq!(relations(&two_boxes(0.01)), expected(true), "1 cm < 15 mm");
+    assert_eq!(relations(&two_boxes(0.03)), expected(false), "3 cm");
+}
+
+#[test]
+fn the_up_axis_decides_who_rests_on_whom() {
+    // The same stack lying on its side: +y is up.
+    let mut cloud = sampled(&TWO_BOXES.replace("GAP", "0.3"));
+    for p in &mut cloud.points {
+        *p = Point3::new(p.x, p.z, -p.y);
+    }
+    let names = names(r#"{"1": "table", "2": "a", "3": "b"}"#);
+    let y_up = CloudOptions {
+        up: Vector3::new(0.0, 2.0, 0.0),
+        ..CloudOptions::default()
+    };
+    let scene = Scene::from_cloud(&cloud, &names, &y_up).unwrap_or_else(|e| panic!("{e}"));
+    let on = |s: &Scene, id: &str| {
+        s.support_of(s.index(id).expect("known"))
+            .map(|t| s.id(t).to_string())
+    };
+    assert_eq!(on(&scene, "a").as_deref(), Some("table"));
+    assert_eq!(on(&scene, "table"), None);
+    let z_up = Scene::from_cloud(&cloud, &names, &CloudOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(on(&z_up, "a"), None, "sideways contacts are no supports");
+    assert!(z_up.touching(
+        z_up.index("a").expect("known"),
+        z_up.index("table").expect("known")
+    ));
+}
+
+#[test]
+fn labels_become_ids_and_names() {
+    let cloud = sampled(&TWO_BOXES.replace("GAP", "0.3"));
+    let scene = Scene::from_cloud(
+        &cloud,
+        &names(r#"{"1": "the table", "2": "a"}"#),
+        &CloudOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let ids: Vec<&str> = scene.indices().map(|o| scene.id(o)).collect();
+    assert_eq!(ids, ["the_table", "a", "label_3"]);
+    assert_eq!(scene.objects()[0].name.as_deref(), Some("the table"));
+    assert_eq!(scene.objects()[1].name, None);
+    assert!(!scene.has_geometry());
+}
+
+#[test]
+fn bad_clouds_and_options_are_errors() {
+    let cloud = sampled(&TWO_BOXES.replace("GAP", "0.3"));
+    let err = |cloud: &LabelledCloud, names_json: &str, options: &CloudOptions| {
+        Scene::from_cloud(cloud, &names(names_json), options)
+            .expect_err("an error")
+            .to_string()
+    };
+    let default = CloudOptions::default();
+    assert_eq!(
+        err(&cloud, r#"{"4": "jar"}"#, &default),
+        "segment 4 (`jar`) has no points"
+    );
+    let mut nan = cloud.clone();
+    nan.points.push(Point3::new(f64::NAN, 0.0, 0.0));
+    nan.labels.push(9);
+    assert_eq!(
+        err(&nan, "{}", &default),
+        "segment 9 (`label_9`) has no points"
+    );
+    let mut ragged = cloud.clone();
+    ragged.labels.pop();
+    assert!(matches!(
+        Scene::from_cloud(&ragged, &names("{}"), &default),
+        Err(SceneError::RaggedCloud { .. })
+    ));
+    assert_eq!(
+        err(&cloud, r#"{"1": "a b", "2": "a_b"}"#, &default),
+        "labels 1 and 2 both become object id `a_b`"
+    );
+    let with = |f: &dyn Fn(&mut CloudOptions)| {
+        let mut o = CloudOptions::default();
+        f(&mut o);
+        err(&cloud, "{}", &o)
+    };
+    assert_eq!(
+        with(&|o| o.voxel = 0.0),
+        "cloud option `voxel` is `0`, expected a length > 0"
+    );
+    assert_eq!(
+        with(&|o| o.contact_distance = f64::NAN),
+        "cloud option `contact_distance` is `NaN`, expected a length > 0"
+    );
+    assert_eq!(
+        with(&|o| o.up = Vector3::zeros()),
+        "cloud option `up` is `[0, 0, 0]`, expected a direction [x, y, z] of length > 0"
+    );
+    assert_eq!(
+        with(&|o| o.support_cone_deg = 120.0),
+        "cloud option `support_cone_deg` is `120`, expected an angle in degrees between 0 and 90"
+    );
+    // Ignored labels are not objects, even when named.
+    let ignore = CloudOptions {
+        ignore_labels: [1].into(),
+        ..CloudOptions::default()
+    };
+    let scene = Scene::from_cloud(&cloud, &names(r#"{"1": "table"}"#), &ignore)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.len(), 2);
+}
+
+#[test]
+fn sampling_is_deterministic_and_labels_objects_from_one() {
+    let shaped = scene("scene2_shapes");
+    let a = shaped.sample_cloud(0.01, 1).expect("valid");
+    assert_eq!(a, shaped.sample_cloud(0.01, 1).expect("valid"));
+    assert_ne!(
+        a.points,
+        shaped.sample_cloud(0.01, 2).expect("valid").points
+    );
+    let labels: std::collections::BTreeSet<u32> = a.labels.iter().copied().collect();
+    assert_eq!(labels, (1..=7).collect());
+    // Every point lies on its object's surface: within a micrometre of its shape.
+    for (p, &label) in a.points.iter().zip(&a.labels) {
+        let o = secc::scene::ObjectIndex(label - 1);
+        let (shape, pose) = shaped.geometry(o).expect("shaped");
+        let local = pose.inverse_transform_point(p).cast::<f32>();
+        let projection = parry3d::query::PointQuery::project_local_point(
+            shape.to_parry().as_ref(),
+            &local,
+            false,
+        );
+        assert!(
+            (projection.point - local).norm() < 1e-5,
+            "{p} off {}",
+            shaped.id(o)
+        );
+    }
+    assert!(matches!(
+        shaped.sample_cloud(0.0, 1),
+        Err(SceneError::BadSpacing { .. })
+    ));
+    assert!(shaped.sample_cloud(f64::NAN, 1).is_err());
+}
