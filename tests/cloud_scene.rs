@@ -4,11 +4,14 @@
 //!
 //! `SECC_UPDATE_CLOUDS=1 cargo test --test cloud_scene` rewrites `examples/clouds/`.
 
+mod support;
+
 use std::path::PathBuf;
 
 use nalgebra::{Point3, Vector3};
 use secc::cloud::{LabelNames, LabelledCloud, PcdData, read_path, write_pcd};
 use secc::scene::{CloudOptions, Scene, SceneError, add_noise};
+use support::relations;
 
 /// One point per 6 mm × 6 mm of surface, 1 mm of noise: under 1 MB per file, and still more than
 /// one point per 7.5 mm voxel.
@@ -30,22 +33,6 @@ fn root() -> PathBuf {
 fn scene(name: &str) -> Scene {
     let path = root().join(format!("examples/scenes/{name}.json"));
     Scene::from_path(&path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// Every support and contact by id, sorted.
-fn relations(scene: &Scene) -> Vec<(String, String, &'static str)> {
-    let mut out = Vec::new();
-    for a in scene.indices() {
-        for b in scene.indices() {
-            if scene.support_of(a) == Some(b) {
-                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "on"));
-            } else if a < b && scene.touching(a, b) && scene.support_of(b) != Some(a) {
-                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "touches"));
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 /// The label file of a shaped scene: label = object index + 1, name = id.

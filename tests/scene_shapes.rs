@@ -9,7 +9,7 @@ use std::path::Path;
 use secc::Ontology;
 use secc::afford::{Engine, Query, VerdictKind};
 use secc::scene::{Scene, SceneError, Shape};
-use support::{example_scene, table2};
+use support::{example_scene, relations, table2};
 
 fn shaped(name: &str) -> Scene {
     let path =
@@ -32,22 +32,6 @@ fn scene(json: &str) -> Scene {
         Ok(scene) => scene,
         Err(e) => panic!("{e}"),
     }
-}
-
-/// Every support and every contact, by id: `(a, b, "on" | "touches")`, sorted.
-fn relations(scene: &Scene) -> Vec<(String, String, &'static str)> {
-    let mut out = Vec::new();
-    for a in scene.indices() {
-        for b in scene.indices() {
-            if scene.support_of(a) == Some(b) {
-                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "on"));
-            } else if a < b && scene.touching(a, b) && scene.support_of(b) != Some(a) {
-                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "touches"));
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 #[test]

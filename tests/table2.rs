@@ -12,7 +12,11 @@ use support::{example_scene, table2};
 fn shipped_ontology_reproduces_table2() {
     let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
     let (columns, rows) = table2();
-    assert_eq!((columns.len(), rows.len()), (5, 29), "table2.tsv has 5 columns and 29 rows");
+    assert_eq!(
+        (columns.len(), rows.len()),
+        (5, 29),
+        "table2.tsv has 5 columns and 29 rows"
+    );
     let mut wrong = Vec::new();
     let mut cells = 0;
     for (c, column) in columns.iter().enumerate() {
@@ -20,7 +24,9 @@ fn shipped_ontology_reproduces_table2() {
         let query = Query::main(&column.main)
             .with_primary(&column.primary)
             .with_secondary(&column.secondary);
-        let verdicts = engine.afford(&scene, &query).expect("Table 2's queries are valid");
+        let verdicts = engine
+            .afford(&scene, &query)
+            .expect("Table 2's queries are valid");
         for (action, expected) in &rows {
             let Some(v) = verdicts.iter().find(|v| v.action().name == action.as_str()) else {
                 wrong.push(format!("{action}: not an action of ontology.sec"));
@@ -45,14 +51,23 @@ fn shipped_ontology_reproduces_table2() {
             }
         }
     }
-    assert!(wrong.is_empty(), "cells that differ from Table 2:\n{}", wrong.join("\n"));
+    assert!(
+        wrong.is_empty(),
+        "cells that differ from Table 2:\n{}",
+        wrong.join("\n")
+    );
     assert_eq!(cells, 145);
 }
 
 #[test]
 fn table2_rows_are_the_first_29_actions_in_order() {
     let (_, rows) = table2();
-    let names: Vec<&str> = Ontology::builtin().actions.iter().take(29).map(|a| a.name.as_ref()).collect();
+    let names: Vec<&str> = Ontology::builtin()
+        .actions
+        .iter()
+        .take(29)
+        .map(|a| a.name.as_ref())
+        .collect();
     let expected: Vec<&str> = rows.iter().map(|(name, _)| name.as_str()).collect();
     assert_eq!(names, expected);
 }

@@ -533,3 +533,20 @@ pub fn example_scene(name: &str) -> secc::scene::Scene {
         .join(format!("examples/scenes/{name}.json"));
     secc::scene::Scene::from_path(&path).expect("the example scenes are valid")
 }
+
+/// Every support and every contact of a scene, by id: `(a, b, "on" | "touches")`, sorted, for
+/// comparing touch graphs built different ways.
+pub fn relations(scene: &secc::scene::Scene) -> Vec<(String, String, &'static str)> {
+    let mut out = Vec::new();
+    for a in scene.indices() {
+        for b in scene.indices() {
+            if scene.support_of(a) == Some(b) {
+                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "on"));
+            } else if a < b && scene.touching(a, b) && scene.support_of(b) != Some(a) {
+                out.push((scene.id(a).to_string(), scene.id(b).to_string(), "touches"));
+            }
+        }
+    }
+    out.sort();
+    out
+}
