@@ -1,9 +1,12 @@
-//! Everything that can be wrong with a scene file, each with its place and a way to fix it.
+//! Everything that can be wrong with a scene file or a cloud made into a scene, each with its
+//! place and a way to fix it.
 
-/// Why a scene file was rejected.
+/// Why a scene file (or a cloud, or a sampling request) was rejected.
 ///
-/// Every variant but [`SceneError::Io`] names the file, the 1-based line and column of the
-/// offending value, and its JSON path (`objects[3].on`; `$` is the whole document).
+/// Every scene-file variant but [`SceneError::Io`] names the file, the 1-based line and column
+/// of the offending value, and its JSON path (`objects[3].on`; `$` is the whole document). The
+/// last five variants come from [`Scene::sample_cloud`](super::Scene::sample_cloud) and
+/// [`Scene::from_cloud`](super::Scene::from_cloud) and name the option, label or count instead.
 #[derive(Debug, thiserror::Error)]
 #[cfg_attr(feature = "compiler", derive(miette::Diagnostic))]
 pub enum SceneError {

@@ -4,6 +4,10 @@
 //! support: a direction, and a contact), and side contacts (`touches`, symmetric). [`Scene`]
 //! validates it, remembers where each object was written (for later diagnostics), and answers
 //! the graph queries the affordance engine needs in constant or logarithmic time.
+//!
+//! Objects may instead carry a [`Shape`] and a pose: supports and contacts are then derived from
+//! the geometry (or checked against it), and [`Scene::sample_cloud`] gives their surface points.
+//! [`Scene::from_cloud`] builds a scene from a segmented point cloud.
 
 mod contacts;
 mod dot;
