@@ -36,6 +36,9 @@ pub struct ReasonerConfig {
     /// Share of the PCA neighbourhood that must lie on the refitted plane (default 0.7); below
     /// it the voxel is on an edge or corner and gives no normal.
     pub min_plane_share: f64,
+    /// Clusters of fewer voxels than this are dropped too (default 3): with few close voxels one
+    /// stray normal is already more than `min_cluster_share`.
+    pub min_cluster_voxels: usize,
     /// k-means clusters whose directions are within this angle are merged (default 20°):
     /// k ≈ 8 over-segments on purpose, and the sub-clusters of one noisy face sit in the tails
     /// of its normal distribution, tilted by the noise; merged, they give the face's normal.
@@ -68,6 +71,7 @@ impl Default for ReasonerConfig {
             normal_radius: 0.015,
             plane_tolerance: 0.00375,
             min_plane_share: 0.7,
+            min_cluster_voxels: 3,
             merge_angle_deg: 20.0,
             blocked_half_angle_deg: 80.0,
             contact_band: 0.01,
@@ -164,7 +168,10 @@ pub struct NormalStats {
     pub not_flat: usize,
     /// Normal more than `facing_angle_deg` away from the direction towards B.
     pub not_facing: usize,
-    /// Normals that were clustered.
+    /// Of the voxels above, those that took B's surface normal instead (see
+    /// `docs/geometry.md`, one-sided views).
+    pub from_neighbour: usize,
+    /// Normals that were clustered (A's own plus those from B).
     pub clustered: usize,
 }
 
@@ -187,7 +194,8 @@ pub struct NeighbourReasoning {
     pub clusters: Vec<Cluster>,
     /// k-means clusters merged into a neighbour within `merge_angle_deg`.
     pub merged_clusters: usize,
-    /// Clusters dropped (after merging) for holding less than `min_cluster_share`.
+    /// Clusters dropped (after merging) for holding less than `min_cluster_share` or fewer than
+    /// `min_cluster_voxels` voxels.
     pub dropped_clusters: usize,
     /// Half-angle of the blocked cone around each cluster, degrees.
     pub blocked_half_angle_deg: f64,
@@ -362,6 +370,7 @@ fn reason_one(
     };
     let facing = Facing {
         b_grid: &b_grid,
+        a_grid: main.grid,
         a_centroid: main.centroid,
         fit,
         reference_radius: config.reference_radius,
@@ -381,8 +390,14 @@ fn reason_one(
             continue;
         }
         close_voxels.push(*a);
-        let n = match pca_normal(main.grid, a, &fit) {
-            Ok(n) => n,
+        let own = match pca_normal(main.grid, a, &fit) {
+            Ok(n) => {
+                let oriented = facing.orient(a, n, &b[b_index], d);
+                if oriented.is_none() {
+                    stats.not_facing += 1;
+                }
+                oriented
+            }
             Err(why) => {
                 match why {
                     NormalRejection::TooFewPoints => stats.too_few_points += 1,
@@ -390,12 +405,17 @@ fn reason_one(
                     NormalRejection::Ambiguous => stats.ambiguous += 1,
                     NormalRejection::NotFlat => stats.not_flat += 1,
                 }
-                continue;
+                None
             }
         };
-        match facing.orient(a, n, &b[b_index], d) {
+        match own {
             Some(n) => normals.push(n),
-            None => stats.not_facing += 1,
+            None => {
+                if let Some(n) = facing.borrow_from_b(a, &b[b_index]) {
+                    stats.from_neighbour += 1;
+                    normals.push(n);
+                }
+            }
         }
     }
     stats.clustered = normals.len();
@@ -417,6 +437,7 @@ fn reason_one(
 /// What the facing test needs to know about B and the configuration.
 struct Facing<'a> {
     b_grid: &'a PointGrid,
+    a_grid: &'a PointGrid,
     a_centroid: Vector3<f64>,
     fit: PlaneFit,
     reference_radius: f64,
@@ -467,6 +488,36 @@ impl Facing<'_> {
         }
         Some(if cos >= 0.0 { n } else { -n })
     }
+
+    /// For a close voxel `a` without a usable B-facing normal of its own: B's surface normal at
+    /// `b` (B's voxel nearest to `a`), when A lies squarely in front of that surface — the
+    /// direction from `b` to the centroid of A's voxels within `reference_radius` of `a` is
+    /// within the facing angle of it. The blocked direction is then into B's surface.
+    ///
+    /// This is what a one-sided view needs: a cube on a table seen from the front shows no
+    /// bottom face, but the table's top, right below the cube's front face, says "down".
+    fn borrow_from_b(&self, a: &Point3<f64>, b: &Point3<f64>) -> Option<Unit<Vector3<f64>>> {
+        let b_normal = pca_normal(self.b_grid, b, &self.fit).ok()?;
+        let mut sum = Vector3::zeros();
+        let mut count = 0usize;
+        self.a_grid
+            .for_each_within(a, self.reference_radius, |_, q| {
+                sum += q.coords;
+                count += 1;
+            });
+        if count == 0 {
+            return None;
+        }
+        let from_b = sum / count as f64 - b.coords;
+        if from_b.norm() < self.voxel {
+            return None;
+        }
+        let cos = b_normal.dot(&from_b.normalize());
+        if cos.abs() < self.cos_facing {
+            return None;
+        }
+        Some(if cos > 0.0 { -b_normal } else { b_normal })
+    }
 }
 
 /// k-means on the normals; clusters below the minimum share are dropped. Kept clusters are
@@ -489,8 +540,10 @@ fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> C
         groups[i].1 += n;
     }
     let merged = from_kmeans - groups.len();
+    let before = groups.len();
     let mut clusters: Vec<Cluster> = groups
         .iter()
+        .filter(|(_, n)| *n >= config.min_cluster_voxels)
         .filter_map(|(sum, n)| {
             Some(Cluster {
                 direction: Unit::try_new(*sum, 1e-12)?,
@@ -498,7 +551,6 @@ fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> C
             })
         })
         .collect();
-    let before = clusters.len();
     clusters.retain(|c| c.weight >= config.min_cluster_share);
     let dropped = before - clusters.len();
     clusters.sort_by(|p, q| {
