@@ -1,9 +1,12 @@
-//! Everything that can be wrong with a scene file, each with its place and a way to fix it.
+//! Everything that can be wrong with a scene file or a cloud made into a scene, each with its
+//! place and a way to fix it.
 
-/// Why a scene file was rejected.
+/// Why a scene file (or a cloud, or a sampling request) was rejected.
 ///
-/// Every variant but [`SceneError::Io`] names the file, the 1-based line and column of the
-/// offending value, and its JSON path (`objects[3].on`; `$` is the whole document).
+/// Every scene-file variant but [`SceneError::Io`] names the file, the 1-based line and column
+/// of the offending value, and its JSON path (`objects[3].on`; `$` is the whole document). The
+/// last five variants come from [`Scene::sample_cloud`](super::Scene::sample_cloud) and
+/// [`Scene::from_cloud`](super::Scene::from_cloud) and name the option, label or count instead.
 #[derive(Debug, thiserror::Error)]
 #[cfg_attr(feature = "compiler", derive(miette::Diagnostic))]
 pub enum SceneError {
@@ -342,5 +345,282 @@ pub enum SceneError {
         path: String,
         /// The attribute.
         attribute: String,
+    },
+
+    /// A number is out of range: a size that is not positive, a coordinate that is not finite.
+    #[error("{file}:{line}:{column}: bad number `{value}` at `{path}`: expected {expected}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::bad_number), help("write {expected}"))
+    )]
+    BadNumber {
+        /// The file.
+        file: String,
+        /// Line of the number.
+        line: usize,
+        /// Column of the number.
+        column: usize,
+        /// JSON path of the number.
+        path: String,
+        /// The number as written.
+        value: String,
+        /// What is allowed, e.g. `a length > 0 in metres`.
+        expected: &'static str,
+    },
+
+    /// An array of numbers has the wrong length.
+    #[error("{file}:{line}:{column}: expected {expected} at `{path}`, found {len} values")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::wrong_length), help("write {expected}"))
+    )]
+    WrongLength {
+        /// The file.
+        file: String,
+        /// Line of the array.
+        line: usize,
+        /// Column of the array.
+        column: usize,
+        /// JSON path of the array.
+        path: String,
+        /// What is wanted, e.g. `3 numbers [x, y, z]`.
+        expected: &'static str,
+        /// How many values it has.
+        len: usize,
+    },
+
+    /// A `shape` names no kind or several.
+    #[error("{file}:{line}:{column}: a shape names {count} kinds at `{path}`, expected 1")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::shape_kind),
+            help(
+                "write exactly one of `{{\"box\": [hx, hy, hz]}}`, `{{\"sphere\": r}}`, `{{\"cylinder\": {{\"radius\": r, \"half_height\": h}}}}`, `{{\"hull\": [[x, y, z], ...]}}`"
+            )
+        )
+    )]
+    ShapeKindCount {
+        /// The file.
+        file: String,
+        /// Line of the shape.
+        line: usize,
+        /// Column of the shape.
+        column: usize,
+        /// JSON path of the shape.
+        path: String,
+        /// How many kinds it names.
+        count: usize,
+    },
+
+    /// An orientation is not a unit quaternion.
+    #[error(
+        "{file}:{line}:{column}: orientation at `{path}` has norm {norm}, expected a unit quaternion [w, x, y, z]"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::bad_quaternion),
+            help(
+                "write [w, x, y, z] with w first and w² + x² + y² + z² = 1 (within 1e-3); [1, 0, 0, 0] is no rotation"
+            )
+        )
+    )]
+    BadQuaternion {
+        /// The file.
+        file: String,
+        /// Line of the orientation.
+        line: usize,
+        /// Column of the orientation.
+        column: usize,
+        /// JSON path of the orientation.
+        path: String,
+        /// Its norm, rounded for the message.
+        norm: String,
+    },
+
+    /// A convex hull has too few points, or all of them lie in one plane.
+    #[error("{file}:{line}:{column}: degenerate hull at `{path}`: {reason}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::degenerate_hull),
+            help(
+                "a hull needs at least 4 points that are not all in one plane (it must enclose a volume)"
+            )
+        )
+    )]
+    DegenerateHull {
+        /// The file.
+        file: String,
+        /// Line of the hull.
+        line: usize,
+        /// Column of the hull.
+        column: usize,
+        /// JSON path of the hull.
+        path: String,
+        /// What is wrong, e.g. `3 points`.
+        reason: String,
+    },
+
+    /// Some objects have geometry and this one has not (or it has a shape and no pose, or the
+    /// reverse).
+    #[error("{file}:{line}:{column}: missing `{field}` in `{path}`: {why}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::missing_geometry),
+            help(
+                "give every object both a `shape` and a `pose`, or give none any (a symbolic scene)"
+            )
+        )
+    )]
+    MissingGeometry {
+        /// The file.
+        file: String,
+        /// Line of the object.
+        line: usize,
+        /// Column of the object.
+        column: usize,
+        /// JSON path of the object.
+        path: String,
+        /// The missing field, `shape` or `pose`.
+        field: &'static str,
+        /// Why it is needed, e.g. `` `cup` has a `shape` ``.
+        why: String,
+    },
+
+    /// Two shapes interpenetrate by more than the tolerance.
+    #[error(
+        "{file}:{line}:{column}: the shapes of `{a}` and `{b}` overlap by {depth:.3} m at `{path}`"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::shapes_overlap),
+            help(
+                "solid objects cannot interpenetrate: move one pose apart, or raise `tolerance` if the sizes are rough"
+            )
+        )
+    )]
+    ShapesOverlap {
+        /// The file.
+        file: String,
+        /// Line of the second object's pose.
+        line: usize,
+        /// Column of that pose.
+        column: usize,
+        /// JSON path of that pose.
+        path: String,
+        /// The first object (file order).
+        a: String,
+        /// The second object.
+        b: String,
+        /// The penetration depth (metres).
+        depth: f64,
+    },
+
+    /// An `on` or a `touches` pair contradicts the shapes.
+    #[error("{file}:{line}:{column}: {message} at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::contradicts_shapes), help("{help}"))
+    )]
+    ContradictsShapes {
+        /// The file.
+        file: String,
+        /// Line of the `on` value or the pair.
+        line: usize,
+        /// Column of it.
+        column: usize,
+        /// JSON path of it.
+        path: String,
+        /// What contradicts what, e.g. `` `apple` is `on` `green_plate`, but their shapes are 0.120 m apart ``.
+        message: String,
+        /// How to fix it.
+        help: String,
+    },
+
+    /// A sampling spacing that is not a positive length.
+    #[error("sampling spacing `{spacing}` is not a length > 0 in metres")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::bad_spacing),
+            help("pass a finite spacing > 0, e.g. 0.005 for one point per 5 mm × 5 mm")
+        )
+    )]
+    BadSpacing {
+        /// The spacing given.
+        spacing: f64,
+    },
+
+    /// A [`CloudOptions`](super::CloudOptions) field is out of range.
+    #[error("cloud option `{option}` is `{value}`, expected {expected}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::scene::bad_cloud_option), help("pass {expected}"))
+    )]
+    BadCloudOption {
+        /// The option.
+        option: &'static str,
+        /// Its value.
+        value: String,
+        /// What is allowed.
+        expected: &'static str,
+    },
+
+    /// A cloud's points and labels differ in length.
+    #[error("the cloud has {points} points but {labels} labels")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::ragged_cloud),
+            help("give every point exactly one label (the readers always do)")
+        )
+    )]
+    RaggedCloud {
+        /// Number of points.
+        points: usize,
+        /// Number of labels.
+        labels: usize,
+    },
+
+    /// A label has no finite point (a named label absent from the cloud, or only NaN points).
+    #[error("segment {label} (`{name}`) has no points")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::empty_segment),
+            help(
+                "check that the label file belongs to this cloud, or drop the name of label {label}"
+            )
+        )
+    )]
+    EmptySegment {
+        /// The label.
+        label: u32,
+        /// Its name (`label_<n>` when unnamed).
+        name: String,
+    },
+
+    /// Two label names become the same object id.
+    #[error("labels {first} and {second} both become object id `{id}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::label_id_clash),
+            help(
+                "object ids keep letters, digits, `_`, `-` and `.` and turn the rest into `_`; rename one label"
+            )
+        )
+    )]
+    LabelIdClash {
+        /// The id.
+        id: String,
+        /// The first label.
+        first: u32,
+        /// The second label.
+        second: u32,
     },
 }

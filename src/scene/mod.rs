@@ -4,17 +4,37 @@
 //! support: a direction, and a contact), and side contacts (`touches`, symmetric). [`Scene`]
 //! validates it, remembers where each object was written (for later diagnostics), and answers
 //! the graph queries the affordance engine needs in constant or logarithmic time.
+//!
+//! Objects may instead carry a [`Shape`] and a pose: supports and contacts are then derived from
+//! the geometry (or checked against it), and [`Scene::sample_cloud`] gives their surface points.
+//! [`Scene::from_cloud`] builds a scene from a segmented point cloud.
 
+mod contacts;
 mod dot;
 mod error;
+mod from_cloud;
 pub mod generate;
 mod graph;
 mod parse;
+mod sample;
+mod shape;
 
 use std::path::Path;
 
+use nalgebra::Isometry3;
+
+use parse::Parts;
+
+pub use contacts::SUPPORT_CONE_DEG;
 pub use error::SceneError;
+pub use from_cloud::CloudOptions;
 pub use graph::{Contact, TouchGraph};
+pub use sample::add_noise;
+pub use shape::Shape;
+
+/// Contacts are derived between shapes at most this far apart (metres) unless the file sets
+/// `tolerance`.
+pub const DEFAULT_TOLERANCE: f64 = 0.005;
 
 /// Index of an object in [`Scene::objects`] (file order); also its node index in the graph.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -46,7 +66,7 @@ pub struct Attribute {
 }
 
 /// An object of the scene.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// Its id, unique in the scene.
     pub id: String,
@@ -55,6 +75,11 @@ pub struct Object {
     /// Its known properties. `Some` means the list is complete (a property absent from it is
     /// known not to hold); `None` means the scene says nothing about this object's properties.
     pub attributes: Option<Vec<Attribute>>,
+    /// Its shape in its own frame, if the scene gives geometry.
+    pub shape: Option<Shape>,
+    /// Where it is: the transform from its frame to the scene's (metres, +z up); given with
+    /// `shape`.
+    pub pose: Option<Isometry3<f64>>,
     /// Where its `{` was written.
     pub at: Location,
 }
@@ -78,6 +103,8 @@ pub struct Scene {
     /// Object indices sorted by id, for binary search.
     by_id: Vec<ObjectIndex>,
     graph: TouchGraph,
+    /// Distance (metres) under which shapes touch.
+    tolerance: f64,
 }
 
 impl Scene {
@@ -93,17 +120,34 @@ impl Scene {
 
     /// Validates a scene given as JSON text; `file_name` is used in error messages.
     pub fn from_json_str(src: &str, file_name: &str) -> Result<Scene, SceneError> {
-        let parts = parse::parse(src, file_name)?;
+        Ok(Scene::assemble(parse::parse(src, file_name)?, file_name))
+    }
+
+    /// A scene from a segmented cloud: one object per label (ids from `names`, `label_<n>` for
+    /// labels without a name), supports and contacts from the voxels (see [`CloudOptions`] and
+    /// `docs/scenes.md`). Errors: bad options, a named or present label without finite points,
+    /// two names that make the same id, points and labels of different lengths.
+    pub fn from_cloud(
+        cloud: &crate::cloud::LabelledCloud,
+        names: &crate::cloud::LabelNames,
+        options: &CloudOptions,
+    ) -> Result<Scene, SceneError> {
+        from_cloud::from_cloud(cloud, names, options)
+    }
+
+    /// A scene from validated parts.
+    fn assemble(parts: Parts, file_name: &str) -> Scene {
         let mut by_id: Vec<ObjectIndex> =
             (0..parts.objects.len() as u32).map(ObjectIndex).collect();
         by_id.sort_unstable_by(|&a, &b| parts.objects[a.get()].id.cmp(&parts.objects[b.get()].id));
-        Ok(Scene {
+        Scene {
             by_id,
             graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
             name: parts.name,
+            tolerance: parts.tolerance,
             file: file_name.to_string(),
             objects: parts.objects,
-        })
+        }
     }
 
     /// The scene's name (its `name` field).
@@ -174,6 +218,36 @@ impl Scene {
     /// order.
     pub fn neighbours(&self, object: ObjectIndex) -> &[ObjectIndex] {
         self.graph.neighbours(object)
+    }
+
+    /// An object's shape and pose, if the scene gives geometry.
+    pub fn geometry(&self, object: ObjectIndex) -> Option<(&Shape, &Isometry3<f64>)> {
+        let o = &self.objects[object.get()];
+        o.shape.as_ref().zip(o.pose.as_ref())
+    }
+
+    /// Whether every object has a shape and a pose (and there is at least one object): then the
+    /// touch graph was derived from, or checked against, the shapes.
+    pub fn has_geometry(&self) -> bool {
+        !self.objects.is_empty() && self.indices().all(|o| self.geometry(o).is_some())
+    }
+
+    /// The distance (metres) within which two shapes touch: the file's `tolerance`, else
+    /// [`DEFAULT_TOLERANCE`].
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// Surface points of every shaped object, labelled with the object's index + 1 (label 0 is
+    /// left for "unsegmented"): one random point per surface cell of about `spacing` × `spacing`
+    /// metres (stratified sampling), drawn from `seed`. Same scene, spacing and seed: the same
+    /// cloud, bit for bit. Objects without geometry contribute no points.
+    pub fn sample_cloud(
+        &self,
+        spacing: f64,
+        seed: u64,
+    ) -> Result<crate::cloud::LabelledCloud, SceneError> {
+        sample::sample_cloud(self, spacing, seed)
     }
 
     /// The touch graph.
