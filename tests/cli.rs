@@ -366,3 +366,89 @@ fn reason_on_a_cloud_finds_the_blocked_side() {
     assert_eq!(code(&unknown), 2);
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("did you mean `green_cube`?"));
 }
+
+/// The verdict kinds of `secc afford --format json`.
+fn verdicts(o: &Output) -> Vec<(String, String)> {
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    doc["verdicts"]
+        .as_array()
+        .expect("verdicts")
+        .iter()
+        .map(|v| {
+            (
+                v["action"].as_str().unwrap_or("").to_string(),
+                v["verdict"].as_str().unwrap_or("").to_string(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_labelled_cloud_gives_the_same_verdicts_as_its_scene_file() {
+    let query = [
+        "--main",
+        "apple",
+        "--primary",
+        "yellow_pedestal",
+        "--secondary",
+        "blue_plate",
+        "--format",
+        "json",
+    ];
+    let from_file = secc(&[&["afford", "examples/scenes/scene2.json"][..], &query[..]].concat());
+    let from_cloud = secc(
+        &[
+            &[
+                "afford",
+                "examples/clouds/scene2.pcd",
+                "--labels",
+                "examples/clouds/scene2.labels.json",
+            ][..],
+            &query[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(
+        code(&from_cloud),
+        0,
+        "{}",
+        String::from_utf8_lossy(&from_cloud.stderr)
+    );
+    assert_eq!(verdicts(&from_file), verdicts(&from_cloud));
+}
+
+#[test]
+fn cloud_options_are_checked() {
+    let bad_up = secc(&["graph", "examples/clouds/scene2.pcd", "--up", "0,0"]);
+    assert_eq!(code(&bad_up), 2);
+    assert!(String::from_utf8_lossy(&bad_up.stderr).contains("`--up 0,0` is not a direction"));
+    let missing_labels = secc(&[
+        "graph",
+        "examples/clouds/scene2.pcd",
+        "--labels",
+        "no/such/labels.json",
+    ]);
+    assert_eq!(code(&missing_labels), 2);
+    let no_shapes = secc(&["reason", "examples/scenes/scene2.json", "--main", "apple"]);
+    assert_eq!(code(&no_shapes), 2);
+    assert!(String::from_utf8_lossy(&no_shapes.stderr).contains("gives no shapes"));
+}
+
+#[test]
+fn reason_on_a_shaped_scene_file() {
+    let o = secc(&[
+        "reason",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--other",
+        "yellow_pedestal",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let neighbours = doc["neighbours"].as_array().expect("neighbours");
+    assert_eq!(neighbours.len(), 1);
+    assert_eq!(neighbours[0]["id"], "yellow_pedestal");
+}

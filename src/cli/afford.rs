@@ -7,7 +7,7 @@ use std::path::PathBuf;
 /// Arguments of `secc afford`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The scene file.
+    /// A scene file, or a labelled point cloud (`.pcd`, `.ply`).
     pub scene: PathBuf,
     /// The main object: what the robot acts on.
     #[arg(long, required_unless_present = "all", conflicts_with = "all")]
@@ -30,6 +30,9 @@ pub struct Args {
     /// Add the reason of every verdict to the table.
     #[arg(long)]
     pub explain: bool,
+    /// Point-cloud options.
+    #[command(flatten)]
+    pub cloud: input::CloudArgs,
 }
 
 /// Output formats of `secc afford`.
@@ -47,7 +50,7 @@ pub fn run(args: &Args) -> Exit {
         Ok(o) => o,
         Err(exit) => return exit,
     };
-    let scene = match input::scene(&args.scene) {
+    let scene = match input::scene(&args.scene, &args.cloud) {
         Ok(s) => s,
         Err(exit) => return exit,
     };

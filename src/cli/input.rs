@@ -25,12 +25,58 @@ fn theme() -> miette::GraphicalTheme {
     }
 }
 
-/// Reads a scene file, or says why not (exit 2).
-pub fn scene(path: &Path) -> Result<Scene, Exit> {
-    Scene::from_path(path).map_err(|e| {
+/// Reads a scene: a scene file, or a labelled point cloud (`.pcd`, `.ply`) whose touch graph is
+/// derived from its segments. Says why not and gives exit 2.
+pub fn scene(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
+    let fail = |e: &dyn miette::Diagnostic| {
+        report(e);
+        Exit::Usage
+    };
+    if !is_cloud(path) {
+        return Scene::from_path(path).map_err(|e| fail(&e));
+    }
+    let (points, names) = read_cloud(path, cloud)?;
+    let options = secc::scene::CloudOptions {
+        name: path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("cloud")
+            .to_string(),
+        up: cloud.up_vector()?,
+        ..secc::scene::CloudOptions::default()
+    };
+    Scene::from_cloud(&points, &names, &options).map_err(|e| fail(&e))
+}
+
+fn read_cloud(
+    path: &Path,
+    args: &CloudArgs,
+) -> Result<(secc::cloud::LabelledCloud, secc::cloud::LabelNames), Exit> {
+    let cloud = secc::cloud::read_path(path, args.label_field.as_deref()).map_err(|e| {
         report(&e);
         Exit::Usage
-    })
+    })?;
+    let names = match &args.labels {
+        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| {
+            report(&e);
+            Exit::Usage
+        })?,
+        None => secc::cloud::LabelNames::default(),
+    };
+    names
+        .check_segments(&cloud, &path.display().to_string())
+        .map_err(|e| {
+            report(&e);
+            Exit::Usage
+        })?;
+    if cloud.skipped_non_finite > 0 {
+        eprintln!(
+            "warning: `{}`: skipped {} point(s) with NaN or infinite coordinates",
+            path.display(),
+            cloud.skipped_non_finite
+        );
+    }
+    Ok((cloud, names))
 }
 
 /// The shipped ontology, or a user's file compiled now; one that fails `secc check` is exit 2.
@@ -59,9 +105,42 @@ pub struct CloudArgs {
     /// unnamed labels are called `label_<n>`.
     #[arg(long)]
     pub labels: Option<std::path::PathBuf>,
-    /// The PLY vertex property that holds the segment label.
+    /// The vertex property (PLY) or field (PCD) that holds the segment label.
     #[arg(long)]
     pub label_field: Option<String>,
+    /// The cloud's up direction, `x,y,z` (default `0,0,1`): a support lies below what it holds.
+    #[arg(long, allow_hyphen_values = true)]
+    pub up: Option<String>,
+}
+
+impl CloudArgs {
+    /// `--up` as a vector, or exit 2 with the reason.
+    pub fn up_vector(&self) -> Result<nalgebra::Vector3<f64>, Exit> {
+        let Some(text) = &self.up else {
+            return Ok(nalgebra::Vector3::z());
+        };
+        let parts: Vec<Option<f64>> = text
+            .split(',')
+            .map(|p| p.trim().parse::<f64>().ok())
+            .collect();
+        match parts.as_slice() {
+            [Some(x), Some(y), Some(z)]
+                if x.is_finite()
+                    && y.is_finite()
+                    && z.is_finite()
+                    && (x * x + y * y + z * z) > 0.0 =>
+            {
+                Ok(nalgebra::Vector3::new(*x, *y, *z))
+            }
+            _ => {
+                eprintln!("error: `--up {text}` is not a direction");
+                eprintln!(
+                    "  help: give three numbers separated by commas, not all zero, e.g. `--up 0,0,1` or `--up 0,-1,0`"
+                );
+                Err(Exit::Usage)
+            }
+        }
+    }
 }
 
 /// `did you mean `x`?` or the list of ids.
@@ -89,42 +168,40 @@ pub fn is_cloud(path: &Path) -> bool {
 /// Every object's id with its points.
 pub type ObjectPoints = Vec<(String, Vec<nalgebra::Point3<f64>>)>;
 
-/// The points of every object of a labelled cloud, named by `--labels`, in label order.
+/// The points of every object: the segments of a labelled cloud (named by `--labels`, in label
+/// order), or points sampled from the shapes of a scene file (in file order).
 pub fn object_points(path: &Path, args: &CloudArgs) -> Result<ObjectPoints, Exit> {
-    if !is_cloud(path) {
+    if is_cloud(path) {
+        let (cloud, names) = read_cloud(path, args)?;
+        return Ok(cloud
+            .segments()
+            .into_iter()
+            .map(|(label, points)| (names.name(label), points))
+            .collect());
+    }
+    let scene = scene(path, args)?;
+    if !scene.has_geometry() {
         eprintln!(
-            "error: `{}` is not a point cloud: give a `.pcd` or `.ply` file",
+            "error: `{}` gives no shapes, so there are no points to reason about",
             path.display()
+        );
+        eprintln!(
+            "  help: give every object a `shape` and a `pose` (docs/scenes.md), or a labelled `.pcd`/`.ply` cloud"
         );
         return Err(Exit::Usage);
     }
-    let cloud = secc::cloud::read_path(path, args.label_field.as_deref()).map_err(|e| {
+    // 5 mm between samples: finer than the reasoner's 7.5 mm voxels; a fixed seed keeps it
+    // deterministic.
+    let cloud = scene.sample_cloud(0.005, 1).map_err(|e| {
         report(&e);
         Exit::Usage
     })?;
-    let names = match &args.labels {
-        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| {
-            report(&e);
-            Exit::Usage
-        })?,
-        None => secc::cloud::LabelNames::default(),
-    };
-    names
-        .check_segments(&cloud, &path.display().to_string())
-        .map_err(|e| {
-            report(&e);
-            Exit::Usage
-        })?;
-    if cloud.skipped_non_finite > 0 {
-        eprintln!(
-            "warning: `{}`: skipped {} point(s) with NaN or infinite coordinates",
-            path.display(),
-            cloud.skipped_non_finite
-        );
-    }
-    Ok(cloud
-        .segments()
-        .into_iter()
-        .map(|(label, points)| (names.name(label), points))
+    let mut segments = cloud.segments();
+    Ok(scene
+        .indices()
+        .map(|o| {
+            let points = segments.remove(&(o.0 + 1)).unwrap_or_default();
+            (scene.id(o).to_string(), points)
+        })
         .collect())
 }
