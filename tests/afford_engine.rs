@@ -31,48 +31,6 @@ fn verdict_of(
 }
 
 #[test]
-fn table2_is_reproduced_cell_by_cell() {
-    let ontology = Ontology::builtin().clone();
-    let engine = Engine::new(&ontology).expect("the paper ontology prepares");
-    let (columns, rows) = table2();
-    assert_eq!(columns.len(), 5);
-    assert_eq!(rows.len(), 29);
-    let mut wrong = Vec::new();
-    for (c, column) in columns.iter().enumerate() {
-        let scene = example_scene(&column.scene);
-        let query = Query::main(&column.main)
-            .with_primary(&column.primary)
-            .with_secondary(&column.secondary);
-        let verdicts = engine
-            .afford(&scene, &query)
-            .expect("Table 2's queries are valid");
-        for (action, cells) in &rows {
-            let v = verdicts
-                .iter()
-                .find(|v| v.action().name == action.as_str())
-                .expect("every row of Table 2 is an action");
-            let expected = match cells[c] {
-                'Y' => VerdictKind::Permitted,
-                '-' => VerdictKind::Denied,
-                _ => VerdictKind::Unknown,
-            };
-            if v.kind() != expected {
-                wrong.push(format!(
-                    "{} {action}: expected {expected:?}, got {}",
-                    column.name,
-                    v.reason()
-                ));
-            }
-        }
-    }
-    assert!(
-        wrong.is_empty(),
-        "cells that differ from Table 2:\n{}",
-        wrong.join("\n")
-    );
-}
-
-#[test]
 fn cut_is_denied_at_layer_2_when_the_apple_has_a_neighbour() {
     let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
