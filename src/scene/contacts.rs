@@ -9,6 +9,8 @@
 //!   its footprint (the area where their world bounding boxes overlap seen from above), then the
 //!   higher one, then the first in file order.
 
+use std::collections::{BTreeMap, BTreeSet};
+
 use nalgebra::{Isometry3, Vector3};
 use parry3d::bounding_volume::Aabb;
 use parry3d::query;
@@ -65,7 +67,7 @@ const NORMAL_STEP: f32 = 1e-3;
 /// differences, not parry's contact normal: for shapes that touch exactly (a jar standing on a
 /// pedestal, distance 0) parry's GJK normal is arbitrary, while the distance itself is exact.
 /// On a face the gradient is the face normal; beside a box it is horizontal.
-pub(crate) fn touch(a: &Placed, b: &Placed, tolerance: f64) -> Option<Touch> {
+fn touch(a: &Placed, b: &Placed, tolerance: f64) -> Option<Touch> {
     if !aabbs_within(&a.aabb, &b.aabb, tolerance) {
         return None;
     }
@@ -139,17 +141,85 @@ pub(crate) fn not_a_support(lower: &Placed, upper: &Placed, touch: &Touch) -> Op
     None
 }
 
+/// Every touching pair of a set of placed shapes.
+pub(crate) struct Touching {
+    /// `(a, b)` with `a < b`; the normal points from `a` towards `b`.
+    pairs: BTreeMap<(usize, usize), Touch>,
+}
+
+/// Two shapes interpenetrate by more than the tolerance: `(a, b, depth)`, `a < b`.
+pub(crate) struct Overlap(pub usize, pub usize, pub f64);
+
+impl Touching {
+    /// The pairs of `placed` at most `tolerance` apart. Scenes have tens of objects; the
+    /// bounding-box test in [`touch`] keeps the quadratic loop cheap.
+    pub(crate) fn find(placed: &[Placed], tolerance: f64) -> Result<Touching, Overlap> {
+        let mut pairs = BTreeMap::new();
+        for a in 0..placed.len() {
+            for b in a + 1..placed.len() {
+                let Some(t) = touch(&placed[a], &placed[b], tolerance) else {
+                    continue;
+                };
+                if t.distance < -tolerance {
+                    return Err(Overlap(a, b, -t.distance));
+                }
+                pairs.insert((a, b), t);
+            }
+        }
+        Ok(Touching { pairs })
+    }
+
+    /// The contact between `from` and `to`, its normal pointing from `from` towards `to`.
+    pub(crate) fn between(&self, from: usize, to: usize) -> Option<Touch> {
+        self.pairs
+            .get(&(from.min(to), from.max(to)))
+            .map(|t| Touch {
+                normal: if from < to { t.normal } else { -t.normal },
+                ..*t
+            })
+    }
+
+    /// The touching pairs `(a, b)`, `a < b`, ascending.
+    pub(crate) fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.pairs.keys().copied()
+    }
+
+    /// What `upper` rests on by the rules of the module docs, leaving out the pairs in
+    /// `side_only` (`(a, b)`, `a < b`).
+    pub(crate) fn support_of(
+        &self,
+        placed: &[Placed],
+        upper: usize,
+        side_only: &BTreeSet<(usize, usize)>,
+    ) -> Option<usize> {
+        let key = |s: usize| (footprint_overlap(&placed[upper], &placed[s]), placed[s].z.1);
+        self.pairs()
+            .filter_map(|(a, b)| match (a == upper, b == upper) {
+                (true, _) => Some(b),
+                (_, true) => Some(a),
+                _ => None,
+            })
+            .filter(|&s| !side_only.contains(&(upper.min(s), upper.max(s))))
+            .filter(|&s| {
+                self.between(s, upper)
+                    .is_some_and(|t| not_a_support(&placed[s], &placed[upper], &t).is_none())
+            })
+            .max_by(|&x, &y| {
+                let (kx, ky) = (key(x), key(y));
+                kx.0.total_cmp(&ky.0)
+                    .then(kx.1.total_cmp(&ky.1))
+                    // The first in file order wins a tie: reversed, since max_by keeps the last.
+                    .then(y.cmp(&x))
+            })
+    }
+}
+
 /// The area (m²) where the bounding boxes of `a` and `b` overlap seen from above.
-pub(crate) fn footprint_overlap(a: &Placed, b: &Placed) -> f64 {
+fn footprint_overlap(a: &Placed, b: &Placed) -> f64 {
     let side = |i: usize| {
         f64::from(
             (a.aabb.maxs[i].min(b.aabb.maxs[i]) - a.aabb.mins[i].max(b.aabb.mins[i])).max(0.0),
         )
     };
     side(0) * side(1)
-}
-
-/// The highest world z of a placed shape.
-pub(crate) fn top(p: &Placed) -> f64 {
-    p.z.1
 }

@@ -80,7 +80,7 @@ pub struct Object {
     /// Where it is: the transform from its frame to the scene's (metres, +z up); given with
     /// `shape`.
     pub pose: Option<Isometry3<f64>>,
-    /// Where its `{` was written.
+    /// Where its `{` was written (0:0 for an object made from a cloud segment).
     pub at: Location,
 }
 

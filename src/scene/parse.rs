@@ -5,15 +5,17 @@
 //! errors need; it also limits nesting depth. The AST is then read field by field here.
 
 mod geometry;
+mod shapes;
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use shapes::Shapes;
+
+use std::collections::HashMap;
 use std::fmt;
 
 use jsonc_parser::ast::{self, Value};
 use jsonc_parser::common::Ranged;
 use jsonc_parser::{CollectOptions, ParseOptions};
 
-use super::contacts::{self, Placed, Touch};
 use super::{Attribute, Location, Object, ObjectIndex, SceneError, closest};
 
 /// A scene file's content, validated, before the graph is built.
@@ -174,252 +176,6 @@ impl<'t> Ctx<'t> {
             supports,
             contacts,
             tolerance,
-        })
-    }
-
-    /// Whether the scene gives geometry: every object a shape and a pose, or none any.
-    fn has_geometry(&self, declared: &[Declared<'_>], path: JsonPath) -> Result<bool, SceneError> {
-        let first = declared
-            .iter()
-            .position(|d| d.object.shape.is_some() || d.object.pose.is_some());
-        let Some(first) = first else {
-            return Ok(false);
-        };
-        for (i, d) in declared.iter().enumerate() {
-            let (field, why) = match (&d.object.shape, &d.object.pose) {
-                (Some(_), Some(_)) => continue,
-                (Some(_), None) => ("pose", format!("`{}` has a `shape`", d.object.id)),
-                (None, Some(_)) => ("shape", format!("`{}` has a `pose`", d.object.id)),
-                (None, None) => (
-                    "shape",
-                    format!(
-                        "`{}` has geometry, and a scene gives it for every object or none",
-                        declared[first].object.id
-                    ),
-                ),
-            };
-            let object_path = JsonPath::Index(&path, i);
-            return Err(self.at(d.offset, object_path, |file, line, column, path| {
-                SceneError::MissingGeometry {
-                    file,
-                    line,
-                    column,
-                    path,
-                    field,
-                    why,
-                }
-            }));
-        }
-        Ok(true)
-    }
-
-    /// Checks the given `on` and `touches` against the shapes and derives the rest (rules in
-    /// [`contacts`]); returns the side contacts and completes `supports`.
-    fn with_shapes(
-        &self,
-        shapes: &Shapes<'_, '_, 't>,
-        supports: &mut [Option<ObjectIndex>],
-        listed: Option<&[Listed]>,
-    ) -> Result<Vec<(ObjectIndex, ObjectIndex)>, SceneError> {
-        let declared = shapes.declared;
-        let placed: Vec<Placed> = declared
-            .iter()
-            .filter_map(|d| {
-                Some(Placed::new(
-                    d.object.shape.as_ref()?,
-                    d.object.pose.as_ref()?,
-                ))
-            })
-            .collect();
-        let tolerance = shapes.tolerance;
-        // Every touching pair (a < b), the normal from a towards b. Scenes have tens of objects;
-        // the bounding-box test in `touch` keeps the quadratic loop cheap.
-        let mut touching: BTreeMap<(usize, usize), Touch> = BTreeMap::new();
-        for a in 0..placed.len() {
-            for b in a + 1..placed.len() {
-                let Some(t) = contacts::touch(&placed[a], &placed[b], tolerance) else {
-                    continue;
-                };
-                if t.distance < -tolerance {
-                    return Err(self.overlap(shapes, a, b, -t.distance));
-                }
-                touching.insert((a, b), t);
-            }
-        }
-        // The contact seen from `lower` towards `upper`.
-        let towards = |lower: usize, upper: usize| {
-            touching
-                .get(&(lower.min(upper), lower.max(upper)))
-                .map(|t| Touch {
-                    normal: if lower < upper { t.normal } else { -t.normal },
-                    ..*t
-                })
-        };
-        let id = |i: usize| declared[i].object.id.as_str();
-        for (i, d) in declared.iter().enumerate() {
-            let (Some(s), Some((_, offset))) = (supports[i], d.on) else {
-                continue;
-            };
-            let s = s.get();
-            let problem = match towards(s, i) {
-                None => Some(format!(
-                    "`{}` is `on` `{}`, but their shapes are {:.3} m apart",
-                    id(i),
-                    id(s),
-                    contacts::distance(&placed[i], &placed[s])
-                )),
-                Some(t) => contacts::not_a_support(&placed[s], &placed[i], &t)
-                    .map(|why| format!("`{}` is `on` `{}`, but {why}", id(i), id(s))),
-            };
-            if let Some(message) = problem {
-                let object_path = JsonPath::Index(&shapes.objects, i);
-                let help = format!(
-                    "fix the poses (contacts are within {tolerance} m), or drop `on` to derive the support from the shapes"
-                );
-                return Err(self.contradiction(
-                    offset,
-                    JsonPath::Field(&object_path, "on"),
-                    message,
-                    help,
-                ));
-            }
-        }
-        let listed_pairs: BTreeSet<(usize, usize)> = listed
-            .unwrap_or_default()
-            .iter()
-            .map(|l| {
-                let (a, b) = (l.pair.0.get(), l.pair.1.get());
-                (a.min(b), a.max(b))
-            })
-            .collect();
-        if let (Some(listed), Some((_, touches_path))) = (listed, shapes.touches) {
-            for (k, l) in listed.iter().enumerate() {
-                let (a, b) = (l.pair.0.get(), l.pair.1.get());
-                if !touching.contains_key(&(a.min(b), a.max(b))) {
-                    let message = format!(
-                        "`touches` pairs `{}` and `{}`, but their shapes are {:.3} m apart",
-                        id(a),
-                        id(b),
-                        contacts::distance(&placed[a], &placed[b])
-                    );
-                    let help = format!(
-                        "fix the poses (contacts are within {tolerance} m), or drop the pair"
-                    );
-                    return Err(self.contradiction(
-                        l.offset,
-                        JsonPath::Index(&touches_path, k),
-                        message,
-                        help,
-                    ));
-                }
-            }
-        }
-        // Derive the missing supports. A listed pair is a side contact by definition, never a
-        // support.
-        for i in 0..declared.len() {
-            if supports[i].is_some() {
-                continue;
-            }
-            let best = touching
-                .keys()
-                .filter_map(|&(a, b)| match (a == i, b == i) {
-                    (true, _) => Some(b),
-                    (_, true) => Some(a),
-                    _ => None,
-                })
-                .filter(|&s| !listed_pairs.contains(&(i.min(s), i.max(s))))
-                .filter(|&s| {
-                    towards(s, i).is_some_and(|t| {
-                        contacts::not_a_support(&placed[s], &placed[i], &t).is_none()
-                    })
-                })
-                .max_by(|&x, &y| {
-                    let key = |s: usize| {
-                        (
-                            contacts::footprint_overlap(&placed[i], &placed[s]),
-                            contacts::top(&placed[s]),
-                        )
-                    };
-                    let (kx, ky) = (key(x), key(y));
-                    kx.0.total_cmp(&ky.0)
-                        .then(kx.1.total_cmp(&ky.1))
-                        // The first in file order wins a tie: reversed, since max_by keeps the last.
-                        .then(y.cmp(&x))
-                });
-            supports[i] = best.map(|s| ObjectIndex(s as u32));
-        }
-        let is_support = |a: usize, b: usize| {
-            supports[a] == Some(ObjectIndex(b as u32)) || supports[b] == Some(ObjectIndex(a as u32))
-        };
-        let sides: Vec<(usize, usize)> = touching
-            .keys()
-            .copied()
-            .filter(|&(a, b)| !is_support(a, b))
-            .collect();
-        match (listed, shapes.touches) {
-            (Some(listed), Some((value, touches_path))) => {
-                if let Some(&(a, b)) = sides.iter().find(|pair| !listed_pairs.contains(pair)) {
-                    let message = format!(
-                        "the shapes of `{}` and `{}` touch ({:.3} m apart), but `touches` does not list them",
-                        id(a),
-                        id(b),
-                        touching.get(&(a, b)).map_or(0.0, |t| t.distance.max(0.0))
-                    );
-                    let help = format!(
-                        "add `[\"{}\", \"{}\"]` to `touches`, or drop `touches` to derive every contact",
-                        id(a),
-                        id(b)
-                    );
-                    return Err(self.contradiction(
-                        value.range().start,
-                        touches_path,
-                        message,
-                        help,
-                    ));
-                }
-                Ok(listed.iter().map(|l| l.pair).collect())
-            }
-            _ => Ok(sides
-                .into_iter()
-                .map(|(a, b)| (ObjectIndex(a as u32), ObjectIndex(b as u32)))
-                .collect()),
-        }
-    }
-
-    fn overlap(&self, shapes: &Shapes<'_, '_, 't>, a: usize, b: usize, depth: f64) -> SceneError {
-        let d = &shapes.declared[b];
-        let object_path = JsonPath::Index(&shapes.objects, b);
-        self.at(
-            d.pose_offset,
-            JsonPath::Field(&object_path, "pose"),
-            |file, line, column, path| SceneError::ShapesOverlap {
-                file,
-                line,
-                column,
-                path,
-                a: shapes.declared[a].object.id.clone(),
-                b: d.object.id.clone(),
-                depth,
-            },
-        )
-    }
-
-    fn contradiction(
-        &self,
-        offset: usize,
-        path: JsonPath,
-        message: String,
-        help: String,
-    ) -> SceneError {
-        self.at(offset, path, |file, line, column, path| {
-            SceneError::ContradictsShapes {
-                file,
-                line,
-                column,
-                path,
-                message,
-                help,
-            }
         })
     }
 
@@ -857,15 +613,6 @@ impl<'t> Ctx<'t> {
 struct Listed {
     pair: (ObjectIndex, ObjectIndex),
     offset: usize,
-}
-
-/// What the shape checks need to know about the document.
-struct Shapes<'d, 'v, 't> {
-    declared: &'d [Declared<'v>],
-    objects: JsonPath<'d>,
-    /// The `touches` value and its path, when the file has one.
-    touches: Option<(&'d Value<'t>, JsonPath<'d>)>,
-    tolerance: f64,
 }
 
 /// An object as declared, with the offsets its references are checked against.
