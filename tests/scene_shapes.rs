@@ -284,11 +284,11 @@ const AT_ORIGIN: &str = r#"{"position": [0, 0, 0]}"#;
 fn bad_numbers_and_sizes_name_their_place() {
     assert_eq!(
         error(&one(r#"{"sphere": -0.1}"#, AT_ORIGIN)),
-        "s.json:1:59: bad number `-0.1` at `objects[0].shape.sphere`: expected a length > 0 in metres"
+        "s.json:1:59: bad number `-0.1` at `objects[0].shape.sphere`: expected a length in metres from 1e-6 to 1000"
     );
     assert_eq!(
         error(&one(r#"{"box": [0.1, 0, 0.1]}"#, AT_ORIGIN)),
-        "s.json:1:62: bad number `0` at `objects[0].shape.box[1]`: expected a length > 0 in metres"
+        "s.json:1:62: bad number `0` at `objects[0].shape.box[1]`: expected a length in metres from 1e-6 to 1000"
     );
     assert_eq!(
         error(&one(r#"{"cylinder": {"radius": 0.1}}"#, AT_ORIGIN)),
@@ -308,7 +308,7 @@ fn bad_numbers_and_sizes_name_their_place() {
     );
     assert_eq!(
         error(r#"{"name": "s", "tolerance": 0, "objects": []}"#),
-        "s.json:1:28: bad number `0` at `tolerance`: expected a length > 0 in metres"
+        "s.json:1:28: bad number `0` at `tolerance`: expected a length in metres from 1e-6 to 1000"
     );
 }
 
@@ -425,5 +425,96 @@ fn interpenetrating_shapes_are_an_error() {
         err.to_string()
             .contains("the shapes of `a` and `b` overlap by 0.050 m at `objects[2].pose`"),
         "{err}"
+    );
+}
+
+#[test]
+fn sizes_and_coordinates_stay_within_a_kilometre() {
+    assert_eq!(
+        error(&one(r#"{"sphere": 1e5}"#, AT_ORIGIN)),
+        "s.json:1:59: bad number `1e5` at `objects[0].shape.sphere`: expected a length in metres from 1e-6 to 1000"
+    );
+    assert_eq!(
+        error(&one(r#"{"sphere": 1}"#, r#"{"position": [0, -2000, 0]}"#)),
+        "s.json:1:88: bad number `-2000` at `objects[0].pose.position[1]`: expected a coordinate in metres from -1000 to 1000"
+    );
+}
+
+#[test]
+fn sampling_refuses_absurd_point_counts() {
+    let s = scene(&one(r#"{"box": [100, 100, 1]}"#, AT_ORIGIN));
+    let err = s.sample_cloud(1e-4, 1).expect_err("too many points");
+    assert!(
+        err.to_string()
+            .starts_with("cannot sample at spacing `0.0001`: it would give about"),
+        "{err}"
+    );
+}
+
+/// Seeded edits of a shaped scene (numbers replaced by extreme ones, bytes dropped, the text cut
+/// short) are accepted or rejected, never a panic or a hang; accepted ones sample.
+#[test]
+fn mutated_shaped_scenes_never_panic() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/scene3_shapes.json"),
+    )
+    .expect("the example");
+    let numbers: Vec<(usize, usize)> = {
+        let bytes = text.as_bytes();
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i < bytes.len() {
+            if bytes[i].is_ascii_digit() || bytes[i] == b'-' {
+                let start = i;
+                while i < bytes.len() && (bytes[i].is_ascii_digit() || b"-.eE+".contains(&bytes[i]))
+                {
+                    i += 1;
+                }
+                out.push((start, i));
+            }
+            i += 1;
+        }
+        out
+    };
+    let extremes = [
+        "0", "-0", "1e-300", "1e-7", "1000", "-1000", "0.5", "-0.5", "1e308", "3",
+    ];
+    let mut state = 0x5EC_u64;
+    let mut next = |n: usize| {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 33) as usize % n
+    };
+    let (mut accepted, mut rejected) = (0, 0);
+    for _ in 0..400 {
+        let mut mutated = text.clone();
+        for _ in 0..1 + next(3) {
+            let (start, end) = numbers[next(numbers.len())];
+            if end <= mutated.len() {
+                mutated.replace_range(start..end, extremes[next(extremes.len())]);
+            }
+        }
+        match next(4) {
+            0 => mutated.truncate(next(mutated.len())),
+            1 => {
+                let at = next(mutated.len());
+                if mutated.is_char_boundary(at) && mutated.is_char_boundary(at + 1) {
+                    mutated.remove(at);
+                }
+            }
+            _ => {}
+        }
+        match Scene::from_json_str(&mutated, "m.json") {
+            Ok(s) => {
+                accepted += 1;
+                let _ = s.sample_cloud(0.05, 1);
+            }
+            Err(_) => rejected += 1,
+        }
+    }
+    assert!(
+        accepted > 0 && rejected > 0,
+        "{accepted} accepted, {rejected} rejected"
     );
 }

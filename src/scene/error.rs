@@ -541,18 +541,20 @@ pub enum SceneError {
         help: String,
     },
 
-    /// A sampling spacing that is not a positive length.
-    #[error("sampling spacing `{spacing}` is not a length > 0 in metres")]
+    /// A sampling spacing that is not a positive length, or so small the cloud would not fit.
+    #[error("cannot sample at spacing `{spacing}`: {reason}")]
     #[cfg_attr(
         feature = "compiler",
         diagnostic(
             code(secc::scene::bad_spacing),
-            help("pass a finite spacing > 0, e.g. 0.005 for one point per 5 mm × 5 mm")
+            help("pass a finite spacing > 0, e.g. 0.005 for one point per 5 mm × 5 mm of surface")
         )
     )]
     BadSpacing {
         /// The spacing given.
         spacing: f64,
+        /// What is wrong with it.
+        reason: String,
     },
 
     /// A [`CloudOptions`](super::CloudOptions) field is out of range.

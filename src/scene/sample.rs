@@ -18,7 +18,22 @@ pub(super) fn sample_cloud(
     seed: u64,
 ) -> Result<LabelledCloud, SceneError> {
     if !(spacing.is_finite() && spacing > 0.0) {
-        return Err(SceneError::BadSpacing { spacing });
+        return Err(SceneError::BadSpacing {
+            spacing,
+            reason: "it is not a length > 0 in metres".into(),
+        });
+    }
+    let area: f64 = scene
+        .indices()
+        .filter_map(|o| scene.geometry(o))
+        .map(|(shape, _)| surface_area(shape))
+        .sum();
+    let estimate = area / (spacing * spacing);
+    if estimate > MAX_SAMPLES {
+        return Err(SceneError::BadSpacing {
+            spacing,
+            reason: format!("it would give about {estimate:.0} points, more than {MAX_SAMPLES:.0}"),
+        });
     }
     let mut cloud = LabelledCloud::default();
     for o in scene.indices() {
@@ -36,6 +51,41 @@ pub(super) fn sample_cloud(
             .resize(cloud.points.len(), o.0.saturating_add(1));
     }
     Ok(cloud)
+}
+
+/// More points than any use of a sampled scene needs (a 300k-point Kinect frame is the scale).
+const MAX_SAMPLES: f64 = 5e7;
+
+/// The surface area of a shape (m²).
+fn surface_area(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Box { half_extents: h } => 8.0 * (h.x * h.y + h.y * h.z + h.x * h.z),
+        Shape::Sphere { radius: r } => 4.0 * PI * r * r,
+        Shape::Cylinder {
+            radius: r,
+            half_height: h,
+        } => TAU * r * (2.0 * h + r),
+        Shape::ConvexHull { points } => hull_triangles(points).iter().map(triangle_area).sum(),
+    }
+}
+
+/// The boundary triangles of the convex hull of `points` (none when the points span no volume,
+/// which scene files reject).
+fn hull_triangles(points: &[Point3<f64>]) -> Vec<[Point3<f64>; 3]> {
+    let points: Vec<Point3<f32>> = points.iter().map(|p| p.cast::<f32>()).collect();
+    let Some(hull) = ConvexPolyhedron::from_convex_hull(&points) else {
+        return Vec::new();
+    };
+    let (vertices, triangles) = hull.to_trimesh();
+    let corner = |i: u32| vertices[i as usize].cast::<f64>();
+    triangles
+        .iter()
+        .map(|&[i, j, k]| [corner(i), corner(j), corner(k)])
+        .collect()
+}
+
+fn triangle_area([a, b, c]: &[Point3<f64>; 3]) -> f64 {
+    (b - a).cross(&(c - a)).norm() / 2.0
 }
 
 /// How many cells of about `spacing` cover `length` (at least one).
@@ -87,16 +137,9 @@ fn surface(shape: &Shape, spacing: f64, rng: &mut SplitMix64, emit: &mut dyn FnM
             }
         }
         Shape::ConvexHull { points } => {
-            let points: Vec<Point3<f32>> = points.iter().map(|p| p.cast::<f32>()).collect();
-            let Some(hull) = ConvexPolyhedron::from_convex_hull(&points) else {
-                return;
-            };
-            let (vertices, triangles) = hull.to_trimesh();
-            for [i, j, k] in triangles {
-                let corner = |i: u32| vertices[i as usize].cast::<f64>();
-                let (a, b, c) = (corner(i), corner(j), corner(k));
-                let area = (b - a).cross(&(c - a)).norm() / 2.0;
-                let n = (area / (spacing * spacing)).ceil() as usize;
+            for triangle in hull_triangles(points) {
+                let n = (triangle_area(&triangle) / (spacing * spacing)).ceil() as usize;
+                let [a, b, c] = triangle;
                 for _ in 0..n {
                     // Uniform in a triangle: fold the unit square onto it.
                     let (mut s, mut t) = (rng.next_f64(), rng.next_f64());

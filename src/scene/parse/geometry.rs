@@ -12,7 +12,12 @@ const CYLINDER_FIELDS: [&str; 2] = ["radius", "half_height"];
 const POSE_FIELDS: [&str; 2] = ["position", "orientation"];
 /// How far a quaternion's norm may be from 1 before it is a mistake rather than rounding.
 const QUATERNION_SLACK: f64 = 1e-3;
-const LENGTH: &str = "a length > 0 in metres";
+/// Sizes and coordinates stay within table-top sense, so that parry's f32 arithmetic neither
+/// overflows nor underflows into degenerate shapes.
+const MAX_LENGTH: f64 = 1000.0;
+const MIN_LENGTH: f64 = 1e-6;
+const LENGTH: &str = "a length in metres from 1e-6 to 1000";
+const COORDINATE: &str = "a coordinate in metres from -1000 to 1000";
 
 impl<'t> Ctx<'t> {
     /// A finite number.
@@ -26,18 +31,32 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    /// A finite number > 0 (a size).
+    /// A size: [`MIN_LENGTH`] to [`MAX_LENGTH`].
     fn length(&self, value: &Value<'t>, path: JsonPath) -> Result<f64, SceneError> {
+        self.within(value, path, MIN_LENGTH..=MAX_LENGTH, LENGTH)
+    }
+
+    /// A coordinate: within [`MAX_LENGTH`] of the origin.
+    fn coordinate(&self, value: &Value<'t>, path: JsonPath) -> Result<f64, SceneError> {
+        self.within(value, path, -MAX_LENGTH..=MAX_LENGTH, COORDINATE)
+    }
+
+    fn within(
+        &self,
+        value: &Value<'t>,
+        path: JsonPath,
+        range: std::ops::RangeInclusive<f64>,
+        expected: &'static str,
+    ) -> Result<f64, SceneError> {
         let x = self.number(value, path)?;
-        if x > 0.0 {
-            Ok(x)
-        } else {
-            let text = match value {
-                Value::NumberLit(n) => n.value,
-                _ => "",
-            };
-            Err(self.bad_number(value, text, path, LENGTH))
+        if range.contains(&x) {
+            return Ok(x);
         }
+        let text = match value {
+            Value::NumberLit(n) => n.value,
+            _ => "",
+        };
+        Err(self.bad_number(value, text, path, expected))
     }
 
     fn bad_number(
@@ -154,8 +173,13 @@ impl<'t> Ctx<'t> {
             .iter()
             .enumerate()
             .map(|(i, item)| {
-                self.numbers::<3>(item, JsonPath::Index(&p, i), "a point [x, y, z]")
-                    .map(|[x, y, z]| Point3::new(x, y, z))
+                self.array_of::<3>(
+                    item,
+                    JsonPath::Index(&p, i),
+                    "a point [x, y, z]",
+                    Self::coordinate,
+                )
+                .map(|[x, y, z]| Point3::new(x, y, z))
             })
             .collect::<Result<Vec<_>, _>>()?;
         if let Some(reason) = hull_degeneracy(&points) {
@@ -183,10 +207,11 @@ impl<'t> Ctx<'t> {
         let obj = self.object(value, path)?;
         let [position, orientation] = self.fields(obj, path, POSE_FIELDS)?;
         let position = self.required(position, obj, path, "position")?;
-        let [x, y, z] = self.numbers::<3>(
+        let [x, y, z] = self.array_of::<3>(
             position,
             JsonPath::Field(&path, "position"),
             "3 numbers [x, y, z]",
+            Self::coordinate,
         )?;
         let rotation = match orientation {
             None => UnitQuaternion::identity(),
