@@ -168,14 +168,27 @@ fn segments(
         .filter(|l| !options.ignore_labels.contains(l))
         .map(|&l| (l, Vec::new()))
         .collect();
+    // Segmented clouds come in runs of one label: look the list up only when the label changes.
+    let mut run: Option<(u32, Vec<Point3<f64>>)> = None;
     for (p, &label) in cloud.points.iter().zip(&cloud.labels) {
         if options.ignore_labels.contains(&label) {
             continue;
         }
-        let list = points.entry(label).or_default();
+        let list = match &mut run {
+            Some((l, list)) if *l == label => list,
+            _ => {
+                if let Some((l, list)) = run.take() {
+                    points.entry(l).or_default().extend(list);
+                }
+                &mut run.insert((label, Vec::new())).1
+            }
+        };
         if p.coords.iter().all(|c| c.is_finite()) {
             list.push(*p);
         }
+    }
+    if let Some((l, list)) = run {
+        points.entry(l).or_default().extend(list);
     }
     points
         .into_iter()
