@@ -59,6 +59,8 @@ fn scene_json() -> String {
             }
         }
     }
+    // A pair may overshoot by one; its second half goes.
+    objects.truncate(SEGMENTS);
     format!(
         r#"{{"name": "bench", "objects": [{}]}}"#,
         objects.join(",\n")
