@@ -292,3 +292,20 @@ fn sampling_is_deterministic_and_labels_objects_from_one() {
     ));
     assert!(shaped.sample_cloud(f64::NAN, 1).is_err());
 }
+
+#[test]
+fn up_directions_parse_like_a_command_line_gives_them() {
+    let up = CloudOptions::parse_up;
+    assert_eq!(up("z").expect("an axis"), Vector3::z());
+    assert_eq!(up("+Y").expect("an axis"), Vector3::y());
+    assert_eq!(up("-y").expect("an axis"), -Vector3::y());
+    assert_eq!(
+        up("0, -1, 0.5").expect("numbers"),
+        Vector3::new(0.0, -1.0, 0.5)
+    );
+    assert_eq!(
+        up("up").expect_err("not an axis").to_string(),
+        "cloud option `up` is `up`, expected an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`"
+    );
+    assert!(up("1,2").is_err() && up("").is_err());
+}

@@ -53,6 +53,39 @@ impl Default for CloudOptions {
 }
 
 impl CloudOptions {
+    /// Parses an up direction as a command line gives it: an axis (`z`, `+z`, `-y`, ...) or three
+    /// comma-separated numbers (`0,-1,0`). The length is not checked here: [`Scene::from_cloud`]
+    /// rejects a zero vector.
+    pub fn parse_up(text: &str) -> Result<Vector3<f64>, SceneError> {
+        let bad = || SceneError::BadCloudOption {
+            option: "up",
+            value: text.to_string(),
+            expected: "an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`",
+        };
+        let trimmed = text.trim();
+        let (sign, axis) = match trimmed.strip_prefix('-') {
+            Some(rest) => (-1.0, rest),
+            None => (1.0, trimmed.strip_prefix('+').unwrap_or(trimmed)),
+        };
+        let unit = match axis.to_ascii_lowercase().as_str() {
+            "x" => Some(Vector3::x()),
+            "y" => Some(Vector3::y()),
+            "z" => Some(Vector3::z()),
+            _ => None,
+        };
+        if let Some(unit) = unit {
+            return Ok(unit * sign);
+        }
+        let numbers: Vec<f64> = trimmed
+            .split(',')
+            .map(|n| n.trim().parse::<f64>().map_err(|_| bad()))
+            .collect::<Result<_, _>>()?;
+        match numbers.as_slice() {
+            [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
+            _ => Err(bad()),
+        }
+    }
+
     fn check(&self) -> Result<Vector3<f64>, SceneError> {
         let bad = |option: &'static str, value: String, expected: &'static str| {
             Err(SceneError::BadCloudOption {
