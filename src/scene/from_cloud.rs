@@ -53,6 +53,39 @@ impl Default for CloudOptions {
 }
 
 impl CloudOptions {
+    /// Parses an up direction as a command line gives it: an axis (`z`, `+z`, `-y`, ...) or three
+    /// comma-separated numbers (`0,-1,0`). The length is not checked here: [`Scene::from_cloud`]
+    /// rejects a zero vector.
+    pub fn parse_up(text: &str) -> Result<Vector3<f64>, SceneError> {
+        let bad = || SceneError::BadCloudOption {
+            option: "up",
+            value: text.to_string(),
+            expected: "an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`",
+        };
+        let trimmed = text.trim();
+        let (sign, axis) = match trimmed.strip_prefix('-') {
+            Some(rest) => (-1.0, rest),
+            None => (1.0, trimmed.strip_prefix('+').unwrap_or(trimmed)),
+        };
+        let unit = match axis.to_ascii_lowercase().as_str() {
+            "x" => Some(Vector3::x()),
+            "y" => Some(Vector3::y()),
+            "z" => Some(Vector3::z()),
+            _ => None,
+        };
+        if let Some(unit) = unit {
+            return Ok(unit * sign);
+        }
+        let numbers: Vec<f64> = trimmed
+            .split(',')
+            .map(|n| n.trim().parse::<f64>().map_err(|_| bad()))
+            .collect::<Result<_, _>>()?;
+        match numbers.as_slice() {
+            [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
+            _ => Err(bad()),
+        }
+    }
+
     fn check(&self) -> Result<Vector3<f64>, SceneError> {
         let bad = |option: &'static str, value: String, expected: &'static str| {
             Err(SceneError::BadCloudOption {
@@ -168,14 +201,27 @@ fn segments(
         .filter(|l| !options.ignore_labels.contains(l))
         .map(|&l| (l, Vec::new()))
         .collect();
+    // Segmented clouds come in runs of one label: look the list up only when the label changes.
+    let mut run: Option<(u32, Vec<Point3<f64>>)> = None;
     for (p, &label) in cloud.points.iter().zip(&cloud.labels) {
         if options.ignore_labels.contains(&label) {
             continue;
         }
-        let list = points.entry(label).or_default();
+        let list = match &mut run {
+            Some((l, list)) if *l == label => list,
+            _ => {
+                if let Some((l, list)) = run.take() {
+                    points.entry(l).or_default().extend(list);
+                }
+                &mut run.insert((label, Vec::new())).1
+            }
+        };
         if p.coords.iter().all(|c| c.is_finite()) {
             list.push(*p);
         }
+    }
+    if let Some((l, list)) = run {
+        points.entry(l).or_default().extend(list);
     }
     points
         .into_iter()
