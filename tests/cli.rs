@@ -421,7 +421,7 @@ fn a_labelled_cloud_gives_the_same_verdicts_as_its_scene_file() {
 fn cloud_options_are_checked() {
     let bad_up = secc(&["graph", "examples/clouds/scene2.pcd", "--up", "0,0"]);
     assert_eq!(code(&bad_up), 2);
-    assert!(String::from_utf8_lossy(&bad_up.stderr).contains("`--up 0,0` is not a direction"));
+    assert!(String::from_utf8_lossy(&bad_up.stderr).contains("cloud option `up` is `0,0`"));
     let missing_labels = secc(&[
         "graph",
         "examples/clouds/scene2.pcd",

@@ -108,37 +108,21 @@ pub struct CloudArgs {
     /// The vertex property (PLY) or field (PCD) that holds the segment label.
     #[arg(long)]
     pub label_field: Option<String>,
-    /// The cloud's up direction, `x,y,z` (default `0,0,1`): a support lies below what it holds.
+    /// The cloud's up direction, `x,y,z` or an axis such as `-y` (default `+z`): a support lies
+    /// below what it holds.
     #[arg(long, allow_hyphen_values = true)]
     pub up: Option<String>,
 }
 
 impl CloudArgs {
-    /// `--up` as a vector, or exit 2 with the reason.
+    /// `--up` as a vector (`0,0,1`, `-y`, ...), or exit 2 with the reason.
     pub fn up_vector(&self) -> Result<nalgebra::Vector3<f64>, Exit> {
-        let Some(text) = &self.up else {
-            return Ok(nalgebra::Vector3::z());
-        };
-        let parts: Vec<Option<f64>> = text
-            .split(',')
-            .map(|p| p.trim().parse::<f64>().ok())
-            .collect();
-        match parts.as_slice() {
-            [Some(x), Some(y), Some(z)]
-                if x.is_finite()
-                    && y.is_finite()
-                    && z.is_finite()
-                    && (x * x + y * y + z * z) > 0.0 =>
-            {
-                Ok(nalgebra::Vector3::new(*x, *y, *z))
-            }
-            _ => {
-                eprintln!("error: `--up {text}` is not a direction");
-                eprintln!(
-                    "  help: give three numbers separated by commas, not all zero, e.g. `--up 0,0,1` or `--up 0,-1,0`"
-                );
-                Err(Exit::Usage)
-            }
+        match &self.up {
+            None => Ok(nalgebra::Vector3::z()),
+            Some(text) => secc::scene::CloudOptions::parse_up(text).map_err(|e| {
+                report(&e);
+                Exit::Usage
+            }),
         }
     }
 }
