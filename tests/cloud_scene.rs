@@ -195,7 +195,37 @@ fn labels_become_ids_and_names() {
     assert_eq!(ids, ["the_table", "a", "label_3"]);
     assert_eq!(scene.objects()[0].name.as_deref(), Some("the table"));
     assert_eq!(scene.objects()[1].name, None);
-    assert!(!scene.has_geometry());
+    // Every segment becomes the convex hull of its voxels, in the cloud's frame.
+    assert!(scene.has_geometry());
+}
+
+#[test]
+fn segments_become_convex_hulls_that_enclose_their_voxels() {
+    let cloud = sampled(&TWO_BOXES.replace("GAP", "0.3"));
+    let scene = Scene::from_cloud(&cloud, &names("{}"), &CloudOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    for o in scene.indices() {
+        let (shape, pose) = scene.geometry(o).expect("every cloud object has a shape");
+        assert!(
+            matches!(shape, secc::scene::Shape::ConvexHull { .. }),
+            "{shape:?}"
+        );
+        let parry = shape.to_parry();
+        let pose32: nalgebra::Isometry3<f32> = pose.cast();
+        // Every sampled point of the segment is inside its hull or within a voxel diagonal of it
+        // (the hull spans voxel centroids, which a box's corners lie up to that far outside).
+        for (p, &label) in cloud.points.iter().zip(&cloud.labels) {
+            if label == o.0 + 1 {
+                let d = parry.distance_to_point(&pose32, &p.cast::<f32>(), true);
+                assert!(
+                    d < 0.0075 * 3f32.sqrt(),
+                    "{} is {d} m outside the hull of {}",
+                    p,
+                    scene.id(o)
+                );
+            }
+        }
+    }
 }
 
 #[test]

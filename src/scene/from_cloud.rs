@@ -17,7 +17,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use nalgebra::{Point3, Vector3};
 
-use super::{Location, Object, ObjectIndex, Parts, Scene, SceneError};
+use super::{Location, Object, ObjectIndex, Parts, Scene, SceneError, Shape};
 use crate::cloud::{LabelNames, LabelledCloud};
 use crate::geometry::{PointGrid, voxel_downsample};
 
@@ -152,7 +152,7 @@ pub(super) fn from_cloud(
         });
     }
     let segments = segments(cloud, names, options, &up)?;
-    let objects = objects(&segments, names)?;
+    let objects = objects(&segments, names, &up, options.voxel)?;
     let closeness = closeness(&segments, options.contact_distance);
     let cos_cone = options.support_cone_deg.to_radians().cos();
     let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
@@ -256,8 +256,14 @@ fn downsample(points: &[Point3<f64>], voxel: f64) -> Vec<Point3<f64>> {
 }
 
 /// Objects named after their labels; a name that is not a valid id becomes one (`_` for each
-/// other character) and stays the display name.
-fn objects(segments: &[Segment], names: &LabelNames) -> Result<Vec<Object>, SceneError> {
+/// other character) and stays the display name. Each gets the convex hull of its voxels as its
+/// shape (identity pose), so planning and simulated execution work on clouds too.
+fn objects(
+    segments: &[Segment],
+    names: &LabelNames,
+    up: &Vector3<f64>,
+    voxel: f64,
+) -> Result<Vec<Object>, SceneError> {
     let mut seen: BTreeMap<String, u32> = BTreeMap::new();
     segments
         .iter()
@@ -285,12 +291,42 @@ fn objects(segments: &[Segment], names: &LabelNames) -> Result<Vec<Object>, Scen
                 name: (id != name).then_some(name),
                 id,
                 attributes: None,
-                shape: None,
-                pose: None,
+                shape: Some(hull(&s.voxels, up, voxel)),
+                pose: Some(nalgebra::Isometry3::identity()),
                 at: Location { line: 0, column: 0 },
             })
         })
         .collect()
+}
+
+/// The convex hull of a segment's voxels. A flat segment (a table top seen from above) gets one
+/// voxel of thickness below its surface, and a single voxel becomes a voxel-sized cube, so that
+/// every hull has volume.
+fn hull(voxels: &[Point3<f64>], up: &Vector3<f64>, voxel: f64) -> Shape {
+    use parry3d::shape::ConvexPolyhedron;
+    let down = -up.normalize() * voxel;
+    let mut points: Vec<Point3<f64>> = voxels.to_vec();
+    let solid = |points: &[Point3<f64>]| {
+        let cast: Vec<nalgebra::Point3<f32>> = points.iter().map(|p| p.cast::<f32>()).collect();
+        ConvexPolyhedron::from_convex_hull(&cast)
+    };
+    let polyhedron = solid(&points).or_else(|| {
+        points.extend(voxels.iter().map(|p| p + down));
+        solid(&points)
+    });
+    let vertices = match polyhedron {
+        Some(hull) => hull.points().iter().map(|p| p.cast::<f64>()).collect(),
+        None => {
+            let centre = voxels.first().copied().unwrap_or_else(Point3::origin);
+            let h = voxel / 2.0;
+            let corner = |i: u8| {
+                let sign = |bit: u8| if i & bit == 0 { -h } else { h };
+                centre + Vector3::new(sign(1), sign(2), sign(4))
+            };
+            (0..8).map(corner).collect()
+        }
+    };
+    Shape::ConvexHull { points: vertices }
 }
 
 /// For every pair of segments (first < second) with a voxel pair within `distance`: the close
