@@ -1,1 +1,87 @@
-//! Layer 3: primitive scripts with numbers, KUKA KRL output, and verification by simulated execution.
+//! Layer 3: primitive scripts with numbers, KUKA KRL output, and verification by simulated
+//! execution (see `docs/execution.md`).
+//!
+//! [`plan_in`] turns a permitted verdict into a [`Plan`]: every primitive of the action's
+//! template gets TCP poses by the rule of its [`Transform`](crate::ontology::Transform), from the
+//! free directions of the main (the reasoner of §2.3, behind [`DirectionSource`]) and the bodies'
+//! geometry ([`World`]). Every motion segment is swept against the other bodies; a collision
+//! makes the planner try the next candidate direction. A plan prints as an lwr script
+//! ([`Plan::to_lwr`], read back by [`Plan::from_lwr`]), JSON ([`Plan::to_json`]) or KRL
+//! ([`Plan::to_krl`]). [`verify_in`] replays it and compares the SEC it makes with the ontology's.
+
+mod error;
+mod free;
+mod krl;
+mod lwr;
+mod model;
+mod planner;
+mod sample;
+mod verify;
+mod world;
+
+pub use error::PlanError;
+pub use free::{
+    ContactCones, DirectionSource, FreeDirections, PointReasoner, approach_candidates, compass,
+    openness, push_candidates,
+};
+pub use krl::{Gripper, Krl, KrlOptions, abc, from_abc};
+pub use lwr::LWR_VERSION;
+pub use model::{Bound, Depths, Format, Plan, PlanOptions, Pose, Step};
+pub use planner::{plan_binding, tool_frame};
+pub use sample::shell;
+pub use verify::{Agreement, ObservedRow, Verification, VerifyOptions, verify_in};
+pub use world::{Body, Hand, World, settle};
+
+use crate::afford::{ActionVerdict, Outcome};
+use crate::ontology::Ontology;
+use crate::scene::Scene;
+
+/// Where the planner's free directions come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reasoner {
+    /// The paper's point-cloud reasoner on clouds sampled from the shapes.
+    Points(PointReasoner),
+    /// Cones around contact normals of the exact shapes (fast; for clean convex scenes).
+    Contacts(ContactCones),
+}
+
+impl Default for Reasoner {
+    fn default() -> Self {
+        Reasoner::Points(PointReasoner::default())
+    }
+}
+
+impl DirectionSource for Reasoner {
+    fn free_directions(
+        &self,
+        world: &World,
+        object: crate::scene::ObjectIndex,
+    ) -> Result<Box<dyn FreeDirections>, PlanError> {
+        match self {
+            Reasoner::Points(r) => r.free_directions(world, object),
+            Reasoner::Contacts(r) => r.free_directions(world, object),
+        }
+    }
+}
+
+/// Plans a permitted verdict in a world; a denied or unknown verdict is an error carrying its
+/// reason.
+pub fn plan_in(
+    world: &World,
+    scene: &Scene,
+    ontology: &Ontology,
+    verdict: &ActionVerdict,
+    reasoner: &dyn DirectionSource,
+    options: &PlanOptions,
+) -> Result<Plan, PlanError> {
+    let action = verdict.action();
+    match verdict.outcome() {
+        Outcome::Permitted { binding } => {
+            plan_binding(world, scene, ontology, action, binding, reasoner, options)
+        }
+        _ => Err(PlanError::NotPermitted {
+            action: action.name.to_string(),
+            reason: verdict.reason(),
+        }),
+    }
+}

@@ -1,0 +1,269 @@
+//! Why a plan could not be made, read or written.
+
+/// A plan that cannot be made (no free direction, a collision), or an lwr script that cannot be
+/// read.
+#[derive(Debug, thiserror::Error)]
+#[cfg_attr(feature = "compiler", derive(miette::Diagnostic))]
+pub enum PlanError {
+    /// The verdict is not "permitted": there is nothing to plan.
+    #[error("action `{action}` is not permitted here: {reason}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::not_permitted),
+            help("only permitted actions can be planned; `secc afford` says why this one is not")
+        )
+    )]
+    NotPermitted {
+        /// The action.
+        action: String,
+        /// The verdict's reason.
+        reason: String,
+    },
+
+    /// An object the action uses has no shape or pose in the scene.
+    #[error("object `{object}` ({role}) has no shape or pose")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_shape),
+            help("give `{object}` a `shape` and a `pose` in the scene file")
+        )
+    )]
+    NoShape {
+        /// The object.
+        object: String,
+        /// The role it plays.
+        role: String,
+    },
+
+    /// A primitive names a role the binding has no object for.
+    #[error("primitive `{primitive}` of `{action}` names role `{role}`, which is not bound")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::unbound_role),
+            help("bind `{role}` in the query, or fix the action's primitives")
+        )
+    )]
+    UnboundRole {
+        /// The action.
+        action: String,
+        /// The primitive, as the DSL writes it.
+        primitive: String,
+        /// The role.
+        role: String,
+    },
+
+    /// The reasoner leaves no direction free to approach or push the object.
+    #[error("no free direction to {purpose} `{object}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_free_direction),
+            help("every direction around `{object}` is blocked by its neighbours; clear some room")
+        )
+    )]
+    NoFreeDirection {
+        /// The object.
+        object: String,
+        /// What the direction was for (`approach`, `push`).
+        purpose: &'static str,
+    },
+
+    /// A motion segment runs into an object, in every direction tried.
+    #[error(
+        "step {step} `{primitive}`, segment {segment}: the {moving} runs {depth_mm:.1} mm into `{obstacle}` ({tried} direction(s) tried)"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::collision),
+            help("move `{obstacle}` out of the way, or give the hand more room")
+        )
+    )]
+    Collision {
+        /// Index of the primitive in the action (1-based).
+        step: usize,
+        /// The primitive, as the DSL writes it.
+        primitive: String,
+        /// Index of the segment within the primitive (1-based).
+        segment: usize,
+        /// What moves: `hand`, or `held object \`apple\``.
+        moving: String,
+        /// The object it runs into.
+        obstacle: String,
+        /// How deep, in mm.
+        depth_mm: f64,
+        /// How many approach or push directions were tried.
+        tried: usize,
+    },
+
+    /// A motion that must end in contact never reaches its target.
+    #[error("step {step} `{primitive}`: `{object}` never reaches `{target}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_contact),
+            help("`{target}` is not in line with `{object}` along the motion")
+        )
+    )]
+    NoContact {
+        /// Index of the primitive (1-based).
+        step: usize,
+        /// The primitive.
+        primitive: String,
+        /// What moves.
+        object: String,
+        /// What it should reach.
+        target: String,
+    },
+
+    /// No spot beside an object on its support is free for the held object.
+    #[error("no free spot for `{object}` beside `{beside}` on `{support}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_place_spot),
+            help("clear some room around `{beside}` on `{support}`")
+        )
+    )]
+    NoPlaceSpot {
+        /// The held object.
+        object: String,
+        /// The object it goes beside.
+        beside: String,
+        /// The support it goes on.
+        support: String,
+    },
+
+    /// A role the planner needs has no support in the scene.
+    #[error("`{object}` rests on nothing, but `{primitive}` needs its support")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_support),
+            help("say what `{object}` rests on with `on` in the scene file")
+        )
+    )]
+    NoSupport {
+        /// The object.
+        object: String,
+        /// The primitive.
+        primitive: String,
+    },
+
+    /// parry cannot answer a query between two shapes.
+    #[error("collision query between `{a}` and `{b}` is not supported")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::unsupported_shapes),
+            help("use boxes, spheres, cylinders or convex hulls")
+        )
+    )]
+    Unsupported {
+        /// One shape's owner.
+        a: String,
+        /// The other's.
+        b: String,
+    },
+
+    /// An option is out of range.
+    #[error("option `{option}` is {value}, expected {expected}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::plan::bad_option), help("set `{option}` to {expected}"))
+    )]
+    BadOption {
+        /// The option.
+        option: &'static str,
+        /// Its value, as given.
+        value: String,
+        /// What it should be.
+        expected: &'static str,
+    },
+
+    /// The geometric reasoner rejected its input.
+    #[error("geometric reasoning failed: {0}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::reasoner),
+            help("check the scene's shapes and the reasoner configuration")
+        )
+    )]
+    Reasoner(#[from] crate::geometry::GeometryError),
+
+    /// An lwr script has something unexpected at a place.
+    #[error("{line}:{column}: expected {expected}, found `{found}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::lwr_syntax),
+            help("see the lwr grammar in docs/execution.md")
+        )
+    )]
+    LwrSyntax {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column (characters).
+        column: usize,
+        /// What the grammar allows there.
+        expected: String,
+        /// What is there (empty at the end of a line).
+        found: String,
+    },
+
+    /// An lwr script lacks a header line.
+    #[error("{line}:1: the header has no `{field}` line")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::lwr_header),
+            help("start the script with `lwr 1`, `secc`, `action`, `bind`, `base` and `hand` lines")
+        )
+    )]
+    LwrMissingHeader {
+        /// Line where the header should have had it (the first primitive's line).
+        line: usize,
+        /// The missing keyword.
+        field: &'static str,
+    },
+
+    /// An lwr primitive names a role no `bind` line binds.
+    #[error("{line}:{column}: role `{role}` is not bound by a `bind` line")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::lwr_unbound),
+            help("add `bind {role} <object>` to the header")
+        )
+    )]
+    LwrUnbound {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The role.
+        role: String,
+    },
+
+    /// An lwr quaternion is not of unit length.
+    #[error("{line}:{column}: quaternion has length {norm}, expected 1")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::lwr_quaternion),
+            help("write `quat w x y z` with w² + x² + y² + z² = 1")
+        )
+    )]
+    LwrQuaternion {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column of `quat`.
+        column: usize,
+        /// Its length.
+        norm: f64,
+    },
+}

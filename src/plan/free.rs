@@ -1,0 +1,240 @@
+//! Free directions: the seam to the geometric reasoner, a contact-normal stand-in, and the
+//! fixed, ordered candidate directions the planner tries.
+
+use nalgebra::{Point3, Unit, Vector3};
+use parry3d::query;
+
+use super::PlanError;
+use super::world::{World, aabb};
+use crate::geometry::{Cones, ReasonerConfig, Reasoning};
+use crate::scene::ObjectIndex;
+
+/// What the planner asks of a reasoner about one object.
+pub trait FreeDirections {
+    /// Whether moving the object along `dir` runs into no neighbour.
+    fn is_free(&self, dir: &Vector3<f64>) -> bool;
+    /// The free direction closest to `preferred`, if any.
+    fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>>;
+}
+
+impl FreeDirections for Reasoning {
+    fn is_free(&self, dir: &Vector3<f64>) -> bool {
+        Reasoning::is_free(self, dir)
+    }
+    fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
+        Reasoning::best_free(self, preferred)
+    }
+}
+
+impl FreeDirections for Cones {
+    fn is_free(&self, dir: &Vector3<f64>) -> bool {
+        Cones::is_free(self, dir)
+    }
+    fn best_free(&self, preferred: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
+        Cones::best_free(self, preferred)
+    }
+}
+
+/// Computes the free directions of an object in a world.
+pub trait DirectionSource {
+    /// The free directions of `object` among the other bodies.
+    fn free_directions(
+        &self,
+        world: &World,
+        object: ObjectIndex,
+    ) -> Result<Box<dyn FreeDirections>, PlanError>;
+}
+
+/// A stand-in for the point-cloud reasoner on exact shapes: every body within `radius` of the
+/// object blocks the cone of `half_angle_deg` around the direction of closest approach (the
+/// contact normal when they touch). It answers what §2.3 answers for clean, convex shapes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactCones {
+    /// Neighbours farther than this block nothing (default 0.02 m).
+    pub radius: f64,
+    /// Half-angle of each blocked cone (default 80°, as the reasoner).
+    pub half_angle_deg: f64,
+}
+
+impl Default for ContactCones {
+    fn default() -> Self {
+        ContactCones {
+            radius: 0.02,
+            half_angle_deg: 80.0,
+        }
+    }
+}
+
+impl ContactCones {
+    /// The blocked cones of an object.
+    pub fn cones(&self, world: &World, object: ObjectIndex) -> Result<Cones, PlanError> {
+        let main = world.require(object, "main")?;
+        let mut axes = Vec::new();
+        for other in world.objects().filter(|&o| o != object) {
+            let Some(body) = world.body(other) else {
+                continue;
+            };
+            let contact = query::contact(
+                &main.pose.cast::<f32>(),
+                main.shape.as_ref(),
+                &body.pose.cast::<f32>(),
+                body.shape.as_ref(),
+                self.radius as f32,
+            )
+            .map_err(|_| PlanError::Unsupported {
+                a: world.id(object).to_string(),
+                b: world.id(other).to_string(),
+            })?;
+            if let Some(c) = contact {
+                axes.push(Unit::new_normalize(c.normal1.into_inner().cast::<f64>()));
+            }
+        }
+        Ok(Cones {
+            axes,
+            half_angle_deg: self.half_angle_deg,
+        })
+    }
+}
+
+impl DirectionSource for ContactCones {
+    fn free_directions(
+        &self,
+        world: &World,
+        object: ObjectIndex,
+    ) -> Result<Box<dyn FreeDirections>, PlanError> {
+        Ok(Box::new(self.cones(world, object)?))
+    }
+}
+
+/// The paper's reasoner (§2.3, [`crate::geometry::reason`]) on point clouds sampled from the
+/// bodies: a shell of points `spacing` apart on every surface within the reasoner's radius.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointReasoner {
+    /// The reasoner's configuration.
+    pub config: ReasonerConfig,
+    /// Spacing of the sampled points (default 5 mm, finer than the reasoner's 7.5 mm voxels).
+    pub spacing: f64,
+}
+
+impl Default for PointReasoner {
+    fn default() -> Self {
+        PointReasoner {
+            config: ReasonerConfig::default(),
+            spacing: 0.005,
+        }
+    }
+}
+
+impl DirectionSource for PointReasoner {
+    fn free_directions(
+        &self,
+        world: &World,
+        object: ObjectIndex,
+    ) -> Result<Box<dyn FreeDirections>, PlanError> {
+        let main = world.require(object, "main")?;
+        let (lo, hi) = aabb(&main.shape, &main.pose);
+        let margin = Vector3::repeat(self.config.radius + self.spacing);
+        let window = (lo - margin, hi + margin);
+        let cloud = |o: ObjectIndex| -> Vec<Point3<f64>> {
+            world
+                .body(o)
+                .map(|b| super::sample::shell(&b.shape, &b.pose, self.spacing, window))
+                .unwrap_or_default()
+        };
+        let main_points = cloud(object);
+        let others: Vec<Vec<Point3<f64>>> = world
+            .objects()
+            .filter(|&o| o != object)
+            .map(cloud)
+            .collect();
+        let refs: Vec<&[Point3<f64>]> = others.iter().map(Vec::as_slice).collect();
+        let reasoning = crate::geometry::reason(&main_points, &refs, &self.config)?;
+        Ok(Box::new(reasoning))
+    }
+}
+
+fn horizontal(k: usize, n: usize) -> Vector3<f64> {
+    let a = std::f64::consts::TAU * k as f64 / n as f64;
+    // Rounded so that the axis directions are exact (cos 90° is not 0 in floating point).
+    let r = |v: f64| (v * 1e12).round() / 1e12;
+    Vector3::new(r(a.cos()), r(a.sin()), 0.0)
+}
+
+/// The 16 horizontal directions, 22.5° apart, starting at +x, counter-clockwise.
+pub fn compass() -> Vec<Unit<Vector3<f64>>> {
+    (0..16).map(|k| Unit::new_normalize(horizontal(k, 16))).collect()
+}
+
+/// How open the neighbourhood of a direction is: the share of 24 directions around it (12 at
+/// 30°, 12 at 60°) that are free.
+pub fn openness(free: &dyn FreeDirections, d: &Unit<Vector3<f64>>) -> usize {
+    let helper = if d.z.abs() < 0.9 {
+        Vector3::z()
+    } else {
+        Vector3::x()
+    };
+    let u = d.cross(&helper).normalize();
+    let v = d.cross(&u);
+    let mut count = 0;
+    for tilt in [30f64, 60f64] {
+        let (s, c) = tilt.to_radians().sin_cos();
+        for k in 0..12 {
+            let (sa, ca) = (std::f64::consts::TAU * k as f64 / 12.0).sin_cos();
+            let dir = d.into_inner() * c + (u * ca + v * sa) * s;
+            count += usize::from(free.is_free(&dir));
+        }
+    }
+    count
+}
+
+/// The directions to approach an object from (pointing from the object towards the hand): from
+/// above when that is free, then every free one of 16 horizontal and 16 45°-elevated
+/// directions, the most open first (ties in listing order).
+pub fn approach_candidates(free: &dyn FreeDirections) -> Vec<Unit<Vector3<f64>>> {
+    let up = Vector3::z_axis();
+    let mut rest: Vec<(usize, usize, Unit<Vector3<f64>>)> = Vec::new();
+    for (i, h) in compass().into_iter().enumerate() {
+        rest.push((0, i, h));
+        let e = Unit::new_normalize(h.into_inner() + Vector3::z());
+        rest.push((0, i + 16, e));
+    }
+    rest.retain(|(_, _, d)| free.is_free(d));
+    for entry in &mut rest {
+        entry.0 = openness(free, &entry.2);
+    }
+    rest.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    let first = free.is_free(&up).then_some(up);
+    first
+        .into_iter()
+        .chain(rest.into_iter().map(|(_, _, d)| d))
+        .collect()
+}
+
+/// The free horizontal directions to push an object along: the 16 of the compass that are free,
+/// closest to `preferred` first when given, else the most open first (ties in compass order).
+pub fn push_candidates(
+    free: &dyn FreeDirections,
+    preferred: Option<&Unit<Vector3<f64>>>,
+) -> Vec<Unit<Vector3<f64>>> {
+    let mut dirs: Vec<(f64, usize, Unit<Vector3<f64>>)> = compass()
+        .into_iter()
+        .enumerate()
+        .filter(|(_, d)| free.is_free(d))
+        .map(|(i, d)| {
+            let key = match preferred {
+                Some(p) => -p.dot(&d),
+                None => -(openness(free, &d) as f64),
+            };
+            (key, i, d)
+        })
+        .collect();
+    if let Some(p) = preferred {
+        // The exact preferred direction first, when it is free.
+        if free.is_free(p) {
+            dirs.retain(|(_, _, d)| d.dot(p) < 1.0 - 1e-9);
+            dirs.push((-2.0, 0, *p));
+        }
+    }
+    dirs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    dirs.into_iter().map(|(_, _, d)| d).collect()
+}

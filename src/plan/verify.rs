@@ -1,0 +1,467 @@
+//! Verification by simulated execution: replay a plan on the scene's bodies, record the touching
+//! relations of the bound objects and the hand, and compare the SEC they make with the
+//! ontology's.
+
+use std::fmt::Write as _;
+
+use nalgebra::Isometry3;
+
+use super::PlanError;
+use super::model::{Plan, Step};
+use super::world::{Hand, Placed, World, distance, interpolate, settle};
+use crate::ontology::{Action, Cell, Ontology, RoleRef, Transform};
+use crate::scene::{ObjectIndex, Scene};
+
+/// How close two shapes must be to touch in the simulation (default 2 mm), and the sampling step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VerifyOptions {
+    /// Touching distance, metres (default 0.002).
+    pub tolerance: f64,
+    /// Longest straight step between two samples, metres (default 0.01).
+    pub step: f64,
+}
+
+impl Default for VerifyOptions {
+    fn default() -> Self {
+        VerifyOptions {
+            tolerance: 0.002,
+            step: 0.01,
+        }
+    }
+}
+
+/// How the observed SEC compares with the ontology's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Agreement {
+    /// Keyframe for keyframe the same.
+    Exact,
+    /// Every row changes the same way, and changes the ontology orders happen in that order, but
+    /// changes the ontology puts in one keyframe were observed one after the other.
+    Refined,
+    /// A row changes differently, or changes happen in another order.
+    Differs,
+}
+
+impl Agreement {
+    /// Its name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Agreement::Exact => "matches",
+            Agreement::Refined => "matches (simultaneous changes observed one after another)",
+            Agreement::Differs => "differs",
+        }
+    }
+}
+
+/// One SEC row the simulation observes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ObservedRow {
+    /// The role pair as the ontology writes it: `hand main`.
+    pub roles: String,
+    /// The two things observed: `hand apple`.
+    pub objects: String,
+}
+
+/// The result of replaying a plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Verification {
+    /// The action's display name.
+    pub action: String,
+    /// The rows compared, in the ontology's order.
+    pub rows: Vec<ObservedRow>,
+    /// The ontology's SEC over those rows, equal consecutive columns collapsed.
+    pub expected: Vec<Vec<Cell>>,
+    /// The SEC observed, equal consecutive columns collapsed.
+    pub observed: Vec<Vec<Cell>>,
+    /// Rows the simulation cannot observe (between robot roles other than the hand), with why.
+    pub skipped: Vec<String>,
+    /// What went wrong while replaying (a grasp with the hand away from the object).
+    pub problems: Vec<String>,
+    /// The comparison.
+    pub agreement: Agreement,
+}
+
+impl Verification {
+    /// Whether the plan does what the ontology says: the SECs agree and nothing went wrong.
+    pub fn passed(&self) -> bool {
+        self.agreement != Agreement::Differs && self.problems.is_empty()
+    }
+
+    /// Both SECs side by side, differing observed cells marked `*`.
+    pub fn render(&self) -> String {
+        let mut out = String::new();
+        let verdict = if self.passed() { "passed" } else { "FAILED" };
+        let _ = writeln!(out, "verification of `{}`: {verdict}", self.action);
+        let _ = writeln!(out, "SEC: {}", self.agreement.name());
+        let label_width = self
+            .rows
+            .iter()
+            .map(|r| r.roles.chars().count() + r.objects.chars().count() + 3)
+            .max()
+            .unwrap_or(0)
+            .max(3);
+        let width = |cols: usize| (cols * 3).max(8);
+        let exp_cols = self.expected.first().map_or(0, Vec::len);
+        let obs_cols = self.observed.first().map_or(0, Vec::len);
+        let _ = writeln!(
+            out,
+            "{:label_width$}  {:<ew$}  {}",
+            "row",
+            "expected",
+            "observed",
+            ew = width(exp_cols)
+        );
+        for (i, row) in self.rows.iter().enumerate() {
+            let label = format!("{} ({})", row.roles, row.objects);
+            let expected: String = self.expected[i].iter().map(|c| format!("{c}  ")).collect();
+            let observed: String = self.observed[i]
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    let same = self.expected[i]
+                        .get(k)
+                        .is_some_and(|e| *e == Cell::A || e == c);
+                    format!("{c}{} ", if same { ' ' } else { '*' })
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "{label:label_width$}  {:<ew$}  {}",
+                expected,
+                observed.trim_end(),
+                ew = width(exp_cols)
+            );
+        }
+        if exp_cols != obs_cols {
+            let _ = writeln!(
+                out,
+                "expected {exp_cols} keyframes, observed {obs_cols}"
+            );
+        }
+        if self.agreement == Agreement::Differs {
+            let _ = writeln!(out, "* observed cell differs from the expected one");
+        }
+        for s in &self.skipped {
+            let _ = writeln!(out, "not observed: {s}");
+        }
+        for p in &self.problems {
+            let _ = writeln!(out, "problem: {p}");
+        }
+        out
+    }
+}
+
+/// One end of an observed row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum End {
+    Hand,
+    Object(ObjectIndex),
+}
+
+/// Replays `plan` on `world` and compares the SEC it makes with `action`'s.
+pub fn verify_in(
+    world: &World,
+    scene: &Scene,
+    ontology: &Ontology,
+    action: &Action,
+    plan: &Plan,
+    options: &VerifyOptions,
+) -> Result<Verification, PlanError> {
+    let object_of = |role: &str| plan.object(role).and_then(|id| scene.index(id));
+    let end = |r: RoleRef| -> Result<End, String> {
+        let name = ontology.ref_name(r);
+        let role = ontology.role(r.base());
+        if role.robot {
+            return if role.name == "hand" && matches!(r, RoleRef::Role(_)) {
+                Ok(End::Hand)
+            } else {
+                Err(format!("`{}` is brought by the robot", role.name))
+            };
+        }
+        if let Some(o) = object_of(&name) {
+            return Ok(End::Object(o));
+        }
+        let base = object_of(&ontology.ref_name(RoleRef::Role(r.base())));
+        match (r, base) {
+            (RoleRef::Support(_), Some(o)) => scene
+                .support_of(o)
+                .map(End::Object)
+                .ok_or_else(|| format!("`{}` rests on nothing", scene.id(o))),
+            _ => Err(format!("`{name}` is not bound")),
+        }
+    };
+    let mut rows = Vec::new();
+    let mut ends = Vec::new();
+    let mut expected_rows = Vec::new();
+    let mut skipped = Vec::new();
+    for row in action.sec.rows.iter() {
+        let roles = format!("{} {}", ontology.ref_name(row.a), ontology.ref_name(row.b));
+        match (end(row.a), end(row.b)) {
+            (Ok(a), Ok(b)) => {
+                let name = |e: End| match e {
+                    End::Hand => "hand".to_string(),
+                    End::Object(o) => scene.id(o).to_string(),
+                };
+                for e in [a, b] {
+                    if let End::Object(o) = e {
+                        world.require(o, &roles)?;
+                    }
+                }
+                rows.push(ObservedRow {
+                    roles,
+                    objects: format!("{} {}", name(a), name(b)),
+                });
+                ends.push((a, b));
+                expected_rows.push(row.cells.to_vec());
+            }
+            (Err(why), _) | (_, Err(why)) => skipped.push(format!("{roles}: {why}")),
+        }
+    }
+    let mut sim = Sim::new(world.clone(), plan, options, &ends)?;
+    let mut problems = Vec::new();
+    sim.record()?;
+    for step in &plan.steps {
+        sim.step(step, plan, scene, &mut problems)?;
+    }
+    let observed = transpose(&collapse(&sim.columns));
+    let expected = transpose(&collapse(&transpose(&expected_rows)));
+    let agreement = compare(&expected, &observed);
+    Ok(Verification {
+        action: action.name.to_string(),
+        rows,
+        expected,
+        observed,
+        skipped,
+        problems,
+        agreement,
+    })
+}
+
+fn transpose(m: &[Vec<Cell>]) -> Vec<Vec<Cell>> {
+    let n = m.first().map_or(0, Vec::len);
+    (0..n).map(|j| m.iter().map(|r| r[j]).collect()).collect()
+}
+
+/// Drops every column equal to the one before it.
+fn collapse(columns: &[Vec<Cell>]) -> Vec<Vec<Cell>> {
+    let mut out: Vec<Vec<Cell>> = Vec::new();
+    for c in columns {
+        if out.last() != Some(c) {
+            out.push(c.clone());
+        }
+    }
+    out
+}
+
+/// The changes of one row: (keyframe, new value), `A` cells skipped.
+fn changes(row: &[Cell]) -> (Option<Cell>, Vec<(usize, Cell)>) {
+    let mut last = None;
+    let mut out = Vec::new();
+    for (k, &c) in row.iter().enumerate() {
+        if c == Cell::A {
+            continue;
+        }
+        match last {
+            None => last = Some(c),
+            Some(l) if l != c => {
+                out.push((k, c));
+                last = Some(c);
+            }
+            _ => {}
+        }
+    }
+    (row.iter().copied().find(|&c| c != Cell::A), out)
+}
+
+fn compare(expected: &[Vec<Cell>], observed: &[Vec<Cell>]) -> Agreement {
+    let same_shape = expected.len() == observed.len()
+        && expected.iter().zip(observed).all(|(e, o)| e.len() == o.len());
+    if same_shape
+        && expected
+            .iter()
+            .zip(observed)
+            .all(|(e, o)| e.iter().zip(o).all(|(a, b)| *a == Cell::A || a == b))
+    {
+        return Agreement::Exact;
+    }
+    if expected.len() != observed.len() {
+        return Agreement::Differs;
+    }
+    // Every row changes through the same values ...
+    let mut events = Vec::new();
+    for (e, o) in expected.iter().zip(observed) {
+        let (e_start, e_changes) = changes(e);
+        let (o_start, o_changes) = changes(o);
+        let values = |c: &[(usize, Cell)]| c.iter().map(|x| x.1).collect::<Vec<_>>();
+        if e_start != o_start || values(&e_changes) != values(&o_changes) {
+            return Agreement::Differs;
+        }
+        events.extend(e_changes.iter().zip(&o_changes).map(|(a, b)| (a.0, b.0)));
+    }
+    // ... and changes the ontology orders happen in that order.
+    for &(e1, o1) in &events {
+        for &(e2, o2) in &events {
+            if e1 < e2 && o1 >= o2 {
+                return Agreement::Differs;
+            }
+        }
+    }
+    Agreement::Refined
+}
+
+/// The replay's state.
+struct Sim<'a> {
+    world: World,
+    hand: Hand,
+    base_inv: Isometry3<f64>,
+    tcp: Isometry3<f64>,
+    held: Option<(ObjectIndex, Isometry3<f64>)>,
+    ends: &'a [(End, End)],
+    options: &'a VerifyOptions,
+    floor: f64,
+    columns: Vec<Vec<Cell>>,
+}
+
+impl<'a> Sim<'a> {
+    fn new(
+        world: World,
+        plan: &Plan,
+        options: &'a VerifyOptions,
+        ends: &'a [(End, End)],
+    ) -> Result<Sim<'a>, PlanError> {
+        let base_inv = plan.base.to_isometry().inverse();
+        // The robot starts at home: the last home pose of the plan, else its first pose.
+        let start = plan
+            .steps
+            .iter()
+            .rev()
+            .find_map(|s| match s {
+                Step::Home { pose } => Some(*pose),
+                _ => None,
+            })
+            .or_else(|| plan.poses().next().copied());
+        let tcp = start.map_or(Isometry3::identity(), |p| base_inv * p.to_isometry());
+        let floor = world.floor();
+        Ok(Sim {
+            hand: Hand::new(&nalgebra::Vector3::from(plan.hand)),
+            world,
+            base_inv,
+            tcp,
+            held: None,
+            ends,
+            options,
+            floor,
+            columns: Vec::new(),
+        })
+    }
+
+    fn placed(&self, e: End) -> Option<Placed<'_>> {
+        match e {
+            End::Hand => Some(Placed {
+                shape: self.hand.shape.as_ref(),
+                pose: self.hand.pose(&self.tcp),
+                name: "hand",
+            }),
+            End::Object(o) => self.world.body(o).map(|b| Placed {
+                shape: b.shape.as_ref(),
+                pose: b.pose,
+                name: self.world.id(o),
+            }),
+        }
+    }
+
+    fn touching(&self, a: End, b: End) -> Result<bool, PlanError> {
+        match (self.placed(a), self.placed(b)) {
+            (Some(a), Some(b)) => Ok(distance(&a, &b)? <= self.options.tolerance),
+            _ => Ok(false),
+        }
+    }
+
+    fn record(&mut self) -> Result<(), PlanError> {
+        let column = self
+            .ends
+            .iter()
+            .map(|&(a, b)| Ok(if self.touching(a, b)? { Cell::T } else { Cell::N }))
+            .collect::<Result<Vec<_>, PlanError>>()?;
+        self.columns.push(column);
+        Ok(())
+    }
+
+    fn step(
+        &mut self,
+        step: &Step,
+        plan: &Plan,
+        scene: &Scene,
+        problems: &mut Vec<String>,
+    ) -> Result<(), PlanError> {
+        let object = |role: &str| plan.object(role).and_then(|id| scene.index(id));
+        match step {
+            Step::Move { .. } | Step::Home { .. } => {
+                let pushing = match step {
+                    Step::Move {
+                        role, transform, ..
+                    } if matches!(
+                        transform,
+                        Transform::Push | Transform::PushAway | Transform::PushTo
+                    ) =>
+                    {
+                        let _ = role;
+                        object("main")
+                            .filter(|_| self.held.is_none())
+                            .map(|m| self.touching(End::Hand, End::Object(m)).map(|t| (m, t)))
+                            .transpose()?
+                            .filter(|&(_, t)| t)
+                            .map(|(m, _)| m)
+                    }
+                    _ => None,
+                };
+                let carried = match (self.held, pushing) {
+                    (Some(h), _) => Some(h),
+                    (None, Some(m)) => self
+                        .world
+                        .body(m)
+                        .map(|b| (m, self.tcp.inverse() * b.pose)),
+                    _ => None,
+                };
+                for pose in step.poses() {
+                    let to = self.base_inv * pose.to_isometry();
+                    for tcp in interpolate(&self.tcp, &to, self.options.step) {
+                        self.tcp = tcp;
+                        if let Some((o, offset)) = carried {
+                            self.world.set_pose(o, tcp * offset);
+                        }
+                        self.record()?;
+                    }
+                }
+                if let Some(m) = pushing {
+                    let settled = settle(&self.world, m, self.floor, self.options.tolerance)?;
+                    self.world.set_pose(m, settled);
+                    self.record()?;
+                }
+            }
+            Step::Grasp { role } => {
+                if let Some(o) = object(role) {
+                    if self.touching(End::Hand, End::Object(o))? {
+                        let pose = self.world.body(o).map_or(self.tcp, |b| b.pose);
+                        self.held = Some((o, self.tcp.inverse() * pose));
+                    } else {
+                        problems.push(format!(
+                            "grasp({role}): the hand does not touch `{}`",
+                            scene.id(o)
+                        ));
+                    }
+                }
+                self.record()?;
+            }
+            Step::Release { role } => {
+                self.held = None;
+                if let Some(o) = object(role) {
+                    let settled = settle(&self.world, o, self.floor, self.options.tolerance)?;
+                    self.world.set_pose(o, settled);
+                }
+                self.record()?;
+            }
+        }
+        Ok(())
+    }
+}
