@@ -188,22 +188,36 @@ pub fn openness(free: &dyn FreeDirections, d: &Unit<Vector3<f64>>) -> usize {
 }
 
 /// The directions to approach an object from (pointing from the object towards the hand): from
-/// above when that is free, then every free one of 16 horizontal and 16 45°-elevated
-/// directions, the most open first (ties in listing order).
+/// above when that is free (else the free direction closest to it), then, for each of 16
+/// horizontal and 16 45°-elevated directions, that direction if free, else the free direction
+/// closest to it; duplicates (within 1°) dropped, the most open first (ties in listing order).
 pub fn approach_candidates(free: &dyn FreeDirections) -> Vec<Unit<Vector3<f64>>> {
     let up = Vector3::z_axis();
-    let mut rest: Vec<(usize, usize, Unit<Vector3<f64>>)> = Vec::new();
-    for (i, h) in compass().into_iter().enumerate() {
-        rest.push((0, i, h));
-        let e = Unit::new_normalize(h.into_inner() + Vector3::z());
-        rest.push((0, i + 16, e));
+    let nearest = |d: &Unit<Vector3<f64>>| {
+        if free.is_free(d) {
+            Some(*d)
+        } else {
+            free.best_free(d)
+        }
+    };
+    let mut fixed = Vec::new();
+    for h in compass() {
+        fixed.push(h);
+        fixed.push(Unit::new_normalize(h.into_inner() + Vector3::z()));
     }
-    rest.retain(|(_, _, d)| free.is_free(d));
-    for entry in &mut rest {
-        entry.0 = openness(free, &entry.2);
+    let mut seen: Vec<Unit<Vector3<f64>>> = Vec::new();
+    let first = nearest(&up);
+    seen.extend(first);
+    let mut rest: Vec<(usize, usize, Unit<Vector3<f64>>)> = Vec::new();
+    for (i, d) in fixed.iter().enumerate() {
+        let Some(d) = nearest(d) else { continue };
+        if seen.iter().any(|s| s.dot(&d) > 1f64.to_radians().cos()) {
+            continue;
+        }
+        seen.push(d);
+        rest.push((openness(free, &d), i, d));
     }
     rest.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-    let first = free.is_free(&up).then_some(up);
     first
         .into_iter()
         .chain(rest.into_iter().map(|(_, _, d)| d))

@@ -85,3 +85,39 @@ pub fn plan_in(
         }),
     }
 }
+
+/// Plans a permitted verdict on a shaped scene's own geometry with the default reasoner (the
+/// paper's, on clouds sampled from the shapes).
+pub fn plan(
+    scene: &Scene,
+    ontology: &Ontology,
+    verdict: &ActionVerdict,
+    options: &PlanOptions,
+) -> Result<Plan, PlanError> {
+    plan_in(
+        &World::from_scene(scene),
+        scene,
+        ontology,
+        verdict,
+        &Reasoner::default(),
+        options,
+    )
+}
+
+/// Replays a plan on a shaped scene's geometry and compares the SEC it makes with the action's
+/// (default tolerance 2 mm, samples every centimetre).
+pub fn verify(
+    scene: &Scene,
+    ontology: &Ontology,
+    action: &crate::ontology::Action,
+    plan: &Plan,
+) -> Result<Verification, PlanError> {
+    verify_in(
+        &World::from_scene(scene),
+        scene,
+        ontology,
+        action,
+        plan,
+        &VerifyOptions::default(),
+    )
+}

@@ -43,6 +43,24 @@ impl World {
         }
     }
 
+    /// The bodies of a shaped scene: every object with a shape and a pose (objects without
+    /// geometry get no body). A cylinder's local turn (parry stands cylinders on y) is folded
+    /// into its pose, so that queries stay on parry's convex fast paths.
+    pub fn from_scene(scene: &Scene) -> World {
+        let mut world = World::new(scene);
+        for o in scene.indices() {
+            if let Some((shape, pose)) = scene.geometry(o) {
+                let (offset, part) = shape.parry_part();
+                let pose = match offset {
+                    Some(offset) => pose * offset.cast::<f64>(),
+                    None => *pose,
+                };
+                world.set(o, part, pose);
+            }
+        }
+        world
+    }
+
     /// Gives an object a body.
     pub fn set(&mut self, object: ObjectIndex, shape: SharedShape, pose: Isometry3<f64>) {
         if let Some(slot) = self.bodies.get_mut(object.get()) {
