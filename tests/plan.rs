@@ -1,10 +1,11 @@
 //! Layer 3: plans on the shaped example scenes, their outputs (lwr, JSON, KRL) and their
 //! verification by simulated execution.
 
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use secc::afford::{ActionVerdict, Engine, Query, VerdictKind};
 use secc::generated::ONTOLOGY;
 use secc::ontology::Ontology;
-use secc::plan::{self, Plan, PlanOptions};
+use secc::plan::{self, Agreement, KrlOptions, Plan, PlanError, PlanOptions, Step};
 use secc::scene::Scene;
 
 fn example(name: &str) -> Scene {
@@ -28,13 +29,38 @@ fn verdict<'a>(
     v
 }
 
+/// The shipped ontology's verdict, which must be permitted.
+fn permitted<'a>(scene: &'a Scene, query: &Query, action: &str) -> ActionVerdict<'a> {
+    let engine = Engine::new(&ONTOLOGY).expect("the shipped ontology prepares");
+    verdict(&engine, scene, query, action)
+}
+
+fn scene2_pick_and_place() -> Query {
+    Query::main("apple")
+        .with_primary("green_plate")
+        .with_secondary("blue_plate")
+}
+
+/// A plan with the exact contact cones as the reasoner.
+fn with_contacts(scene: &Scene, v: &ActionVerdict) -> Result<Plan, PlanError> {
+    let world = plan::World::from_scene(scene);
+    let contacts = plan::ContactCones::default();
+    plan::plan_in(
+        &world,
+        scene,
+        &ONTOLOGY,
+        v,
+        &contacts,
+        &PlanOptions::default(),
+    )
+}
+
 fn plan_and_verify(ontology: &Ontology, scene: &Scene, query: &Query, action: &str) -> Plan {
     let engine = Engine::new(ontology).expect("the ontology prepares");
     let v = verdict(&engine, scene, query, action);
     let plan = plan::plan(scene, ontology, &v, &PlanOptions::default())
         .unwrap_or_else(|e| panic!("{action}: {e}"));
-    let verification =
-        plan::verify(scene, ontology, v.action(), &plan).expect("the plan replays");
+    let verification = plan::verify(scene, ontology, v.action(), &plan).expect("the plan replays");
     println!("{}\n{}", plan.to_lwr(), verification.render());
     assert!(verification.passed(), "{}", verification.render());
     plan
@@ -43,10 +69,12 @@ fn plan_and_verify(ontology: &Ontology, scene: &Scene, query: &Query, action: &s
 #[test]
 fn pick_and_place_in_scene2() {
     let scene = example("scene2_shapes");
-    let q = Query::main("apple")
-        .with_primary("green_plate")
-        .with_secondary("blue_plate");
-    plan_and_verify(&ONTOLOGY, &scene, &q, "pick and place");
+    plan_and_verify(
+        &ONTOLOGY,
+        &scene,
+        &scene2_pick_and_place(),
+        "pick and place",
+    );
 }
 
 #[test]
@@ -71,11 +99,404 @@ fn take_down_in_scene1() {
     plan_and_verify(&ONTOLOGY, &scene, &q, "take down");
 }
 
+/// The cup touches the box; the 8 cm hand fits only beside the box, pushing the cup along the
+/// box's face (±y). The sampled-cloud reasoner's cone around the contact, tilted a few degrees
+/// by normal noise, closes exactly those directions, so this plan uses the exact contact cones.
 #[test]
 fn push_apart_in_scene1() {
     let scene = example("scene1_shapes");
     let q = Query::main("cup")
         .with_primary("box")
         .with_secondary("red_pedestal");
-    plan_and_verify(&ONTOLOGY, &scene, &q, "push apart");
+    let v = permitted(&scene, &q, "push apart");
+    assert!(matches!(
+        plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()),
+        Err(PlanError::Collision { .. })
+    ));
+    let plan = with_contacts(&scene, &v).expect("a plan with the exact contact cones");
+    let Step::Move { poses, .. } = &plan.steps[1] else {
+        panic!("step 2 is the push");
+    };
+    // The push runs along the box's face, away from neither side of it.
+    let (start, end) = (plan.steps[0].poses()[1].pos, poses[0].pos);
+    assert!((end[0] - start[0]).abs() < 1e-6, "{start:?} -> {end:?}");
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(verification.passed(), "{}", verification.render());
+    // The ontology lets the hand leave as the cup leaves the box; the replay sees the cup leave
+    // first.
+    assert_eq!(verification.agreement, Agreement::Refined);
+}
+
+fn pick_and_place() -> (Scene, Plan) {
+    let scene = example("scene2_shapes");
+    let plan = plan_and_verify(
+        &ONTOLOGY,
+        &scene,
+        &scene2_pick_and_place(),
+        "pick and place",
+    );
+    (scene, plan)
+}
+
+#[test]
+fn lwr_round_trip() {
+    let (_, plan) = pick_and_place();
+    let text = plan.to_lwr();
+    assert!(text.contains("\naction pick_and_place\n"));
+    assert!(text.contains(&format!("\nsecc {}\n", env!("CARGO_PKG_VERSION"))));
+    assert!(text.contains("\nbind main apple\n"));
+    let back = Plan::from_lwr(&text).expect("the script reads back");
+    assert_eq!(back, plan);
+    assert_eq!(back.to_lwr(), text);
+}
+
+#[test]
+fn lwr_errors_name_line_and_column() {
+    let (_, plan) = pick_and_place();
+    let text = plan.to_lwr();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("move main lift"))
+        .expect("a lift line")
+        + 1;
+    let broken = text.replace("move main lift pos", "move main lift pose");
+    let err = Plan::from_lwr(&broken).expect_err("`pose` is no keyword");
+    assert_eq!(
+        err.to_string(),
+        format!("{line}:16: expected `pos`, found `pose`")
+    );
+    let unbound = text.replace("grasp main", "grasp load");
+    let err = Plan::from_lwr(&unbound).expect_err("`load` is not bound");
+    assert!(
+        matches!(err, PlanError::LwrUnbound { ref role, column: 7, .. } if role == "load"),
+        "{err}"
+    );
+    let bad_quat = text.replace("grasp main", "home pos 0 0 1 quat 0 1 0 1");
+    assert!(matches!(
+        Plan::from_lwr(&bad_quat),
+        Err(PlanError::LwrQuaternion { .. })
+    ));
+    let headless = text.replace("\naction pick_and_place\n", "\n");
+    assert!(matches!(
+        Plan::from_lwr(&headless),
+        Err(PlanError::LwrMissingHeader {
+            field: "action",
+            ..
+        })
+    ));
+    let transform = text.replace("move main lift", "move main lfit");
+    let err = Plan::from_lwr(&transform).expect_err("no transform `lfit`");
+    assert!(
+        err.to_string()
+            .contains("expected a transform (approach, lift,"),
+        "{err}"
+    );
+}
+
+#[test]
+fn json_round_trip() {
+    let (_, plan) = pick_and_place();
+    let json = plan.to_json();
+    let back: Plan = serde_json::from_str(&json).expect("the JSON reads back");
+    assert_eq!(back, plan);
+    assert!(json.contains("\"primitive\": \"move\""));
+    assert!(json.contains("\"transform\": \"place_on_top\""));
+}
+
+/// `DECL E6POS Pn = {X .., Y .., Z .., A .., B .., C ..}` -> (n, [x y z a b c]).
+fn e6pos(line: &str) -> (usize, [f64; 6]) {
+    let rest = line.strip_prefix("DECL E6POS P").expect("an E6POS line");
+    let (n, rest) = rest.split_once(" = {").expect("` = {`");
+    let body = rest.strip_suffix('}').expect("a closing brace");
+    let mut v = [0.0; 6];
+    for (i, (part, name)) in body
+        .split(", ")
+        .zip(["X", "Y", "Z", "A", "B", "C"])
+        .enumerate()
+    {
+        let (key, value) = part.split_once(' ').expect("`KEY value`");
+        assert_eq!(key, name);
+        v[i] = value.parse().expect("a number");
+    }
+    (n.parse().expect("a point number"), v)
+}
+
+#[test]
+fn krl_structure_and_angles() {
+    let (_, plan) = pick_and_place();
+    let options = KrlOptions {
+        speed: 0.25,
+        ..KrlOptions::default()
+    };
+    let krl = plan.to_krl(&options).expect("a KRL program");
+    assert_eq!(krl.name, "secc_pick_and_place");
+    let src: Vec<&str> = krl.src.lines().collect();
+    assert_eq!(src.first(), Some(&"DEF secc_pick_and_place( )"));
+    assert_eq!(src.last(), Some(&"END"));
+    assert!(src.contains(&"$VEL.CP = 0.25"));
+    let motions: Vec<&str> = src
+        .iter()
+        .copied()
+        .filter(|l| l.starts_with("PTP ") || l.starts_with("LIN "))
+        .collect();
+    let poses: Vec<_> = plan.poses().collect();
+    assert_eq!(motions.len(), poses.len());
+    assert_eq!(motions[0], "PTP P1");
+    for (i, m) in motions.iter().enumerate().skip(1) {
+        assert_eq!(*m, format!("LIN P{}", i + 1));
+    }
+    // Each primitive is named in a comment, and the gripper closes on grasp and opens on release.
+    let grasp = src
+        .iter()
+        .position(|l| *l == "; grasp(main)")
+        .expect("a grasp comment");
+    assert_eq!(src[grasp + 1], "$OUT[1] = TRUE");
+    let release = src
+        .iter()
+        .position(|l| *l == "; release(main)")
+        .expect("a release comment");
+    assert_eq!(src[release + 1], "$OUT[1] = FALSE");
+    assert!(src.contains(&"; move(secondary, place_on_top)"));
+
+    let dat: Vec<&str> = krl.dat.lines().collect();
+    assert_eq!(dat.first(), Some(&"DEFDAT secc_pick_and_place PUBLIC"));
+    assert_eq!(dat.last(), Some(&"ENDDAT"));
+    let decls: Vec<_> = dat
+        .iter()
+        .filter(|l| l.starts_with("DECL E6POS"))
+        .map(|l| e6pos(l))
+        .collect();
+    assert_eq!(decls.len(), poses.len());
+    for ((n, [x, y, z, a, b, c]), (i, pose)) in decls.iter().zip(poses.iter().enumerate()) {
+        assert_eq!(*n, i + 1);
+        let expected = pose.to_isometry();
+        let pos = Vector3::new(*x, *y, *z) / 1000.0;
+        assert!((pos - expected.translation.vector).norm() < 1e-6, "P{n}");
+        let r = plan::from_abc(*a, *b, *c);
+        assert!(r.angle_to(&expected.rotation) < 1e-6, "P{n}: {a} {b} {c}");
+    }
+}
+
+#[test]
+fn krl_outputs_and_names_are_options() {
+    let (_, plan) = pick_and_place();
+    let options = KrlOptions {
+        name: Some("apple_move".to_string()),
+        gripper: plan::Gripper {
+            close: 3,
+            open: 4,
+            wait_ms: 0,
+        },
+        ..KrlOptions::default()
+    };
+    let krl = plan.to_krl(&options).expect("a KRL program");
+    let src: Vec<&str> = krl.src.lines().collect();
+    let grasp = src
+        .iter()
+        .position(|l| *l == "; grasp(main)")
+        .expect("a grasp");
+    assert_eq!(
+        &src[grasp + 1..grasp + 3],
+        &["$OUT[4] = FALSE", "$OUT[3] = TRUE"]
+    );
+    let bad = KrlOptions {
+        name: Some("1st".to_string()),
+        ..KrlOptions::default()
+    };
+    assert!(matches!(
+        plan.to_krl(&bad),
+        Err(PlanError::BadOption { .. })
+    ));
+}
+
+#[test]
+fn euler_angles_round_trip_and_gimbal_lock() {
+    let cases = [
+        (10.0, 20.0, 30.0),
+        (-170.0, -45.0, 120.0),
+        (0.0, 90.0, 0.0),
+        (35.0, 90.0, 15.0),
+        (35.0, -90.0, 15.0),
+        (180.0, 0.0, 180.0),
+    ];
+    for (a, b, c) in cases {
+        let r = plan::from_abc(a, b, c);
+        let [a2, b2, c2] = plan::abc(&r);
+        assert!(
+            plan::from_abc(a2, b2, c2).angle_to(&r) < 1e-9,
+            "{a} {b} {c}"
+        );
+        if b.abs() == 90.0 {
+            // Locked: C is 0 and A carries the whole turn about z.
+            assert_eq!(c2, 0.0);
+            assert!((b2 - b).abs() < 1e-6);
+        }
+    }
+    // Tool down (180° about x) reads as A 0, B 0, C 180.
+    let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+    let [a, b, c] = plan::abc(&down);
+    assert!(a.abs() < 1e-9 && b.abs() < 1e-9 && (c - 180.0).abs() < 1e-9);
+}
+
+#[test]
+fn base_frame_maps_every_pose() {
+    let scene = example("scene2_shapes");
+    let v = permitted(&scene, &scene2_pick_and_place(), "pick and place");
+    let base = Isometry3::new(Vector3::new(0.5, -0.2, -0.7), Vector3::z() * 0.3);
+    let moved = plan::plan(
+        &scene,
+        &ONTOLOGY,
+        &v,
+        &PlanOptions {
+            base,
+            ..PlanOptions::default()
+        },
+    )
+    .expect("a plan");
+    let plain = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("a plan");
+    for (m, p) in moved.poses().zip(plain.poses()) {
+        let expected = base * p.to_isometry();
+        let got = m.to_isometry();
+        assert!((got.translation.vector - expected.translation.vector).norm() < 2e-6);
+        assert!(got.rotation.angle_to(&expected.rotation) < 1e-6);
+    }
+    // The replay maps them back: the plan still verifies.
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &moved).expect("replays");
+    assert!(verification.passed(), "{}", verification.render());
+}
+
+#[test]
+fn outputs_are_deterministic() {
+    let runs: Vec<(String, String, String)> = (0..3)
+        .map(|_| {
+            let (_, plan) = pick_and_place();
+            let krl = plan.to_krl(&KrlOptions::default()).expect("KRL");
+            (plan.to_lwr(), plan.to_json(), krl.src + &krl.dat)
+        })
+        .collect();
+    assert_eq!(runs[0], runs[1]);
+    assert_eq!(runs[1], runs[2]);
+}
+
+#[test]
+fn denied_verdicts_are_not_planned() {
+    let scene = example("scene1_shapes");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    let id = ONTOLOGY.action_named("take down").expect("shipped").id;
+    // The box rests on the table, which rests on nothing: there is nothing to take it down to.
+    let v = engine
+        .afford_one(&scene, &Query::main("box"), id)
+        .expect("a valid query");
+    assert_ne!(v.kind(), VerdictKind::Permitted);
+    let err = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect_err("denied");
+    assert!(matches!(err, PlanError::NotPermitted { .. }), "{err}");
+}
+
+/// A tall block on a table, `walls` walls 1.5 cm from it (as high as the block): the hand
+/// (8 cm wide) from above hits any wall, the exact contact cones leave "up" free.
+fn walled(walls: &[&str]) -> Scene {
+    let mut objects = vec![
+        r#"{"id": "table", "shape": {"box": [0.5, 0.5, 0.02]}, "pose": {"position": [0, 0, -0.02]}}"#.to_string(),
+        r#"{"id": "block", "shape": {"box": [0.02, 0.02, 0.06]}, "pose": {"position": [0, 0, 0.06]}}"#.to_string(),
+    ];
+    for w in walls {
+        let (x, y, hx, hy) = match *w {
+            "east" => (0.045, 0.0, 0.01, 0.1),
+            "west" => (-0.045, 0.0, 0.01, 0.1),
+            "north" => (0.0, 0.045, 0.03, 0.01),
+            _ => (0.0, -0.045, 0.03, 0.01),
+        };
+        objects.push(format!(
+            r#"{{"id": "{w}_wall", "shape": {{"box": [{hx}, {hy}, 0.06]}}, "pose": {{"position": [{x}, {y}, 0.06]}}}}"#
+        ));
+    }
+    let json = format!(
+        r#"{{"name": "walled", "tolerance": 0.005, "objects": [{}]}}"#,
+        objects.join(", ")
+    );
+    Scene::from_json_str(&json, "walled.json").expect("a valid scene")
+}
+
+#[test]
+fn a_colliding_direction_falls_back_to_the_next() {
+    let scene = walled(&["east"]);
+    let v = permitted(&scene, &Query::main("block"), "grasp");
+    let world = plan::World::from_scene(&scene);
+    let contacts = plan::ContactCones::default();
+    let block = scene.index("block").expect("a block");
+    let free = contacts.cones(&world, block).expect("cones");
+    assert!(free.is_free(&Vector3::z()), "up is free for the reasoner");
+    let plan = with_contacts(&scene, &v).expect("a plan from another side");
+    let approach = plan.steps[0].poses()[1].to_isometry();
+    let tool_z = approach.rotation * Vector3::z();
+    assert!(tool_z.z > -0.99, "not from above: {tool_z:?}");
+    // It comes from the side away from the wall.
+    assert!(tool_z.x > 0.0, "{tool_z:?}");
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(verification.passed(), "{}", verification.render());
+}
+
+#[test]
+fn a_collision_in_every_direction_names_the_objects() {
+    let scene = walled(&["east", "west", "north", "south"]);
+    let v = permitted(&scene, &Query::main("block"), "grasp");
+    let err = with_contacts(&scene, &v).expect_err("no way in");
+    let PlanError::Collision {
+        step,
+        ref primitive,
+        ref moving,
+        ref obstacle,
+        tried,
+        ..
+    } = err
+    else {
+        panic!("{err}");
+    };
+    assert_eq!(
+        (step, primitive.as_str(), moving.as_str()),
+        (1, "move(main, approach)", "hand")
+    );
+    assert!(obstacle.ends_with("_wall"), "{err}");
+    assert!(tried >= 1);
+    assert!(err.to_string().contains(&format!("`{obstacle}`")), "{err}");
+}
+
+#[test]
+fn a_wrong_sec_fails_verification_readably() {
+    let source = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/ontology.sec"))
+        .expect("the shipped ontology");
+    // put on top: the main joins the secondary before it leaves the primary.
+    let needle = "        main primary   : T T N N N\n        main secondary : N N N T T\n    }\n    require touching(main, primary), not touching(main, secondary)";
+    assert!(source.contains(needle));
+    let wrong = source.replace(
+        needle,
+        &needle
+            .replacen("T T N N N", "T T T N N", 1)
+            .replacen("N N N T T", "N N T T T", 1),
+    );
+    let compiled = secc::compile_str(&wrong, "wrong.sec").expect("still a valid ontology");
+    let ontology = compiled.ontology;
+    let scene = example("scene1_shapes");
+    let q = Query::main("apple")
+        .with_primary("red_pedestal")
+        .with_secondary("box");
+    let engine = Engine::new(&ontology).expect("prepares");
+    let v = verdict(&engine, &scene, &q, "put on top");
+    let plan = plan::plan(&scene, &ontology, &v, &PlanOptions::default()).expect("a plan");
+    let verification = plan::verify(&scene, &ontology, v.action(), &plan).expect("replays");
+    assert!(!verification.passed());
+    assert_eq!(verification.agreement, Agreement::Differs);
+    let text = verification.render();
+    assert!(text.contains("FAILED"), "{text}");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("main primary"))
+        .expect("the main–primary row");
+    assert!(row.contains("T  T  T  N  N"), "{row}");
+    assert!(row.contains("T  T  N* N  N"), "{row}");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("main secondary"))
+        .expect("the main–secondary row");
+    assert!(row.contains("N  N  N* T  T"), "{row}");
 }

@@ -61,7 +61,9 @@ pub enum PlanError {
         feature = "compiler",
         diagnostic(
             code(secc::plan::no_free_direction),
-            help("every direction around `{object}` is blocked by its neighbours; clear some room")
+            help(
+                "every direction around `{object}` is blocked by its neighbours; clear some room"
+            )
         )
     )]
     NoFreeDirection {
@@ -221,7 +223,9 @@ pub enum PlanError {
         feature = "compiler",
         diagnostic(
             code(secc::plan::lwr_header),
-            help("start the script with `lwr 1`, `secc`, `action`, `bind`, `base` and `hand` lines")
+            help(
+                "start the script with `lwr 1`, `secc`, `action`, `bind`, `base` and `hand` lines"
+            )
         )
     )]
     LwrMissingHeader {

@@ -162,7 +162,9 @@ fn horizontal(k: usize, n: usize) -> Vector3<f64> {
 
 /// The 16 horizontal directions, 22.5° apart, starting at +x, counter-clockwise.
 pub fn compass() -> Vec<Unit<Vector3<f64>>> {
-    (0..16).map(|k| Unit::new_normalize(horizontal(k, 16))).collect()
+    (0..16)
+        .map(|k| Unit::new_normalize(horizontal(k, 16)))
+        .collect()
 }
 
 /// How open the neighbourhood of a direction is: the share of 24 directions around it (12 at

@@ -208,11 +208,18 @@ fn gripper_lines(src: &mut String, g: Gripper, close: bool) {
         let value = if close { "TRUE" } else { "FALSE" };
         src.push_str(&format!("$OUT[{}] = {value}\n", g.close));
     } else {
-        let (on, off) = if close { (g.close, g.open) } else { (g.open, g.close) };
+        let (on, off) = if close {
+            (g.close, g.open)
+        } else {
+            (g.open, g.close)
+        };
         src.push_str(&format!("$OUT[{off}] = FALSE\n"));
         src.push_str(&format!("$OUT[{on}] = TRUE\n"));
     }
     if g.wait_ms > 0 {
-        src.push_str(&format!("WAIT SEC {}\n", num(f64::from(g.wait_ms) / 1000.0, 3)));
+        src.push_str(&format!(
+            "WAIT SEC {}\n",
+            num(f64::from(g.wait_ms) / 1000.0, 3)
+        ));
     }
 }

@@ -42,8 +42,9 @@ impl Plan {
                     let poses: Vec<String> = poses.iter().map(pose_text).collect();
                     let _ = writeln!(out, "move {role} {transform} {}", poses.join(" "));
                 }
-                Step::Home { pose } => {
-                    let _ = writeln!(out, "home {}", pose_text(pose));
+                Step::Home { poses } => {
+                    let poses: Vec<String> = poses.iter().map(pose_text).collect();
+                    let _ = writeln!(out, "home {}", poses.join(" "));
                 }
                 Step::Grasp { role } => {
                     let _ = writeln!(out, "grasp {role}");
@@ -184,21 +185,21 @@ fn step(keyword: &Token, tokens: &mut Tokens, binding: &[Bound]) -> Result<Step,
                 let names: Vec<&str> = Transform::ALL.iter().map(|t| t.keyword()).collect();
                 t.expected(&format!("a transform ({})", names.join(", ")))
             })?;
-            let mut poses = vec![tokens.pose()?];
-            while tokens.peek().is_some() {
-                poses.push(tokens.pose()?);
-            }
             Step::Move {
                 role,
                 transform,
-                poses,
+                poses: tokens.poses()?,
             }
         }
         "home" => Step::Home {
-            pose: tokens.pose()?,
+            poses: tokens.poses()?,
         },
-        "grasp" => Step::Grasp { role: role(tokens)? },
-        _ => Step::Release { role: role(tokens)? },
+        "grasp" => Step::Grasp {
+            role: role(tokens)?,
+        },
+        _ => Step::Release {
+            role: role(tokens)?,
+        },
     })
 }
 
@@ -301,11 +302,7 @@ impl<'t> Tokens<'t> {
 
     fn pose(&mut self) -> Result<Pose, PlanError> {
         self.keyword("pos")?;
-        let pos = [
-            self.number("x")?,
-            self.number("y")?,
-            self.number("z")?,
-        ];
+        let pos = [self.number("x")?, self.number("y")?, self.number("z")?];
         let quat_token = self.keyword("quat")?;
         let quat = [
             self.number("quaternion w")?,
@@ -322,6 +319,15 @@ impl<'t> Tokens<'t> {
             });
         }
         Ok(Pose { pos, quat })
+    }
+
+    /// One pose or more, to the end of the line.
+    fn poses(&mut self) -> Result<Vec<Pose>, PlanError> {
+        let mut poses = vec![self.pose()?];
+        while self.peek().is_some() {
+            poses.push(self.pose()?);
+        }
+        Ok(poses)
     }
 
     fn end(&mut self) -> Result<(), PlanError> {

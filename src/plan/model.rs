@@ -86,10 +86,11 @@ pub enum Step {
         /// The waypoints (at least one), base frame.
         poses: Vec<Pose>,
     },
-    /// `move(home)`: back to the home pose.
+    /// `move(home)`: straight up until the hand clears everything, then to the home pose (the
+    /// last one).
     Home {
-        /// The home pose, base frame.
-        pose: Pose,
+        /// The waypoints, base frame; the last is the home pose.
+        poses: Vec<Pose>,
     },
     /// `grasp(role)`: close the gripper on the role's object.
     Grasp {
@@ -107,8 +108,7 @@ impl Step {
     /// The TCP poses this step moves through (none for grasp and release).
     pub fn poses(&self) -> &[Pose] {
         match self {
-            Step::Move { poses, .. } => poses,
-            Step::Home { pose } => std::slice::from_ref(pose),
+            Step::Move { poses, .. } | Step::Home { poses } => poses,
             Step::Grasp { .. } | Step::Release { .. } => &[],
         }
     }

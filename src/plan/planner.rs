@@ -1,11 +1,13 @@
 //! Layer 3 with numbers: each primitive of a permitted action becomes TCP waypoints, by the rule
 //! of its transform (see `docs/execution.md`), every segment swept against the scene.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{
+    Isometry3, Matrix3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+};
 
+use super::PlanError;
 use super::free::{DirectionSource, approach_candidates, compass, push_candidates};
 use super::model::{Bound, Plan, PlanOptions, Pose, Step};
-use super::PlanError;
 use super::world::{
     Hand, Placed, World, aabb, cast, centre, extent, interpolate, penetration, settle,
 };
@@ -23,9 +25,9 @@ pub fn tool_frame(a: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
         (Vector3::z() - z * z.z).normalize()
     };
     let y = z.cross(&x);
-    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
-        Matrix3::from_columns(&[x, y, z]),
-    ))
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(
+        &[x, y, z],
+    )))
 }
 
 /// The action's role references resolved to objects.
@@ -36,7 +38,12 @@ struct Roles<'a> {
 }
 
 impl Roles<'_> {
-    fn object(&self, r: RoleRef, action: &Action, primitive: &str) -> Result<ObjectIndex, PlanError> {
+    fn object(
+        &self,
+        r: RoleRef,
+        action: &Action,
+        primitive: &str,
+    ) -> Result<ObjectIndex, PlanError> {
         self.binding
             .resolve(self.scene, r)
             .ok_or_else(|| PlanError::UnboundRole {
@@ -51,6 +58,9 @@ impl Roles<'_> {
         self.binding.get(role.id)
     }
 }
+
+/// Candidate directions, in the order they are tried.
+type Directions = Vec<Unit<Vector3<f64>>>;
 
 /// Which direction family the action's motions are planned along.
 #[derive(Clone, Copy, Debug)]
@@ -135,7 +145,7 @@ fn candidates(
     action: &Action,
     main: ObjectIndex,
     source: &dyn DirectionSource,
-) -> Result<(Mode, Vec<Unit<Vector3<f64>>>), PlanError> {
+) -> Result<(Mode, Directions), PlanError> {
     let body = |o: ObjectIndex| world.require(o, "main");
     let c = |o: ObjectIndex| -> Result<Point3<f64>, PlanError> {
         let b = body(o)?;
@@ -149,7 +159,13 @@ fn candidates(
         match transform {
             Transform::Push => {
                 let free = source.free_directions(world, main)?;
-                return nonempty(world, main, "push", Mode::Push, push_candidates(&*free, None));
+                return nonempty(
+                    world,
+                    main,
+                    "push",
+                    Mode::Push,
+                    push_candidates(&*free, None),
+                );
             }
             Transform::PushAway => {
                 let from = roles.object(object, action, &describe)?;
@@ -161,13 +177,25 @@ fn candidates(
             Transform::PushTo => {
                 let to = roles.object(object, action, &describe)?;
                 let towards = horizontal(c(to)? - c(main)?);
-                return nonempty(world, main, "push", Mode::Push, towards.into_iter().collect());
+                return nonempty(
+                    world,
+                    main,
+                    "push",
+                    Mode::Push,
+                    towards.into_iter().collect(),
+                );
             }
             _ => {}
         }
     }
     let free = source.free_directions(world, main)?;
-    nonempty(world, main, "approach", Mode::Approach, approach_candidates(&*free))
+    nonempty(
+        world,
+        main,
+        "approach",
+        Mode::Approach,
+        approach_candidates(&*free),
+    )
 }
 
 fn nonempty(
@@ -176,7 +204,7 @@ fn nonempty(
     purpose: &'static str,
     mode: Mode,
     dirs: Vec<Unit<Vector3<f64>>>,
-) -> Result<(Mode, Vec<Unit<Vector3<f64>>>), PlanError> {
+) -> Result<(Mode, Directions), PlanError> {
     if dirs.is_empty() {
         return Err(PlanError::NoFreeDirection {
             object: world.id(main).to_string(),
@@ -187,12 +215,7 @@ fn nonempty(
 }
 
 /// The plan's header and steps in the base frame.
-fn finish(
-    roles: &Roles,
-    action: &Action,
-    options: &PlanOptions,
-    steps: Vec<SceneStep>,
-) -> Plan {
+fn finish(roles: &Roles, action: &Action, options: &PlanOptions, steps: Vec<SceneStep>) -> Plan {
     let mut binding: Vec<Bound> = roles
         .binding
         .refs(roles.scene)
@@ -228,8 +251,8 @@ fn finish(
                 transform,
                 poses: poses.iter().map(to_base).collect(),
             },
-            SceneStep::Home(pose) => Step::Home {
-                pose: to_base(&pose),
+            SceneStep::Home(poses) => Step::Home {
+                poses: poses.iter().map(to_base).collect(),
             },
             SceneStep::Grasp(role) => Step::Grasp { role },
             SceneStep::Release(role) => Step::Release { role },
@@ -261,7 +284,7 @@ enum SceneStep {
         transform: Transform,
         poses: Vec<Isometry3<f64>>,
     },
-    Home(Isometry3<f64>),
+    Home(Vec<Isometry3<f64>>),
     Grasp(String),
     Release(String),
 }
@@ -323,10 +346,11 @@ impl<'a> Attempt<'a> {
     }
 
     fn bounds(&self, o: ObjectIndex) -> (Point3<f64>, Point3<f64>) {
-        self.world.body(o).map_or(
-            (Point3::origin(), Point3::origin()),
-            |b| aabb(&b.shape, &b.pose),
-        )
+        self.world
+            .body(o)
+            .map_or((Point3::origin(), Point3::origin()), |b| {
+                aabb(&b.shape, &b.pose)
+            })
     }
 
     fn placed(&self, o: ObjectIndex) -> Option<Placed<'_>> {
@@ -393,7 +417,8 @@ impl<'a> Attempt<'a> {
                 }
                 if carry_main && self.held.is_none() {
                     // A pushed object that lost its support falls.
-                    let settled = settle(&self.world, self.main, self.floor, self.options.penetration)?;
+                    let settled =
+                        settle(&self.world, self.main, self.floor, self.options.penetration)?;
                     self.world.set_pose(self.main, settled);
                 }
                 Ok(SceneStep::Move {
@@ -409,9 +434,19 @@ impl<'a> Attempt<'a> {
                     carried: Vec::new(),
                 };
                 let carried: Vec<Carried> = self.held.into_iter().collect();
-                self.sweep(index, &describe, &[home], &carried, &ignore)?;
+                let mut poses = Vec::new();
+                if let Some(tcp) = self.tcp {
+                    // Up first, so that the straight line home passes over everything.
+                    let clear =
+                        self.world.top(&[]) + self.options.clearance + 2.0 * self.options.hand.z;
+                    if tcp.translation.z < clear {
+                        poses.push(Translation3::new(0.0, 0.0, clear - tcp.translation.z) * tcp);
+                    }
+                }
+                poses.push(home);
+                self.sweep(index, &describe, &poses, &carried, &ignore)?;
                 self.tcp = Some(home);
-                Ok(SceneStep::Home(home))
+                Ok(SceneStep::Home(poses))
             }
             Primitive::Grasp(r) => {
                 let o = self.roles.object(r, self.action, &describe)?;
@@ -515,14 +550,14 @@ impl<'a> Attempt<'a> {
                 } else {
                     target
                 };
-                let drop = self.drop_onto(held, &(above * offset), onto)?.ok_or_else(|| {
-                    PlanError::NoContact {
+                let drop = self
+                    .drop_onto(held, &(above * offset), onto)?
+                    .ok_or_else(|| PlanError::NoContact {
                         step: index,
                         primitive: describe.to_string(),
                         object: self.world.id(held).to_string(),
                         target: self.world.id(onto).to_string(),
-                    }
-                })?;
+                    })?;
                 let down = Translation3::from(-Vector3::z() * drop) * above;
                 let mut ignore = hand_main(&[]);
                 ignore.carried = vec![target, onto];
@@ -566,14 +601,30 @@ impl<'a> Attempt<'a> {
                 };
                 Ok((vec![along(u.into_inner() * distance)], ignore, true))
             }
-            Transform::Strike => Ok((vec![along(a.into_inner() * o.depths.strike)], hand_main(&[]), false)),
-            Transform::Press => Ok((vec![along(a.into_inner() * o.depths.press)], hand_main(&[]), false)),
-            Transform::Pierce => Ok((vec![along(a.into_inner() * o.depths.pierce)], hand_main(&[]), false)),
+            Transform::Strike => Ok((
+                vec![along(a.into_inner() * o.depths.strike)],
+                hand_main(&[]),
+                false,
+            )),
+            Transform::Press => Ok((
+                vec![along(a.into_inner() * o.depths.press)],
+                hand_main(&[]),
+                false,
+            )),
+            Transform::Pierce => Ok((
+                vec![along(a.into_inner() * o.depths.pierce)],
+                hand_main(&[]),
+                false,
+            )),
             Transform::Cut => {
                 let bottom = self.bounds(target).0.z;
                 let down = (tcp.translation.z - bottom).max(0.0);
                 let support: Vec<ObjectIndex> = self.support(target).into_iter().collect();
-                Ok((vec![along(-Vector3::z() * down)], hand_main(&support), false))
+                Ok((
+                    vec![along(-Vector3::z() * down)],
+                    hand_main(&support),
+                    false,
+                ))
             }
             Transform::Stroke => {
                 let t = tcp.rotation * Vector3::x();
@@ -583,7 +634,11 @@ impl<'a> Attempt<'a> {
                 let t = tcp.rotation * Vector3::x();
                 let d = a.into_inner() * o.depths.scoop;
                 let l = t * o.stroke_length;
-                Ok((vec![along(d), along(d + l), along(l)], hand_main(&[]), false))
+                Ok((
+                    vec![along(d), along(d + l), along(l)],
+                    hand_main(&[]),
+                    false,
+                ))
             }
             Transform::Stir => {
                 let d = a.into_inner() * o.depths.scoop;
@@ -614,8 +669,7 @@ impl<'a> Attempt<'a> {
                 let hc = self.centre(held);
                 let rise = (self.bounds(target).1.z + o.clearance - self.bounds(held).0.z).max(0.0);
                 let above = along(Vector3::new(c.x - hc.x, c.y - hc.y, rise));
-                let axis = horizontal(tcp.rotation * Vector3::y())
-                    .unwrap_or_else(Vector3::x_axis);
+                let axis = horizontal(tcp.rotation * Vector3::y()).unwrap_or_else(Vector3::x_axis);
                 let turn = UnitQuaternion::from_axis_angle(&axis, o.tilt_deg.to_radians());
                 self.upright = Some(above.rotation);
                 let tilted = Isometry3::from_parts(above.translation, turn * above.rotation);
@@ -623,7 +677,11 @@ impl<'a> Attempt<'a> {
             }
             Transform::Untilt => {
                 let upright = self.upright.take().unwrap_or(tcp.rotation);
-                Ok((vec![Isometry3::from_parts(tcp.translation, upright)], hand_main(&[]), false))
+                Ok((
+                    vec![Isometry3::from_parts(tcp.translation, upright)],
+                    hand_main(&[]),
+                    false,
+                ))
             }
             Transform::Retreat => Ok((
                 vec![along(-a.into_inner() * o.approach_distance)],
@@ -711,7 +769,10 @@ impl<'a> Attempt<'a> {
         match mode {
             Mode::Approach if grasp => {
                 // The paper's grasp: p = 0, the TCP at the object.
-                Ok(Isometry3::from_parts(Translation3::from(c.coords), tool_frame(&-*dir)))
+                Ok(Isometry3::from_parts(
+                    Translation3::from(c.coords),
+                    tool_frame(&-*dir),
+                ))
             }
             Mode::Approach => {
                 let a = -*dir;
@@ -724,8 +785,16 @@ impl<'a> Attempt<'a> {
                 let support_top = self
                     .support(target)
                     .map_or(self.floor, |s| self.bounds(s).1.z);
-                let z = c.z.max(support_top + self.options.hand.x + self.options.push_clearance);
-                self.slide_to(index, describe, target, Point3::new(c.x, c.y, z), &u, rotation)
+                let z =
+                    c.z.max(support_top + self.options.hand.x + self.options.push_clearance);
+                self.slide_to(
+                    index,
+                    describe,
+                    target,
+                    Point3::new(c.x, c.y, z),
+                    &u,
+                    rotation,
+                )
             }
         }
     }
@@ -743,7 +812,10 @@ impl<'a> Attempt<'a> {
     ) -> Result<Isometry3<f64>, PlanError> {
         let (lo, hi) = self.bounds(target);
         let reach = (hi - lo).norm() + 2.0 * self.options.hand.norm() + 0.05;
-        let start = Isometry3::from_parts(Translation3::from(through.coords - a.into_inner() * reach), rotation);
+        let start = Isometry3::from_parts(
+            Translation3::from(through.coords - a.into_inner() * reach),
+            rotation,
+        );
         let hand = Placed {
             shape: self.hand.shape.as_ref(),
             pose: self.hand.pose(&start),
@@ -812,7 +884,9 @@ impl<'a> Attempt<'a> {
             let mut room = f64::INFINITY;
             let mut blocked = false;
             for other in self.world.objects().filter(|&x| x != held && x != onto) {
-                let Some(p) = self.placed(other) else { continue };
+                let Some(p) = self.placed(other) else {
+                    continue;
+                };
                 if penetration(&moving, &p)? > self.options.penetration {
                     blocked = true;
                     break;
@@ -893,7 +967,9 @@ impl<'a> Attempt<'a> {
                 if is_carried(other) || ignored.contains(&other) {
                     continue;
                 }
-                let Some(p) = self.placed(other) else { continue };
+                let Some(p) = self.placed(other) else {
+                    continue;
+                };
                 let depth = penetration(mover, &p)?;
                 if depth > self.options.penetration {
                     return Err(PlanError::Collision {

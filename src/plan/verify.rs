@@ -105,10 +105,9 @@ impl Verification {
         let obs_cols = self.observed.first().map_or(0, Vec::len);
         let _ = writeln!(
             out,
-            "{:label_width$}  {:<ew$}  {}",
+            "{:label_width$}  {:<ew$}  observed",
             "row",
             "expected",
-            "observed",
             ew = width(exp_cols)
         );
         for (i, row) in self.rows.iter().enumerate() {
@@ -118,9 +117,11 @@ impl Verification {
                 .iter()
                 .enumerate()
                 .map(|(k, c)| {
-                    let same = self.expected[i]
-                        .get(k)
-                        .is_some_and(|e| *e == Cell::A || e == c);
+                    // Cells are compared one to one only when the SECs disagree.
+                    let same = self.agreement != Agreement::Differs
+                        || self.expected[i]
+                            .get(k)
+                            .is_some_and(|e| *e == Cell::A || e == c);
                     format!("{c}{} ", if same { ' ' } else { '*' })
                 })
                 .collect();
@@ -133,10 +134,7 @@ impl Verification {
             );
         }
         if exp_cols != obs_cols {
-            let _ = writeln!(
-                out,
-                "expected {exp_cols} keyframes, observed {obs_cols}"
-            );
+            let _ = writeln!(out, "expected {exp_cols} keyframes, observed {obs_cols}");
         }
         if self.agreement == Agreement::Differs {
             let _ = writeln!(out, "* observed cell differs from the expected one");
@@ -275,7 +273,10 @@ fn changes(row: &[Cell]) -> (Option<Cell>, Vec<(usize, Cell)>) {
 
 fn compare(expected: &[Vec<Cell>], observed: &[Vec<Cell>]) -> Agreement {
     let same_shape = expected.len() == observed.len()
-        && expected.iter().zip(observed).all(|(e, o)| e.len() == o.len());
+        && expected
+            .iter()
+            .zip(observed)
+            .all(|(e, o)| e.len() == o.len());
     if same_shape
         && expected
             .iter()
@@ -336,7 +337,7 @@ impl<'a> Sim<'a> {
             .iter()
             .rev()
             .find_map(|s| match s {
-                Step::Home { pose } => Some(*pose),
+                Step::Home { poses } => poses.last().copied(),
                 _ => None,
             })
             .or_else(|| plan.poses().next().copied());
@@ -381,7 +382,13 @@ impl<'a> Sim<'a> {
         let column = self
             .ends
             .iter()
-            .map(|&(a, b)| Ok(if self.touching(a, b)? { Cell::T } else { Cell::N }))
+            .map(|&(a, b)| {
+                Ok(if self.touching(a, b)? {
+                    Cell::T
+                } else {
+                    Cell::N
+                })
+            })
             .collect::<Result<Vec<_>, PlanError>>()?;
         self.columns.push(column);
         Ok(())
@@ -397,30 +404,23 @@ impl<'a> Sim<'a> {
         let object = |role: &str| plan.object(role).and_then(|id| scene.index(id));
         match step {
             Step::Move { .. } | Step::Home { .. } => {
-                let pushing = match step {
+                // The hand pushes the main when a push starts with the hand touching it.
+                let push = matches!(
+                    step,
                     Step::Move {
-                        role, transform, ..
-                    } if matches!(
-                        transform,
-                        Transform::Push | Transform::PushAway | Transform::PushTo
-                    ) =>
-                    {
-                        let _ = role;
-                        object("main")
-                            .filter(|_| self.held.is_none())
-                            .map(|m| self.touching(End::Hand, End::Object(m)).map(|t| (m, t)))
-                            .transpose()?
-                            .filter(|&(_, t)| t)
-                            .map(|(m, _)| m)
+                        transform: Transform::Push | Transform::PushAway | Transform::PushTo,
+                        ..
+                    }
+                );
+                let pushing = match object("main") {
+                    Some(m) if push && self.held.is_none() => {
+                        self.touching(End::Hand, End::Object(m))?.then_some(m)
                     }
                     _ => None,
                 };
                 let carried = match (self.held, pushing) {
                     (Some(h), _) => Some(h),
-                    (None, Some(m)) => self
-                        .world
-                        .body(m)
-                        .map(|b| (m, self.tcp.inverse() * b.pose)),
+                    (None, Some(m)) => self.world.body(m).map(|b| (m, self.tcp.inverse() * b.pose)),
                     _ => None,
                 };
                 for pose in step.poses() {

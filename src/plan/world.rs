@@ -210,14 +210,8 @@ fn unsupported(a: &Placed, b: &Placed) -> PlanError {
 
 /// How deep two shapes overlap (0 when apart or just touching).
 pub fn penetration(a: &Placed, b: &Placed) -> Result<f64, PlanError> {
-    let contact = query::contact(
-        &f32_iso(&a.pose),
-        a.shape,
-        &f32_iso(&b.pose),
-        b.shape,
-        0.0,
-    )
-    .map_err(|_| unsupported(a, b))?;
+    let contact = query::contact(&f32_iso(&a.pose), a.shape, &f32_iso(&b.pose), b.shape, 0.0)
+        .map_err(|_| unsupported(a, b))?;
     Ok(contact.map_or(0.0, |c| f64::from(-c.dist).max(0.0)))
 }
 
@@ -265,14 +259,20 @@ pub fn shifted(pose: &Isometry3<f64>, v: &Vector3<f64>) -> Isometry3<f64> {
 pub fn interpolate(a: &Isometry3<f64>, b: &Isometry3<f64>, step: f64) -> Vec<Isometry3<f64>> {
     let length = (b.translation.vector - a.translation.vector).norm();
     let angle = a.rotation.angle_to(&b.rotation);
-    let n = ((length / step).ceil().max((angle / 5f64.to_radians()).ceil())).max(1.0);
+    let n = ((length / step)
+        .ceil()
+        .max((angle / 5f64.to_radians()).ceil()))
+    .max(1.0);
     // n is bounded by the scene's size over the step; far beyond a million steps something is off.
     let n = n.min(1e6) as usize;
     (1..=n)
         .map(|i| {
             let t = i as f64 / n as f64;
             let p = a.translation.vector.lerp(&b.translation.vector, t);
-            let r = a.rotation.try_slerp(&b.rotation, t, 1e-9).unwrap_or(b.rotation);
+            let r = a
+                .rotation
+                .try_slerp(&b.rotation, t, 1e-9)
+                .unwrap_or(b.rotation);
             Isometry3::from_parts(Translation3::from(p), r)
         })
         .collect()
