@@ -99,6 +99,60 @@ fn take_down_in_scene1() {
     plan_and_verify(&ONTOLOGY, &scene, &q, "take down");
 }
 
+#[test]
+fn push_together_in_scene3() {
+    let scene = example("scene3_shapes");
+    let q = Query::main("red_pedestal").with_secondary("knife_holder");
+    let plan = plan_and_verify(&ONTOLOGY, &scene, &q, "push together");
+    // The push ends with the pedestal at the knife holder: the hand moved by exactly the gap.
+    let Step::Move { transform, .. } = &plan.steps[1] else {
+        panic!("step 2 is the push");
+    };
+    assert_eq!(*transform, secc::ontology::Transform::PushTo);
+}
+
+#[test]
+fn every_format_renders_with_file_names() {
+    let (_, plan) = pick_and_place();
+    let krl = KrlOptions::default();
+    let names = |f| -> Vec<String> {
+        let r = plan.render(f, &krl).expect("renders");
+        r.files.into_iter().map(|(n, _)| n).collect()
+    };
+    assert_eq!(names(plan::Format::Lwr), ["secc_pick_and_place.lwr"]);
+    assert_eq!(names(plan::Format::Json), ["secc_pick_and_place.json"]);
+    assert_eq!(
+        names(plan::Format::Krl),
+        ["secc_pick_and_place.src", "secc_pick_and_place.dat"]
+    );
+    assert_eq!(plan::Format::from_name("krl"), Some(plan::Format::Krl));
+    assert_eq!(plan::Format::from_name("kuka"), None);
+}
+
+#[test]
+fn a_plan_for_another_scene_is_not_verified() {
+    let (_, plan) = pick_and_place();
+    let other = example("scene1_shapes");
+    let action = ONTOLOGY.action_named("pick and place").expect("shipped");
+    let err = plan::verify(&other, &ONTOLOGY, action, &plan).expect_err("no green plate");
+    assert!(matches!(err, PlanError::UnknownObject { .. }), "{err}");
+}
+
+#[test]
+fn bad_options_are_rejected() {
+    let scene = example("scene2_shapes");
+    let v = permitted(&scene, &scene2_pick_and_place(), "pick and place");
+    let options = PlanOptions {
+        step: 0.05,
+        ..PlanOptions::default()
+    };
+    let err = plan::plan(&scene, &ONTOLOGY, &v, &options).expect_err("steps over 1 cm");
+    assert_eq!(
+        err.to_string(),
+        "option `step` is 0.05, expected at most 0.01 (1 cm)"
+    );
+}
+
 /// The cup touches the box; the 8 cm hand fits only beside the box, pushing the cup along the
 /// box's face (±y). The sampled-cloud reasoner's cone around the contact, tilted a few degrees
 /// by normal noise, closes exactly those directions, so this plan uses the exact contact cones.

@@ -171,6 +171,22 @@ pub enum PlanError {
         b: String,
     },
 
+    /// A plan binds a role to an object the scene does not have.
+    #[error("the plan binds `{role}` to `{object}`, which the scene does not have")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::unknown_object),
+            help("verify a plan against the scene it was made for")
+        )
+    )]
+    UnknownObject {
+        /// The role.
+        role: String,
+        /// The object id.
+        object: String,
+    },
+
     /// An option is out of range.
     #[error("option `{option}` is {value}, expected {expected}")]
     #[cfg_attr(

@@ -26,7 +26,7 @@ pub use free::{
 };
 pub use krl::{Gripper, Krl, KrlOptions, abc, from_abc};
 pub use lwr::LWR_VERSION;
-pub use model::{Bound, Depths, Format, Plan, PlanOptions, Pose, Step};
+pub use model::{Bound, Depths, Format, Plan, PlanOptions, Pose, Rendered, Step};
 pub use planner::{plan_binding, tool_frame};
 pub use sample::shell;
 pub use verify::{Agreement, ObservedRow, Verification, VerifyOptions, verify_in};
@@ -104,8 +104,9 @@ pub fn plan(
     )
 }
 
-/// Replays a plan on a shaped scene's geometry and compares the SEC it makes with the action's
-/// (default tolerance 2 mm, samples every centimetre).
+/// Replays a plan on a shaped scene's geometry and compares the SEC it makes with the action's:
+/// objects touch within the scene's own tolerance (the one its touch graph was derived with),
+/// sampled every centimetre.
 pub fn verify(
     scene: &Scene,
     ontology: &Ontology,
@@ -118,6 +119,9 @@ pub fn verify(
         ontology,
         action,
         plan,
-        &VerifyOptions::default(),
+        &VerifyOptions {
+            tolerance: scene.tolerance(),
+            ..VerifyOptions::default()
+        },
     )
 }

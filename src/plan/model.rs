@@ -227,7 +227,8 @@ pub struct PlanOptions {
     pub lift: f64,
     /// Length of a free push (`push`, `push_away`; default 0.10).
     pub push_distance: f64,
-    /// Height of the hand box's lower face above the support while pushing (default 0.005).
+    /// Height of the hand box's lower face above the support while pushing (default 0.01: more
+    /// than the scenes' touching tolerance, so that the hand does not touch the support).
     pub push_clearance: f64,
     /// Gap between the placed object and the object it goes beside (default 0.03).
     pub place_gap: f64,
@@ -241,12 +242,12 @@ pub struct PlanOptions {
     pub stroke_length: f64,
     /// Radius of the `stir` circle (default 0.02).
     pub stir_radius: f64,
-    /// Rotation of `lever` (default 20°) and `tilt` (default 100°).
+    /// Rotation of `lever`, degrees (default 20).
     pub lever_deg: f64,
     /// Rotation of `tilt`, degrees (default 100).
     pub tilt_deg: f64,
     /// The home pose (scene frame); default: tool down, 0.3 m above the highest object, over the
-    /// middle of the scene.
+    /// middle of the scene's bounding box.
     pub home: Option<Isometry3<f64>>,
 }
 
@@ -272,7 +273,7 @@ impl Default for PlanOptions {
             clearance: 0.05,
             lift: 0.05,
             push_distance: 0.10,
-            push_clearance: 0.005,
+            push_clearance: 0.01,
             place_gap: 0.03,
             step: 0.01,
             penetration: 0.001,
@@ -334,5 +335,34 @@ impl PlanOptions {
             }
         }
         Ok(())
+    }
+}
+
+/// A plan written in one format: the files to write, each a name and its text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Rendered {
+    /// (file name, text): `name.lwr`, `name.json`, or `name.src` and `name.dat`.
+    pub files: Vec<(String, String)>,
+}
+
+impl Plan {
+    /// The plan in a format; KRL takes its options (program name, speed, gripper outputs), and
+    /// its name is the file stem of every format (default `secc_` + the action).
+    pub fn render(
+        &self,
+        format: Format,
+        krl: &super::KrlOptions,
+    ) -> Result<Rendered, super::PlanError> {
+        let program = self.to_krl(krl)?;
+        let stem = program.name.clone();
+        let files = match format {
+            Format::Lwr => vec![(format!("{stem}.lwr"), self.to_lwr())],
+            Format::Json => vec![(format!("{stem}.json"), self.to_json())],
+            Format::Krl => vec![
+                (format!("{stem}.src"), program.src),
+                (format!("{stem}.dat"), program.dat),
+            ],
+        };
+        Ok(Rendered { files })
     }
 }

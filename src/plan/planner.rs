@@ -307,12 +307,15 @@ struct Attempt<'a> {
     floor: f64,
 }
 
-/// Who may touch whom during one primitive.
+/// Who may overlap whom during one primitive. Touching (overlap up to `penetration`) is always
+/// allowed, so that objects slide on their supports, leave what they touched and arrive where
+/// they are placed; these are the overlaps the primitive is meant to make.
 #[derive(Default)]
 struct Ignore {
-    /// Objects the hand may touch.
+    /// Objects the hand may reach into (the main it grasps or works on; for `cut` and `lever`
+    /// also the main's support, which the tool reaches).
     hand: Vec<ObjectIndex>,
-    /// Objects the carried objects may touch.
+    /// Objects the carried objects may reach into (the secondary a hollow main goes over).
     carried: Vec<ObjectIndex>,
 }
 
@@ -533,9 +536,7 @@ impl<'a> Attempt<'a> {
                 except.push(main);
                 let top = self.world.top(&except);
                 let h = o.lift.max(top + o.clearance - bottom);
-                let mut ignore = hand_main(&[]);
-                ignore.carried = self.touching(main);
-                Ok((vec![along(Vector3::z() * h)], ignore, false))
+                Ok((vec![along(Vector3::z() * h)], hand_main(&[]), false))
             }
             Transform::PlaceOnTop | Transform::PlaceOver => {
                 let (held, offset) = self.held_or(main, tcp);
@@ -560,7 +561,10 @@ impl<'a> Attempt<'a> {
                     })?;
                 let down = Translation3::from(-Vector3::z() * drop) * above;
                 let mut ignore = hand_main(&[]);
-                ignore.carried = vec![target, onto];
+                if transform == Transform::PlaceOver {
+                    // A hollow object goes over the secondary: their solids overlap.
+                    ignore.carried.push(target);
+                }
                 Ok((vec![above, down], ignore, false))
             }
             Transform::PlaceBeside => {
@@ -571,19 +575,12 @@ impl<'a> Attempt<'a> {
                 })?;
                 let (above, drop) = self.spot_beside(held, &tcp, &offset, target, onto)?;
                 let down = Translation3::from(-Vector3::z() * drop) * above;
-                let mut ignore = hand_main(&[]);
-                ignore.carried = vec![onto];
-                Ok((vec![above, down], ignore, false))
+                Ok((vec![above, down], hand_main(&[]), false))
             }
             Transform::Push | Transform::PushAway | Transform::PushTo => {
                 let u = a;
-                let support = self.support(main);
-                let mut ignore = hand_main(&[]);
-                ignore.carried.extend(support);
-                ignore.carried.extend(self.roles.named("primary"));
                 let distance = match transform {
                     Transform::PushTo => {
-                        ignore.carried.push(target);
                         let m = self.placed(main);
                         let t = self.placed(target);
                         let hit = match (m, t) {
@@ -599,7 +596,7 @@ impl<'a> Attempt<'a> {
                     }
                     _ => self.push_length(&u),
                 };
-                Ok((vec![along(u.into_inner() * distance)], ignore, true))
+                Ok((vec![along(u.into_inner() * distance)], hand_main(&[]), true))
             }
             Transform::Strike => Ok((
                 vec![along(a.into_inner() * o.depths.strike)],
@@ -701,22 +698,6 @@ impl<'a> Attempt<'a> {
             let pose = self.world.body(main).map_or(tcp, |b| b.pose);
             (main, tcp.inverse() * pose)
         })
-    }
-
-    /// The objects touching `o` now (they may stay in touch while `o` leaves them).
-    fn touching(&self, o: ObjectIndex) -> Vec<ObjectIndex> {
-        let Some(a) = self.placed(o) else {
-            return Vec::new();
-        };
-        self.world
-            .objects()
-            .filter(|&b| b != o)
-            .filter(|&b| {
-                self.placed(b)
-                    .and_then(|p| super::world::distance(&a, &p).ok())
-                    .is_some_and(|d| d <= self.options.penetration)
-            })
-            .collect()
     }
 
     /// How far a push goes: `push_distance`, or, when the action's SEC has the main end apart

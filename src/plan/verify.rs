@@ -165,6 +165,16 @@ pub fn verify_in(
     plan: &Plan,
     options: &VerifyOptions,
 ) -> Result<Verification, PlanError> {
+    if let Some(b) = plan
+        .binding
+        .iter()
+        .find(|b| scene.index(&b.object).is_none())
+    {
+        return Err(PlanError::UnknownObject {
+            role: b.role.clone(),
+            object: b.object.clone(),
+        });
+    }
     let object_of = |role: &str| plan.object(role).and_then(|id| scene.index(id));
     let end = |r: RoleRef| -> Result<End, String> {
         let name = ontology.ref_name(r);
