@@ -139,6 +139,14 @@ fn a_plan_for_another_scene_is_not_verified() {
 }
 
 #[test]
+fn a_scene_without_shapes_cannot_be_planned() {
+    let scene = example("scene1");
+    let v = permitted(&scene, &Query::main("box"), "push");
+    let err = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect_err("no shapes");
+    assert_eq!(err.to_string(), "object `box` (main) has no shape or pose");
+}
+
+#[test]
 fn bad_options_are_rejected() {
     let scene = example("scene2_shapes");
     let v = permitted(&scene, &scene2_pick_and_place(), "pick and place");
@@ -245,6 +253,24 @@ fn lwr_errors_name_line_and_column() {
             .contains("expected a transform (approach, lift,"),
         "{err}"
     );
+}
+
+#[test]
+fn damaged_lwr_scripts_give_errors_not_panics() {
+    let (_, plan) = pick_and_place();
+    let text = plan.to_lwr();
+    let tokens: Vec<&str> = text.split_whitespace().collect();
+    // Every script cut short after any token, and with any token dropped, reads or errs.
+    for i in 0..tokens.len() {
+        let cut = tokens[..i].join(" ");
+        let _ = Plan::from_lwr(&cut);
+        let mut dropped = tokens.clone();
+        dropped.remove(i);
+        let _ = Plan::from_lwr(&dropped.join("\n"));
+    }
+    let zero_hand = text.replace("hand box 0.04", "hand box 0");
+    let err = Plan::from_lwr(&zero_hand).expect_err("a hand of no size");
+    assert!(err.to_string().contains("a length > 0"), "{err}");
 }
 
 #[test]

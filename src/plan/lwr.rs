@@ -112,9 +112,9 @@ impl Plan {
                 "hand" => {
                     tokens.keyword("box")?;
                     let hand = [
-                        tokens.number("the hand box's half extent x")?,
-                        tokens.number("the hand box's half extent y")?,
-                        tokens.number("the hand box's half extent z")?,
+                        tokens.length("the hand box's half extent x")?,
+                        tokens.length("the hand box's half extent y")?,
+                        tokens.length("the hand box's half extent z")?,
                     ];
                     set_once(&keyword, &mut header.hand, hand)?;
                 }
@@ -297,6 +297,23 @@ impl<'t> Tokens<'t> {
         match t.text.parse::<f64>() {
             Ok(v) if v.is_finite() && !t.text.contains(['e', 'E', 'i', 'n', 'N']) => Ok(v),
             _ => Err(t.expected(&format!("{what} (a decimal number)"))),
+        }
+    }
+
+    /// A number > 0.
+    fn length(&mut self, what: &str) -> Result<f64, PlanError> {
+        let end = self.end_column;
+        let column = self.peek().map_or(end, |t| t.column);
+        let v = self.number(what)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(PlanError::LwrSyntax {
+                line: self.line,
+                column,
+                expected: format!("{what} (a length > 0)"),
+                found: v.to_string(),
+            })
         }
     }
 
