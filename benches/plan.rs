@@ -8,7 +8,7 @@ use std::path::Path;
 use criterion::{Criterion, criterion_group, criterion_main};
 use secc::afford::{Engine, Query};
 use secc::generated::ONTOLOGY;
-use secc::plan::{self, ContactCones, PlanOptions, PointReasoner, Reasoner, World};
+use secc::plan::{self, ContactCones, PlanOptions, Reasoner, World};
 use secc::scene::Scene;
 
 fn pick_and_place(c: &mut Criterion) {
@@ -30,12 +30,14 @@ fn pick_and_place(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan_pick_and_place");
     group.sample_size(10);
     for (name, reasoner) in [
-        ("points", Reasoner::Points(PointReasoner::default())),
+        ("points", Reasoner::default()),
         ("contacts", Reasoner::Contacts(ContactCones::default())),
     ] {
+        // Sampling the scene's cloud is part of planning with the point reasoner.
         group.bench_function(name, |b| {
             b.iter(|| {
-                plan::plan_in(&world, &scene, &ONTOLOGY, &verdict, &reasoner, &options)
+                let source = reasoner.source(&scene).expect("samples");
+                plan::plan_in(&world, &scene, &ONTOLOGY, &verdict, &*source, &options)
                     .expect("a plan")
             })
         });

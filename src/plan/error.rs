@@ -213,6 +213,17 @@ pub enum PlanError {
     )]
     Reasoner(#[from] crate::geometry::GeometryError),
 
+    /// The scene's surfaces could not be sampled for the reasoner.
+    #[error("sampling the scene for the reasoner failed: {0}")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::sampling),
+            help("use a coarser sampling spacing, or the contact-cone reasoner")
+        )
+    )]
+    Sampling(#[from] crate::scene::SceneError),
+
     /// An lwr script has something unexpected at a place.
     #[error("{line}:{column}: expected {expected}, found `{found}`")]
     #[cfg_attr(

@@ -5,9 +5,9 @@ use nalgebra::{Point3, Unit, Vector3};
 use parry3d::query;
 
 use super::PlanError;
-use super::world::{World, aabb};
+use super::world::World;
 use crate::geometry::{Cones, ReasonerConfig, Reasoning};
-use crate::scene::ObjectIndex;
+use crate::scene::{ObjectIndex, Scene};
 
 /// What the planner asks of a reasoner about one object.
 pub trait FreeDirections {
@@ -106,49 +106,58 @@ impl DirectionSource for ContactCones {
     }
 }
 
-/// The paper's reasoner (§2.3, [`crate::geometry::reason`]) on point clouds sampled from the
-/// bodies: a shell of points `spacing` apart on every surface within the reasoner's radius.
+/// The paper's reasoner (§2.3, [`crate::geometry::reason`]) on the scene's surface cloud
+/// ([`Scene::sample_cloud`]: one point per `spacing` × `spacing` cell of every shape), split by
+/// object. The cloud is sampled once, from the scene's poses, which is where the planner asks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct PointReasoner {
+pub struct CloudReasoner {
     /// The reasoner's configuration.
     pub config: ReasonerConfig,
-    /// Spacing of the sampled points (default 5 mm, finer than the reasoner's 7.5 mm voxels).
-    pub spacing: f64,
+    /// The points of each object, by object index.
+    pub segments: Vec<Vec<Point3<f64>>>,
 }
 
-impl Default for PointReasoner {
-    fn default() -> Self {
-        PointReasoner {
-            config: ReasonerConfig::default(),
-            spacing: 0.005,
+impl CloudReasoner {
+    /// Samples the scene's surfaces (`spacing` metres apart, drawn from `seed`).
+    pub fn from_scene(
+        scene: &Scene,
+        spacing: f64,
+        seed: u64,
+        config: ReasonerConfig,
+    ) -> Result<CloudReasoner, PlanError> {
+        let cloud = scene.sample_cloud(spacing, seed)?;
+        let mut segments = vec![Vec::new(); scene.len()];
+        // Labels are object index + 1 (0 is "unsegmented").
+        for (label, points) in cloud.segments() {
+            if let Some(slot) = (label as usize)
+                .checked_sub(1)
+                .and_then(|i| segments.get_mut(i))
+            {
+                *slot = points;
+            }
         }
+        Ok(CloudReasoner { config, segments })
     }
 }
 
-impl DirectionSource for PointReasoner {
+impl DirectionSource for CloudReasoner {
     fn free_directions(
         &self,
-        world: &World,
+        _world: &World,
         object: ObjectIndex,
     ) -> Result<Box<dyn FreeDirections>, PlanError> {
-        let main = world.require(object, "main")?;
-        let (lo, hi) = aabb(&main.shape, &main.pose);
-        let margin = Vector3::repeat(self.config.radius + self.spacing);
-        let window = (lo - margin, hi + margin);
-        let cloud = |o: ObjectIndex| -> Vec<Point3<f64>> {
-            world
-                .body(o)
-                .map(|b| super::sample::shell(&b.shape, &b.pose, self.spacing, window))
-                .unwrap_or_default()
-        };
-        let main_points = cloud(object);
-        let others: Vec<Vec<Point3<f64>>> = world
-            .objects()
-            .filter(|&o| o != object)
-            .map(cloud)
+        let main = self
+            .segments
+            .get(object.get())
+            .map_or(&[][..], Vec::as_slice);
+        let others: Vec<&[Point3<f64>]> = self
+            .segments
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != object.get())
+            .map(|(_, s)| s.as_slice())
             .collect();
-        let refs: Vec<&[Point3<f64>]> = others.iter().map(Vec::as_slice).collect();
-        let reasoning = crate::geometry::reason(&main_points, &refs, &self.config)?;
+        let reasoning = crate::geometry::reason(main, &others, &self.config)?;
         Ok(Box::new(reasoning))
     }
 }

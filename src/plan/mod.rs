@@ -15,52 +15,69 @@ mod krl;
 mod lwr;
 mod model;
 mod planner;
-mod sample;
 mod verify;
 mod world;
 
 pub use error::PlanError;
 pub use free::{
-    ContactCones, DirectionSource, FreeDirections, PointReasoner, approach_candidates, compass,
+    CloudReasoner, ContactCones, DirectionSource, FreeDirections, approach_candidates, compass,
     openness, push_candidates,
 };
 pub use krl::{Gripper, Krl, KrlOptions, abc, from_abc};
 pub use lwr::LWR_VERSION;
 pub use model::{Bound, Depths, Format, Plan, PlanOptions, Pose, Rendered, Step};
 pub use planner::{plan_binding, tool_frame};
-pub use sample::shell;
 pub use verify::{Agreement, ObservedRow, Verification, VerifyOptions, verify_in};
 pub use world::{Body, Hand, World, settle};
 
 use crate::afford::{ActionVerdict, Outcome};
+use crate::geometry::ReasonerConfig;
 use crate::ontology::Ontology;
 use crate::scene::Scene;
 
 /// Where the planner's free directions come from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Reasoner {
-    /// The paper's point-cloud reasoner on clouds sampled from the shapes.
-    Points(PointReasoner),
+    /// The paper's point-cloud reasoner on the scene's sampled surface cloud.
+    Points {
+        /// The reasoner's configuration.
+        config: ReasonerConfig,
+        /// Spacing of the sampled surface points, metres (default 0.005, finer than the
+        /// reasoner's 7.5 mm voxels).
+        spacing: f64,
+        /// Seed of the sampling (default 2018).
+        seed: u64,
+    },
     /// Cones around contact normals of the exact shapes (fast; for clean convex scenes).
     Contacts(ContactCones),
 }
 
 impl Default for Reasoner {
     fn default() -> Self {
-        Reasoner::Points(PointReasoner::default())
+        Reasoner::Points {
+            config: ReasonerConfig::default(),
+            spacing: 0.005,
+            seed: 2018,
+        }
     }
 }
 
-impl DirectionSource for Reasoner {
-    fn free_directions(
-        &self,
-        world: &World,
-        object: crate::scene::ObjectIndex,
-    ) -> Result<Box<dyn FreeDirections>, PlanError> {
-        match self {
-            Reasoner::Points(r) => r.free_directions(world, object),
-            Reasoner::Contacts(r) => r.free_directions(world, object),
-        }
+impl Reasoner {
+    /// The direction source for a scene (samples its cloud for [`Reasoner::Points`]).
+    pub fn source(&self, scene: &Scene) -> Result<Box<dyn DirectionSource>, PlanError> {
+        Ok(match self {
+            Reasoner::Points {
+                config,
+                spacing,
+                seed,
+            } => Box::new(CloudReasoner::from_scene(
+                scene,
+                *spacing,
+                *seed,
+                config.clone(),
+            )?),
+            Reasoner::Contacts(c) => Box::new(*c),
+        })
     }
 }
 
@@ -94,12 +111,24 @@ pub fn plan(
     verdict: &ActionVerdict,
     options: &PlanOptions,
 ) -> Result<Plan, PlanError> {
+    if !matches!(verdict.outcome(), Outcome::Permitted { .. }) {
+        // Denied: say so before sampling anything.
+        return plan_in(
+            &World::new(scene),
+            scene,
+            ontology,
+            verdict,
+            &ContactCones::default(),
+            options,
+        );
+    }
+    let source = Reasoner::default().source(scene)?;
     plan_in(
         &World::from_scene(scene),
         scene,
         ontology,
         verdict,
-        &Reasoner::default(),
+        &*source,
         options,
     )
 }
