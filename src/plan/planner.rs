@@ -98,13 +98,20 @@ pub fn plan_binding(
         world.require(o, &ontology.ref_name(r))?;
     }
     let (mode, candidates) = candidates(world, &roles, action, main, source)?;
+    // A direction that collides, or reaches nothing, makes way for the next; the error told is
+    // the first direction's (the preferred one).
     let mut first_error = None;
     for dir in &candidates {
         let mut attempt = Attempt::new(world.clone(), &roles, action, main, options);
         match attempt.run(mode, dir) {
             Ok(steps) => return Ok(finish(&roles, action, options, steps)),
-            Err(PlanError::Collision { .. }) if first_error.is_some() => {}
-            Err(e @ PlanError::Collision { .. }) => first_error = Some(e),
+            Err(
+                e @ (PlanError::Collision { .. }
+                | PlanError::NoContact { .. }
+                | PlanError::NoPlaceSpot { .. }),
+            ) => {
+                first_error.get_or_insert(e);
+            }
             Err(e) => return Err(e),
         }
     }
