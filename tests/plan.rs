@@ -130,6 +130,26 @@ fn every_format_renders_with_file_names() {
 }
 
 #[test]
+fn a_plan_that_stops_short_fails_verification() {
+    let (scene, mut plan) = pick_and_place();
+    // The approach ends at its pre-contact pose: the hand never reaches the apple.
+    let Step::Move { poses, .. } = &mut plan.steps[0] else {
+        panic!("step 1 is the approach");
+    };
+    poses[1] = poses[0];
+    let action = ONTOLOGY.action_named("pick and place").expect("shipped");
+    let verification = plan::verify(&scene, &ONTOLOGY, action, &plan).expect("replays");
+    assert!(!verification.passed());
+    assert_eq!(
+        verification.problems,
+        ["grasp(main): the hand does not touch `apple`"]
+    );
+    // Nothing moves: the apple stays on the green plate throughout.
+    assert_eq!(verification.observed[1], [secc::ontology::Cell::T]);
+    assert!(verification.render().contains("problem: grasp(main)"));
+}
+
+#[test]
 fn a_plan_for_another_scene_is_not_verified() {
     let (_, plan) = pick_and_place();
     let other = example("scene1_shapes");
