@@ -432,6 +432,9 @@ fn euler_angles_round_trip_and_gimbal_lock() {
             assert!((b2 - b).abs() < 1e-6);
         }
     }
+    // -180° is written 180°.
+    let [a, _, c] = plan::abc(&plan::from_abc(-180.0, 10.0, -179.9999999999));
+    assert_eq!((a, c), (180.0, 180.0));
     // Tool down (180° about x) reads as A 0, B 0, C 180.
     let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     let [a, b, c] = plan::abc(&down);

@@ -63,7 +63,8 @@ pub struct Krl {
     pub dat: String,
 }
 
-/// KUKA's A B C (degrees) of a rotation: R = Rz(A)·Ry(B)·Rx(C), B in [−90, 90]. At gimbal lock
+/// KUKA's A B C (degrees, to 1e-6) of a rotation: R = Rz(A)·Ry(B)·Rx(C), B in [−90, 90], A and C
+/// in (−180, 180]. At gimbal lock
 /// (|B| = 90°) only A − C (B = 90) or A + C (B = −90) is defined: secc sets C = 0.
 pub fn abc(rotation: &UnitQuaternion<f64>) -> [f64; 3] {
     let m = rotation.to_rotation_matrix();
@@ -83,10 +84,9 @@ pub fn abc(rotation: &UnitQuaternion<f64>) -> [f64; 3] {
         )
     };
     [a, b, c].map(|x| {
-        let d = x.to_degrees();
-        // 180 and -180 are the same angle: print one of them.
-        let d = if d <= -180.0 + 1e-9 { 180.0 } else { d };
-        d + 0.0
+        // Rounded as printed (6 decimals), so that -180 and 180, the same angle, print as 180.
+        let d = (x.to_degrees() * 1e6).round() / 1e6;
+        if d <= -180.0 { 180.0 } else { d + 0.0 }
     })
 }
 
