@@ -452,3 +452,106 @@ fn reason_on_a_shaped_scene_file() {
     assert_eq!(neighbours.len(), 1);
     assert_eq!(neighbours[0]["id"], "yellow_pedestal");
 }
+
+#[test]
+fn plan_from_a_cloud_to_krl_verified() {
+    let dir = std::env::temp_dir().join(format!("secc-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let src = dir.join("put_apple.src");
+    let src_arg = src.display().to_string();
+    let o = secc(&[
+        "plan",
+        "examples/clouds/scene2.pcd",
+        "--labels",
+        "examples/clouds/scene2.labels.json",
+        "--main",
+        "apple",
+        "--action",
+        "pick and place",
+        "--secondary",
+        "blue_plate",
+        "--format",
+        "krl",
+        "-o",
+        &src_arg,
+        "--verify",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(code(&o), 0, "{err}");
+    assert!(
+        err.contains("verification of `pick and place`: passed"),
+        "{err}"
+    );
+    let program = std::fs::read_to_string(&src).expect("the .src was written");
+    assert!(program.starts_with("DEF put_apple( )"), "{program}");
+    assert!(program.contains("$OUT[1] = TRUE") && program.trim_end().ends_with("END"));
+    let data = std::fs::read_to_string(dir.join("put_apple.dat")).expect("the .dat was written");
+    assert!(
+        data.starts_with("DEFDAT put_apple PUBLIC") && data.trim_end().ends_with("ENDDAT"),
+        "{data}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plan_lwr_parses_back_and_json_is_data() {
+    let args = [
+        "plan",
+        "examples/scenes/scene1_shapes.json",
+        "--main",
+        "box",
+        "--action",
+        "push",
+    ];
+    let lwr = secc(&args);
+    assert_eq!(code(&lwr), 0, "{}", String::from_utf8_lossy(&lwr.stderr));
+    let script = String::from_utf8_lossy(&lwr.stdout).to_string();
+    let plan = secc::plan::Plan::from_lwr(&script).expect("the script parses back");
+    assert_eq!(plan.action, "push");
+    assert_eq!(plan.to_lwr(), script);
+    let json = secc(&[&args[..], &["--format", "json"][..]].concat());
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).expect("JSON");
+    assert_eq!(doc["action"], "push");
+}
+
+#[test]
+fn plan_of_a_denied_action_exits_1_with_the_reason() {
+    let o = secc(&[
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "cut",
+        "--primary",
+        "green_plate",
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cut: denied at layer 2"));
+}
+
+#[test]
+fn plan_bad_input_exits_2() {
+    let unknown = secc(&[
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "put_on_tp",
+    ]);
+    assert_eq!(code(&unknown), 2);
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("did you mean `put_on_top`?"));
+    let bad_base = secc(&[
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "push",
+        "--base",
+        "1,2",
+    ]);
+    assert_eq!(code(&bad_base), 2);
+    assert!(String::from_utf8_lossy(&bad_base.stderr).contains("`--base 1,2` is not a transform"));
+}

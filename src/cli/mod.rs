@@ -6,6 +6,7 @@ pub mod check;
 pub mod compile;
 pub mod graph;
 mod input;
+pub mod plan;
 pub mod reason;
 
 use clap::{Parser, Subcommand};
@@ -50,6 +51,8 @@ pub enum Command {
     Graph(graph::Args),
     /// Free and blocked directions around an object (geometric reasoning on points).
     Reason(reason::Args),
+    /// A permitted action as a robot program (lwr script, KUKA KRL, JSON), optionally verified.
+    Plan(plan::Args),
 }
 
 /// Runs a parsed command line.
@@ -60,5 +63,6 @@ pub fn run(cli: Cli) -> Exit {
         Command::Afford(args) => afford::run(&args),
         Command::Graph(args) => graph::run(&args),
         Command::Reason(args) => reason::run(&args),
+        Command::Plan(args) => plan::run(&args),
     }
 }
