@@ -111,6 +111,36 @@ fn push_together_in_scene3() {
     assert_eq!(*transform, secc::ontology::Transform::PushTo);
 }
 
+/// Push down: off a 2 cm board the orange drops beside the hand, which still touches it when it
+/// lands, as the ontology's SEC says; off the 15 cm pedestal the apple falls away from the hand
+/// before it lands, and the replay says so.
+#[test]
+fn push_down_verifies_off_a_low_step_only() {
+    let scene = example("scene3_shapes");
+    let q = Query::main("orange").with_primary("board");
+    let plan = plan_and_verify(&ONTOLOGY, &scene, &q, "push down");
+    let Step::Move { transform, .. } = &plan.steps[1] else {
+        panic!("step 2 is the push");
+    };
+    assert_eq!(*transform, secc::ontology::Transform::Push);
+
+    let scene = example("scene1_shapes");
+    let v = permitted(
+        &scene,
+        &Query::main("apple").with_primary("red_pedestal"),
+        "push down",
+    );
+    let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("a plan");
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert_eq!(verification.agreement, Agreement::Differs);
+    // hand–main, main–primary, main–table: the hand lets go as the apple lands.
+    use secc::ontology::Cell::{N, T};
+    assert_eq!(
+        verification.observed,
+        [vec![N, T, T, N], vec![T, T, N, N], vec![N, N, N, T]]
+    );
+}
+
 #[test]
 fn every_format_renders_with_file_names() {
     let (_, plan) = pick_and_place();
@@ -527,7 +557,7 @@ fn a_colliding_direction_falls_back_to_the_next() {
     let world = plan::World::from_scene(&scene);
     let contacts = plan::ContactCones::default();
     let block = scene.index("block").expect("a block");
-    let free = contacts.cones(&world, block).expect("cones");
+    let free = contacts.cones(&world, block, &[]).expect("cones");
     assert!(free.is_free(&Vector3::z()), "up is free for the reasoner");
     let plan = with_contacts(&scene, &v).expect("a plan from another side");
     let approach = plan.steps[0].poses()[1].to_isometry();

@@ -37,11 +37,13 @@ impl FreeDirections for Cones {
 
 /// Computes the free directions of an object in a world.
 pub trait DirectionSource {
-    /// The free directions of `object` among the other bodies.
+    /// The free directions of `object` among the other bodies, leaving out `ignore` (the
+    /// objects the motion is meant to touch, e.g. the support a push slides on).
     fn free_directions(
         &self,
         world: &World,
         object: ObjectIndex,
+        ignore: &[ObjectIndex],
     ) -> Result<Box<dyn FreeDirections>, PlanError>;
 }
 
@@ -66,11 +68,19 @@ impl Default for ContactCones {
 }
 
 impl ContactCones {
-    /// The blocked cones of an object.
-    pub fn cones(&self, world: &World, object: ObjectIndex) -> Result<Cones, PlanError> {
+    /// The blocked cones of an object, leaving out `ignore`.
+    pub fn cones(
+        &self,
+        world: &World,
+        object: ObjectIndex,
+        ignore: &[ObjectIndex],
+    ) -> Result<Cones, PlanError> {
         let main = world.require(object, "main")?;
         let mut axes = Vec::new();
-        for other in world.objects().filter(|&o| o != object) {
+        for other in world
+            .objects()
+            .filter(|o| *o != object && !ignore.contains(o))
+        {
             let Some(body) = world.body(other) else {
                 continue;
             };
@@ -101,8 +111,9 @@ impl DirectionSource for ContactCones {
         &self,
         world: &World,
         object: ObjectIndex,
+        ignore: &[ObjectIndex],
     ) -> Result<Box<dyn FreeDirections>, PlanError> {
-        Ok(Box::new(self.cones(world, object)?))
+        Ok(Box::new(self.cones(world, object, ignore)?))
     }
 }
 
@@ -145,6 +156,7 @@ impl DirectionSource for CloudReasoner {
         &self,
         _world: &World,
         object: ObjectIndex,
+        ignore: &[ObjectIndex],
     ) -> Result<Box<dyn FreeDirections>, PlanError> {
         let main = self
             .segments
@@ -154,7 +166,7 @@ impl DirectionSource for CloudReasoner {
             .segments
             .iter()
             .enumerate()
-            .filter(|&(i, _)| i != object.get())
+            .filter(|&(i, _)| i != object.get() && !ignore.contains(&ObjectIndex(i as u32)))
             .map(|(_, s)| s.as_slice())
             .collect();
         let reasoning = crate::geometry::reason(main, &others, &self.config)?;

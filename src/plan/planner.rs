@@ -158,6 +158,21 @@ fn candidates(
         let b = body(o)?;
         Ok(centre(&b.shape, &b.pose))
     };
+    // A push slides the main horizontally over its support: what lies wholly below the main
+    // cannot block it, and the cones its contact normals make (tilted by noise, 80° wide) must
+    // not close the horizontal directions.
+    let bottom = world
+        .body(main)
+        .map_or(f64::NEG_INFINITY, |b| aabb(&b.shape, &b.pose).0.z);
+    let slides_on: Vec<ObjectIndex> = world
+        .objects()
+        .filter(|&o| o != main)
+        .filter(|&o| {
+            world
+                .body(o)
+                .is_some_and(|b| aabb(&b.shape, &b.pose).1.z <= bottom + 1e-3)
+        })
+        .collect();
     for p in action.primitives.iter() {
         let Primitive::Move { object, transform } = *p else {
             continue;
@@ -165,7 +180,7 @@ fn candidates(
         let describe = format!("move({}, {transform})", roles.ontology.ref_name(object));
         match transform {
             Transform::Push => {
-                let free = source.free_directions(world, main)?;
+                let free = source.free_directions(world, main, &slides_on)?;
                 return nonempty(
                     world,
                     main,
@@ -176,7 +191,7 @@ fn candidates(
             }
             Transform::PushAway => {
                 let from = roles.object(object, action, &describe)?;
-                let free = source.free_directions(world, main)?;
+                let free = source.free_directions(world, main, &slides_on)?;
                 let away = horizontal(c(main)? - c(from)?);
                 let dirs = push_candidates(&*free, away.as_ref());
                 return nonempty(world, main, "push", Mode::Push, dirs);
@@ -195,7 +210,7 @@ fn candidates(
             _ => {}
         }
     }
-    let free = source.free_directions(world, main)?;
+    let free = source.free_directions(world, main, &[])?;
     nonempty(
         world,
         main,
