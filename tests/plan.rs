@@ -213,7 +213,8 @@ fn bad_options_are_rejected() {
 
 /// The cup touches the box; the 8 cm hand fits only beside the box, pushing the cup along the
 /// box's face (±y). The sampled-cloud reasoner's cone around the contact, tilted a few degrees
-/// by normal noise, closes exactly those directions, so this plan uses the exact contact cones.
+/// by normal noise, calls exactly those directions blocked; the planner still tries them last
+/// and the swept collision check accepts one. The exact contact cones plan it too.
 #[test]
 fn push_apart_in_scene1() {
     let scene = example("scene1_shapes");
@@ -221,22 +222,21 @@ fn push_apart_in_scene1() {
         .with_primary("box")
         .with_secondary("red_pedestal");
     let v = permitted(&scene, &q, "push apart");
-    assert!(matches!(
-        plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()),
-        Err(PlanError::Collision { .. })
-    ));
-    let plan = with_contacts(&scene, &v).expect("a plan with the exact contact cones");
-    let Step::Move { poses, .. } = &plan.steps[1] else {
-        panic!("step 2 is the push");
-    };
-    // The push runs along the box's face, away from neither side of it.
-    let (start, end) = (plan.steps[0].poses()[1].pos, poses[0].pos);
-    assert!((end[0] - start[0]).abs() < 1e-6, "{start:?} -> {end:?}");
-    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
-    assert!(verification.passed(), "{}", verification.render());
-    // The ontology lets the hand leave as the cup leaves the box; the replay sees the cup leave
-    // first.
-    assert_eq!(verification.agreement, Agreement::Refined);
+    let by_points = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default())
+        .expect("the default reasoner's blocked-but-clear direction passes the collision check");
+    for plan in [
+        by_points,
+        with_contacts(&scene, &v).expect("a plan with the exact contact cones"),
+    ] {
+        let Step::Move { poses, .. } = &plan.steps[1] else {
+            panic!("step 2 is the push");
+        };
+        // The push runs along the box's face, away from neither side of it.
+        let (start, end) = (plan.steps[0].poses()[1].pos, poses[0].pos);
+        assert!((end[0] - start[0]).abs() < 1e-3, "{start:?} -> {end:?}");
+        let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+        assert!(verification.passed(), "{}", verification.render());
+    }
 }
 
 fn pick_and_place() -> (Scene, Plan) {

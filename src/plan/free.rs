@@ -247,8 +247,12 @@ pub fn approach_candidates(free: &dyn FreeDirections) -> Vec<Unit<Vector3<f64>>>
         .collect()
 }
 
-/// The free horizontal directions to push an object along: the 16 of the compass that are free,
-/// closest to `preferred` first when given, else the most open first (ties in compass order).
+/// The horizontal directions to push an object along: the 16 of the compass that are free,
+/// closest to `preferred` first when given, else the most open first (ties in compass order);
+/// then the ones the reasoner calls blocked, most open first. The swept collision check decides
+/// each candidate: the reasoner's cones are conservative (noise tilts them a few degrees), and
+/// beside a neighbour the only pushes an 8 cm hand fits are along the neighbour's face, exactly
+/// on a cone's edge.
 pub fn push_candidates(
     free: &dyn FreeDirections,
     preferred: Option<&Unit<Vector3<f64>>>,
@@ -273,5 +277,15 @@ pub fn push_candidates(
         }
     }
     dirs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    dirs.into_iter().map(|(_, _, d)| d).collect()
+    let mut blocked: Vec<(usize, usize, Unit<Vector3<f64>>)> = compass()
+        .into_iter()
+        .enumerate()
+        .filter(|(_, d)| !free.is_free(d))
+        .map(|(i, d)| (openness(free, &d), i, d))
+        .collect();
+    blocked.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    dirs.into_iter()
+        .map(|(_, _, d)| d)
+        .chain(blocked.into_iter().map(|(_, _, d)| d))
+        .collect()
 }

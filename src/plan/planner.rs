@@ -723,20 +723,23 @@ impl<'a> Attempt<'a> {
     }
 
     /// How far a push goes: `push_distance`, or, when the action's SEC has the main end apart
-    /// from its support, far enough to clear that support by 1 cm.
+    /// from its support, far enough to clear that support by 1 cm; when the SEC keeps the main
+    /// on its support, no farther than keeps all of it over the support (5 mm to spare), so
+    /// that a push along a small pedestal does not drop the main off it.
     fn push_length(&self, u: &Unit<Vector3<f64>>) -> f64 {
         let base = self.options.push_distance;
         let Some(support) = self.support(self.main) else {
             return base;
         };
-        if !self.leaves(support) {
-            return base;
-        }
         let c = self.centre(self.main);
         let (Some(s), Some(m)) = (self.world.body(support), self.world.body(self.main)) else {
             return base;
         };
         let far = extent(&s.shape, &s.pose, &c, u);
+        if !self.leaves(support) {
+            let ahead = extent(&m.shape, &m.pose, &c, u);
+            return base.min((far - ahead - 0.005).max(0.0));
+        }
         let back = extent(&m.shape, &m.pose, &c, &-*u);
         base.max(far + back + 0.01)
     }
