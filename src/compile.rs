@@ -22,6 +22,11 @@ pub fn compile_str(source: &str, file_name: &str) -> Result<Compiled, Report> {
     let parsed_ok = diagnostics.is_empty();
     let (ontology, mut checked) = check::check(&files);
     diagnostics.append(&mut checked);
+    // A large syntax tree is millions of small allocations: free it on a pool thread rather
+    // than make the caller wait for it (a small one is quicker to free here).
+    if source.len() >= 1 << 20 {
+        rayon::spawn(move || drop(files));
+    }
     match ontology {
         Some(ontology) if parsed_ok => Ok(Compiled {
             ontology,

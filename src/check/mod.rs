@@ -26,17 +26,47 @@ pub fn check(files: &[(SourceFile, ast::File)]) -> (Option<Ontology>, Vec<Diagno
     let roles = cx.lower_roles(files, &names);
     let properties = cx.lower_properties(files, &names);
     let categories = cx.lower_categories(files, &names);
+    // Actions are checked independently of each other (in parallel: this is most of the
+    // checker's time on large ontologies), each into its own diagnostics, joined in source order.
+    let decls: Vec<(usize, &SourceFile, &ast::ActionDecl)> = files
+        .iter()
+        .enumerate()
+        .flat_map(|(fi, (file, ast))| {
+            ast.items.iter().filter_map(move |item| match item {
+                Item::Action(decl) => Some((fi, file, decl)),
+                _ => None,
+            })
+        })
+        .collect();
+    let role_files = std::mem::take(&mut cx.role_files);
+    let check_one = |&(file_index, file, decl): &(usize, &SourceFile, &ast::ActionDecl)| {
+        let mut local = Context {
+            diagnostics: Vec::new(),
+            role_files: role_files.clone(),
+        };
+        // The declaration index is the id: dense whenever there is no error, which is
+        // the only case an ontology is produced in.
+        let index = names
+            .index("action", &decl.ident.name)
+            .unwrap_or(usize::MAX);
+        let id = ActionId(u32::try_from(index).unwrap_or(u32::MAX));
+        let first = names.span("action", &decl.ident.name) == Some((file_index, decl.ident.span));
+        let action = ActionCheck::new(&mut local, file, file_index, &names, &roles, decl)
+            .run(id, &categories)
+            .filter(|_| first);
+        (action, local.diagnostics)
+    };
+    // Threads pay off only for large ontologies (waking them costs more than 34 actions).
+    let checked: Vec<(Option<Action>, Vec<Diagnostic>)> = if decls.len() >= PARALLEL_ACTIONS {
+        use rayon::prelude::*;
+        decls.par_iter().map(check_one).collect()
+    } else {
+        decls.iter().map(check_one).collect()
+    };
     let mut actions = Vec::new();
-    for (file_index, (file, ast)) in files.iter().enumerate() {
-        for item in &ast.items {
-            if let Item::Action(decl) = item {
-                let id = ActionId(u32::try_from(actions.len()).unwrap_or(u32::MAX));
-                let mut ax = ActionCheck::new(&mut cx, file, file_index, &names, &roles, decl);
-                if let Some(action) = ax.run(id, &categories) {
-                    actions.push(action);
-                }
-            }
-        }
+    for (action, mut diagnostics) in checked {
+        actions.extend(action);
+        cx.diagnostics.append(&mut diagnostics);
     }
     let errors = cx.diagnostics.iter().any(|d| !d.is_warning());
     let ontology = (!errors).then(|| {
@@ -62,6 +92,9 @@ pub fn check(files: &[(SourceFile, ast::File)]) -> (Option<Ontology>, Vec<Diagno
     (ontology, diagnostics)
 }
 
+/// From this many actions on, they are checked on all cores.
+const PARALLEL_ACTIONS: usize = 256;
+
 /// Identifiers and display names, sorted, each naming its action once.
 fn name_index(actions: &[Action]) -> Vec<NameEntry> {
     let mut entries: BTreeMap<String, ActionId> = BTreeMap::new();
@@ -81,8 +114,8 @@ fn name_index(actions: &[Action]) -> Vec<NameEntry> {
 #[derive(Default)]
 struct Context {
     diagnostics: Vec<Diagnostic>,
-    /// The file each role is declared in, by role id.
-    role_files: Vec<String>,
+    /// The file each role is declared in, by role id (shared by the actions' checks).
+    role_files: std::sync::Arc<Vec<String>>,
 }
 
 fn doc_text(lines: &[String]) -> Text {
@@ -171,7 +204,7 @@ impl Context {
                 }
                 let id = RoleId(u32::try_from(roles.len()).unwrap_or(u32::MAX));
                 let rules = self.lower_rules(file, names, decl, id);
-                self.role_files.push(file.name.clone());
+                std::sync::Arc::make_mut(&mut self.role_files).push(file.name.clone());
                 roles.push(Role {
                     id,
                     name: decl.name.name.clone().into(),
@@ -615,7 +648,7 @@ impl<'a> ActionCheck<'a> {
         let failed = self.cx.diagnostics[before..]
             .iter()
             .any(|d| !d.is_warning());
-        if failed || self.names.index("action", &self.decl.ident.name) != Some(id.0 as usize) {
+        if failed {
             // Keep ids dense: a failed or duplicate action yields no entry, and any error means
             // no ontology is produced at all.
             return None;

@@ -46,6 +46,14 @@ impl Names {
         self.by_kind.get(kind)?.get(name).map(|&(i, _, _)| i)
     }
 
+    /// Where the first declaration of a name of a kind is: its file and span.
+    pub(super) fn span(&self, kind: &str, name: &str) -> Option<(usize, Span)> {
+        self.by_kind
+            .get(kind)?
+            .get(name)
+            .map(|&(_, file, span)| (file, span))
+    }
+
     /// A role's id.
     pub(super) fn role(&self, name: &str) -> Option<RoleId> {
         self.roles.get(name).copied()

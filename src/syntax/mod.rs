@@ -66,7 +66,7 @@ pub fn parse_recovering(text: &str) -> (File, Vec<SyntaxError>) {
         items: Vec::new(),
     };
     let whole = Src { text, base: 0 };
-    let mut pos = match parse_rule(Rule::header, whole) {
+    let pos = match parse_rule(Rule::header, whole) {
         Ok(header) => {
             let end = header.as_span().end();
             if let Err(e) = build_header(whole, header, &mut file) {
@@ -79,6 +79,80 @@ pub fn parse_recovering(text: &str) -> (File, Vec<SyntaxError>) {
             resume_after(text, 0)
         }
     };
+    // A large file is cut at lines that start a declaration and its chunks are parsed on all
+    // cores; each chunk is parsed exactly as the whole file would be, and the results are joined
+    // in source order, so the outcome does not depend on the cut.
+    let bounds = chunk_bounds(text, pos);
+    let parts: Vec<(Vec<Item>, Vec<SyntaxError>)> = if bounds.len() > 2 {
+        use rayon::prelude::*;
+        bounds
+            .par_windows(2)
+            .map(|w| parse_items(text, w[0], w[1]))
+            .collect()
+    } else {
+        vec![parse_items(text, pos, text.len())]
+    };
+    for (items, mut errs) in parts {
+        file.items.extend(items);
+        errors.append(&mut errs);
+    }
+    (file, errors)
+}
+
+/// Below this many bytes a file is parsed on one thread (a chunk costs a thread hand-off).
+const PARALLEL_FROM: usize = 64 * 1024;
+
+/// Where to cut `text[from..]` into chunks: about four per thread, each cut moved to the next
+/// line that starts a declaration (`role`, `property`, `category`, `action`, or the first `///`
+/// line above one). `[from, ..., text.len()]`; just the two ends for a small file.
+fn chunk_bounds(text: &str, from: usize) -> Vec<usize> {
+    let mut bounds = vec![from];
+    let size = text.len().saturating_sub(from);
+    if size >= PARALLEL_FROM {
+        let chunks = 4 * rayon::current_num_threads().max(1);
+        let step = size / chunks;
+        for i in 1..chunks {
+            let cut = declaration_start(text, from + i * step);
+            if cut > *bounds.last().unwrap_or(&from) && cut < text.len() {
+                bounds.push(cut);
+            }
+        }
+    }
+    bounds.push(text.len());
+    bounds
+}
+
+/// The first line start at or after `at` that begins a declaration, with its doc lines.
+fn declaration_start(text: &str, at: usize) -> usize {
+    const STARTS: [&str; 4] = ["role ", "property ", "category ", "action "];
+    let mut line = text[..at.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    let mut previous_is_doc = line > 0
+        && text[..line - 1]
+            .rsplit('\n')
+            .next()
+            .is_some_and(|l| l.starts_with("///"));
+    while line < text.len() {
+        let rest = &text[line..];
+        let is_doc = rest.starts_with("///");
+        if line >= at && !previous_is_doc && (is_doc || STARTS.iter().any(|s| rest.starts_with(s)))
+        {
+            return line;
+        }
+        previous_is_doc = is_doc;
+        match rest.find('\n') {
+            Some(n) => line += n + 1,
+            None => break,
+        }
+    }
+    text.len()
+}
+
+/// Parses the declarations in `text[start..end]` one at a time, resuming after syntax errors.
+fn parse_items(text: &str, start: usize, end: usize) -> (Vec<Item>, Vec<SyntaxError>) {
+    let text = &text[..end];
+    let mut items = Vec::new();
+    let mut errors = Vec::new();
+    let mut pos = start;
     while pos < text.len() {
         let rest = Src {
             text: &text[pos..],
@@ -98,7 +172,7 @@ pub fn parse_recovering(text: &str) -> (File, Vec<SyntaxError>) {
             build_item(rest, item).map(|built| (built, end))
         }) {
             Ok((item, end)) => {
-                file.items.push(item);
+                items.push(item);
                 pos += end.max(1);
             }
             Err(e) => {
@@ -108,7 +182,7 @@ pub fn parse_recovering(text: &str) -> (File, Vec<SyntaxError>) {
             }
         }
     }
-    (file, errors)
+    (items, errors)
 }
 
 /// Parses one rule at the start of `source` (not necessarily to its end).
@@ -717,6 +791,43 @@ action put_on_top "put on top" {
             constraints[1].kind,
             ConstraintKind::Call { negated: true, .. }
         ));
+    }
+
+    /// A file large enough to be cut into chunks: `n` actions, every `broken`-th one with a
+    /// syntax error.
+    fn large(n: usize, broken: usize) -> String {
+        let mut text = String::from("//! large\n");
+        for i in 0..n {
+            let roles = if broken > 0 && i % broken == 0 {
+                "hand, main"
+            } else {
+                "hand main"
+            };
+            text.push_str(&format!(
+                "/// Action {i}.\n/// Two doc lines.\naction a{i} \"a {i}\" {{\n    category c / s\n    roles {roles}\n    sec {{\n        hand main : N T N\n    }}\n    primitives {{ move(main, push) move(home) }}\n}}\n\n"
+            ));
+        }
+        text
+    }
+
+    #[test]
+    fn chunked_parsing_equals_parsing_on_one_thread() {
+        for broken in [0, 7] {
+            let text = large(2000, broken);
+            assert!(chunk_bounds(&text, 0).len() > 2, "the file is cut");
+            let (file, errors) = parse_recovering(&text);
+            let (items, one_thread_errors) = parse_items(&text, "//! large\n".len(), text.len());
+            assert_eq!(file.items, items);
+            assert_eq!(errors, one_thread_errors);
+            assert_eq!(
+                items.len(),
+                2000 - if broken > 0 {
+                    2000_usize.div_ceil(broken)
+                } else {
+                    0
+                }
+            );
+        }
     }
 
     #[test]
