@@ -333,7 +333,17 @@ pub fn reason(
             if points.is_empty() || box_gap(&a_box, &bounds(points)) > config.radius {
                 return Ok(None);
             }
-            let b = voxel_downsample(points, config.voxel)?;
+            // Only the part of B within the radius of A enters the reasoning: the radius is
+            // the room the hand needs (the paper's hardware-dependent radius), and what lies
+            // beyond it, most of a table, cannot block the hand. It also keeps the exact
+            // all-pairs histogram small when B is large.
+            let b: Vec<Point3<f64>> = voxel_downsample(points, config.voxel)?
+                .into_iter()
+                .filter(|q| box_gap(&a_box, &(q.coords, q.coords)) <= config.radius)
+                .collect();
+            if b.is_empty() {
+                return Ok(None);
+            }
             Ok(reason_one(&context, &b, index, config))
         })
         .collect::<Result<_, GeometryError>>()?;

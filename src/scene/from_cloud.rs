@@ -223,8 +223,10 @@ fn segments(
     if let Some((l, list)) = run {
         points.entry(l).or_default().extend(list);
     }
+    use rayon::prelude::*;
+    let points: Vec<(u32, Vec<Point3<f64>>)> = points.into_iter().collect();
     points
-        .into_iter()
+        .into_par_iter()
         .map(|(label, points)| {
             if points.is_empty() {
                 return Err(SceneError::EmptySegment {
@@ -264,10 +266,16 @@ fn objects(
     up: &Vector3<f64>,
     voxel: f64,
 ) -> Result<Vec<Object>, SceneError> {
+    use rayon::prelude::*;
+    let mut hulls: Vec<Option<Shape>> = segments
+        .par_iter()
+        .map(|s| Some(hull(&s.voxels, up, voxel)))
+        .collect();
     let mut seen: BTreeMap<String, u32> = BTreeMap::new();
     segments
         .iter()
-        .map(|s| {
+        .zip(hulls.iter_mut())
+        .map(|(s, hull)| {
             let name = names.name(s.label);
             let id: String = name
                 .chars()
@@ -291,7 +299,7 @@ fn objects(
                 name: (id != name).then_some(name),
                 id,
                 attributes: None,
-                shape: Some(hull(&s.voxels, up, voxel)),
+                shape: hull.take(),
                 pose: Some(nalgebra::Isometry3::identity()),
                 at: Location { line: 0, column: 0 },
             })
@@ -332,6 +340,7 @@ fn hull(voxels: &[Point3<f64>], up: &Vector3<f64>, voxel: f64) -> Shape {
 /// For every pair of segments (first < second) with a voxel pair within `distance`: the close
 /// pairs. Each voxel looks only at the grid cells around it.
 fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Closeness> {
+    use rayon::prelude::*;
     let mut all: Vec<Point3<f64>> = Vec::new();
     let mut owner: Vec<usize> = Vec::new();
     for (i, s) in segments.iter().enumerate() {
@@ -339,18 +348,44 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
         owner.resize(all.len(), i);
     }
     let grid = PointGrid::new(&all, distance);
-    let mut out: BTreeMap<(usize, usize), Closeness> = BTreeMap::new();
-    for (i, p) in all.iter().enumerate() {
-        let a = owner[i];
-        grid.for_each_within(p, distance, |j, q| {
-            let b = owner[j];
-            // Each unordered voxel pair once, from the lower segment's side.
-            if a < b {
-                let c = out.entry((a, b)).or_default();
-                c.pairs += 1;
-                c.difference += q - p;
+    // Each unordered pair of segments is counted from the side with fewer voxels (ties: the
+    // lower index), so the table's thousands of voxels never do the looking; segments are
+    // counted in parallel, each on its own, in voxel order: the same sums on any core count.
+    let counts_from =
+        |a: usize, b: usize| (segments[a].voxels.len(), a) < (segments[b].voxels.len(), b);
+    let per_segment: Vec<Vec<((usize, usize), Closeness)>> = (0..segments.len())
+        .into_par_iter()
+        .map(|a| {
+            let mut local: Vec<((usize, usize), Closeness)> = Vec::new();
+            for p in &segments[a].voxels {
+                grid.for_each_within(p, distance, |j, q| {
+                    let b = owner[j];
+                    if b == a || !counts_from(a, b) {
+                        return;
+                    }
+                    // Sum of (voxel of the second segment − voxel of the first).
+                    let (key, d) = if a < b {
+                        ((a, b), q - p)
+                    } else {
+                        ((b, a), p - q)
+                    };
+                    match local.iter_mut().find(|(k, _)| *k == key) {
+                        Some((_, c)) => {
+                            c.pairs += 1;
+                            c.difference += d;
+                        }
+                        None => local.push((
+                            key,
+                            Closeness {
+                                pairs: 1,
+                                difference: d,
+                            },
+                        )),
+                    }
+                });
             }
-        });
-    }
-    out
+            local
+        })
+        .collect();
+    per_segment.into_iter().flatten().collect()
 }
