@@ -16,7 +16,12 @@ use secc::scene::{CloudOptions, Scene, add_noise};
 const POINTS: usize = 300_000;
 const SEGMENTS: usize = 20;
 const GROUP: &str = "cloud_scene_300k";
-const STAGES: [&str; 3] = ["read_pcd", "from_cloud", "read_and_from_cloud"];
+const STAGES: [&str; 4] = [
+    "read_pcd",
+    "from_cloud",
+    "read_and_from_cloud",
+    "from_cloud_graph_only",
+];
 
 /// The table and a 4 × 5 grid of places on it, every other holding a two-object stack or a
 /// touching pair: 20 objects.
@@ -110,6 +115,14 @@ fn bench(c: &mut Criterion) {
             let cloud = read_pcd(black_box(&bytes), "bench.pcd", None).expect("readable");
             Scene::from_cloud(&cloud, &names, &options).map(|s| s.len())
         })
+    });
+    // The touch graph alone (what afford, graph and reason need): no convex hulls.
+    let graph_only = CloudOptions {
+        shapes: false,
+        ..CloudOptions::default()
+    };
+    group.bench_function(STAGES[3], |b| {
+        b.iter(|| Scene::from_cloud(black_box(&cloud), &names, &graph_only).map(|s| s.len()))
     });
     group.finish();
 }

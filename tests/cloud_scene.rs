@@ -339,3 +339,19 @@ fn up_directions_parse_like_a_command_line_gives_them() {
     );
     assert!(up("1,2").is_err() && up("").is_err());
 }
+
+#[test]
+fn without_shapes_the_touch_graph_is_the_same() {
+    let cloud = sampled(&TWO_BOXES.replace("GAP", "0.3"));
+    let with = Scene::from_cloud(&cloud, &names("{}"), &CloudOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let without = CloudOptions {
+        shapes: false,
+        ..CloudOptions::default()
+    };
+    let graph_only =
+        Scene::from_cloud(&cloud, &names("{}"), &without).unwrap_or_else(|e| panic!("{e}"));
+    assert!(with.has_geometry());
+    assert!(!graph_only.has_geometry());
+    assert_eq!(with.to_dot(), graph_only.to_dot());
+}

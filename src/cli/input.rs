@@ -28,6 +28,12 @@ fn theme() -> miette::GraphicalTheme {
 /// Reads a scene: a scene file, or a labelled point cloud (`.pcd`, `.ply`) whose touch graph is
 /// derived from its segments. Says why not and gives exit 2.
 pub fn scene(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
+    scene_with(path, cloud, false)
+}
+
+/// [`scene`], giving the objects of a cloud their convex hulls as shapes when `shapes` (the
+/// planner needs them; the touch graph does not).
+pub fn scene_with(path: &Path, cloud: &CloudArgs, shapes: bool) -> Result<Scene, Exit> {
     let fail = |e: &dyn miette::Diagnostic| {
         report(e);
         Exit::Usage
@@ -43,6 +49,7 @@ pub fn scene(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
             .unwrap_or("cloud")
             .to_string(),
         up: cloud.up_vector()?,
+        shapes,
         ..secc::scene::CloudOptions::default()
     };
     Scene::from_cloud(&points, &names, &options).map_err(|e| fail(&e))

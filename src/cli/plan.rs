@@ -101,7 +101,7 @@ pub fn run(args: &Args) -> Exit {
         Ok(o) => o,
         Err(exit) => return exit,
     };
-    let scene = match input::scene(&args.scene, &args.cloud) {
+    let scene = match input::scene_with(&args.scene, &args.cloud, true) {
         Ok(s) => s,
         Err(exit) => return exit,
     };

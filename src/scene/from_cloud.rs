@@ -37,6 +37,9 @@ pub struct CloudOptions {
     pub support_cone_deg: f64,
     /// Labels that are not objects (e.g. 0 for "unsegmented" in some pipelines). Default none.
     pub ignore_labels: BTreeSet<u32>,
+    /// Give every object the convex hull of its voxels as its shape (identity pose), which
+    /// planning and simulated execution need; the touch graph does not. Default true.
+    pub shapes: bool,
 }
 
 impl Default for CloudOptions {
@@ -48,6 +51,7 @@ impl Default for CloudOptions {
             up: Vector3::z(),
             support_cone_deg: super::SUPPORT_CONE_DEG,
             ignore_labels: BTreeSet::new(),
+            shapes: true,
         }
     }
 }
@@ -152,7 +156,7 @@ pub(super) fn from_cloud(
         });
     }
     let segments = segments(cloud, names, options, &up)?;
-    let objects = objects(&segments, names, &up, options.voxel)?;
+    let objects = objects(&segments, names, &up, options.voxel, options.shapes)?;
     let closeness = closeness(&segments, options.contact_distance);
     let cos_cone = options.support_cone_deg.to_radians().cos();
     let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
@@ -258,18 +262,19 @@ fn downsample(points: &[Point3<f64>], voxel: f64) -> Vec<Point3<f64>> {
 }
 
 /// Objects named after their labels; a name that is not a valid id becomes one (`_` for each
-/// other character) and stays the display name. Each gets the convex hull of its voxels as its
-/// shape (identity pose), so planning and simulated execution work on clouds too.
+/// other character) and stays the display name. With `shapes`, each gets the convex hull of its
+/// voxels as its shape (identity pose), so planning and simulated execution work on clouds too.
 fn objects(
     segments: &[Segment],
     names: &LabelNames,
     up: &Vector3<f64>,
     voxel: f64,
+    shapes: bool,
 ) -> Result<Vec<Object>, SceneError> {
     use rayon::prelude::*;
     let mut hulls: Vec<Option<Shape>> = segments
         .par_iter()
-        .map(|s| Some(hull(&s.voxels, up, voxel)))
+        .map(|s| shapes.then(|| hull(&s.voxels, up, voxel)))
         .collect();
     let mut seen: BTreeMap<String, u32> = BTreeMap::new();
     segments
@@ -299,12 +304,28 @@ fn objects(
                 name: (id != name).then_some(name),
                 id,
                 attributes: None,
+                pose: hull.is_some().then(nalgebra::Isometry3::identity),
                 shape: hull.take(),
-                pose: Some(nalgebra::Isometry3::identity()),
                 at: Location { line: 0, column: 0 },
             })
         })
         .collect()
+}
+
+/// Axis-aligned bounds of a set of points.
+fn bounds(points: &[Point3<f64>]) -> (Vector3<f64>, Vector3<f64>) {
+    points.iter().fold(
+        (
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+    )
+}
+
+/// The distance between two axis-aligned boxes (0 when they overlap).
+fn boxes_gap(a: &(Vector3<f64>, Vector3<f64>), b: &(Vector3<f64>, Vector3<f64>)) -> f64 {
+    (b.0 - a.1).sup(&(a.0 - b.1)).sup(&Vector3::zeros()).norm()
 }
 
 /// The convex hull of a segment's voxels. A flat segment (a table top seen from above) gets one
@@ -353,11 +374,32 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
     // counted in parallel, each on its own, in voxel order: the same sums on any core count.
     let counts_from =
         |a: usize, b: usize| (segments[a].voxels.len(), a) < (segments[b].voxels.len(), b);
+    // A voxel farther than `distance` from every other segment's bounding box has no close
+    // pair: the box test is exact in that direction and much cheaper than a grid query, and it
+    // skips most voxels (the tops of objects on a table, the table far from any object).
+    let boxes: Vec<(Vector3<f64>, Vector3<f64>)> =
+        segments.iter().map(|s| bounds(&s.voxels)).collect();
+    let gap = |p: &Point3<f64>, (lo, hi): &(Vector3<f64>, Vector3<f64>)| {
+        (lo - p.coords)
+            .sup(&(p.coords - hi))
+            .sup(&Vector3::zeros())
+            .norm()
+    };
     let per_segment: Vec<Vec<((usize, usize), Closeness)>> = (0..segments.len())
         .into_par_iter()
         .map(|a| {
             let mut local: Vec<((usize, usize), Closeness)> = Vec::new();
+            let near: Vec<usize> = (0..segments.len())
+                .filter(|&b| b != a && counts_from(a, b))
+                .filter(|&b| boxes_gap(&boxes[a], &boxes[b]) <= distance)
+                .collect();
+            if near.is_empty() {
+                return local;
+            }
             for p in &segments[a].voxels {
+                if near.iter().all(|&b| gap(p, &boxes[b]) > distance) {
+                    continue;
+                }
                 grid.for_each_within(p, distance, |j, q| {
                     let b = owner[j];
                     if b == a || !counts_from(a, b) {
