@@ -555,3 +555,36 @@ fn plan_bad_input_exits_2() {
     assert_eq!(code(&bad_base), 2);
     assert!(String::from_utf8_lossy(&bad_base.stderr).contains("`--base 1,2` is not a transform"));
 }
+
+#[test]
+fn the_robot_actions_plan_and_verify_on_the_example_cloud() {
+    // The three actions the paper executed on the robot, plus take down and push apart.
+    for action in [
+        &["--action", "push"][..],
+        &["--action", "pick_and_place", "--secondary", "blue_plate"][..],
+        &[
+            "--action",
+            "put on top",
+            "--primary",
+            "yellow_pedestal",
+            "--secondary",
+            "blue_plate",
+        ][..],
+        &["--action", "take_down"][..],
+        &["--action", "push apart", "--primary", "yellow_pedestal"][..],
+    ] {
+        let base = [
+            "plan",
+            "examples/clouds/scene2.pcd",
+            "--labels",
+            "examples/clouds/scene2.labels.json",
+            "--main",
+            "apple",
+            "--verify",
+        ];
+        let o = secc(&[&base[..], action].concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(code(&o), 0, "{action:?}: {err}");
+        assert!(err.contains(": passed"), "{action:?}: {err}");
+    }
+}

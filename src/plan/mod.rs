@@ -123,13 +123,20 @@ pub fn plan(
         );
     }
     let source = Reasoner::default().source(scene)?;
+    // A pushing hand must stay clear of the support by more than the distance at which the
+    // scene counts things as touching (15 mm for a scene read from a cloud), or the replay that
+    // verifies the plan sees it touch the support.
+    let options = PlanOptions {
+        push_clearance: options.push_clearance.max(scene.tolerance() + 0.005),
+        ..options.clone()
+    };
     plan_in(
         &World::from_scene(scene),
         scene,
         ontology,
         verdict,
         &*source,
-        options,
+        &options,
     )
 }
 
