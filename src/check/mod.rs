@@ -92,6 +92,25 @@ pub fn check(files: &[(SourceFile, ast::File)]) -> (Option<Ontology>, Vec<Diagno
     (ontology, diagnostics)
 }
 
+/// The first declaration of every name of one kind, in declaration order, with its file:
+/// duplicates were reported by `Context::declare` and are left out of the model.
+fn first_declarations<'f, T>(
+    files: &'f [(SourceFile, ast::File)],
+    names: &Names,
+    kind: &str,
+    pick: impl Fn(&'f Item) -> Option<(&'f T, &'f ast::Ident)>,
+) -> Vec<(&'f SourceFile, &'f T)> {
+    let mut out = Vec::new();
+    for (file, ast) in files {
+        for (decl, name) in ast.items.iter().filter_map(&pick) {
+            if names.index(kind, &name.name) == Some(out.len()) {
+                out.push((file, decl));
+            }
+        }
+    }
+    out
+}
+
 /// From this many actions on, they are checked on all cores.
 const PARALLEL_ACTIONS: usize = 256;
 
@@ -196,25 +215,23 @@ impl Context {
 
     fn lower_roles(&mut self, files: &[(SourceFile, ast::File)], names: &Names) -> Vec<Role> {
         let mut roles = Vec::new();
-        for (file, ast) in files {
-            for item in &ast.items {
-                let Item::Role(decl) = item else { continue };
-                if names.role(&decl.name.name).map(|id| id.0 as usize) != Some(roles.len()) {
-                    continue; // a duplicate, reported already
-                }
-                let id = RoleId(u32::try_from(roles.len()).unwrap_or(u32::MAX));
-                let rules = self.lower_rules(file, names, decl, id);
-                std::sync::Arc::make_mut(&mut self.role_files).push(file.name.clone());
-                roles.push(Role {
-                    id,
-                    name: decl.name.name.clone().into(),
-                    doc: doc_text(&decl.doc),
-                    robot: decl.robot,
-                    derived: decl.param.is_some(),
-                    rules: rules.into(),
-                    line: line_of(file, decl.name.span),
-                });
-            }
+        let decls = first_declarations(files, names, "role", |item| match item {
+            Item::Role(r) => Some((r, &r.name)),
+            _ => None,
+        });
+        for (file, decl) in decls {
+            let id = RoleId(u32::try_from(roles.len()).unwrap_or(u32::MAX));
+            let rules = self.lower_rules(file, names, decl, id);
+            std::sync::Arc::make_mut(&mut self.role_files).push(file.name.clone());
+            roles.push(Role {
+                id,
+                name: decl.name.name.clone().into(),
+                doc: doc_text(&decl.doc),
+                robot: decl.robot,
+                derived: decl.param.is_some(),
+                rules: rules.into(),
+                line: line_of(file, decl.name.span),
+            });
         }
         roles
     }
@@ -479,19 +496,17 @@ impl Context {
         names: &Names,
     ) -> Vec<Property> {
         let mut out = Vec::new();
-        for (file, ast) in files {
-            for item in &ast.items {
-                let Item::Property(p) = item else { continue };
-                if names.index("property", &p.name.name) != Some(out.len()) {
-                    continue;
-                }
-                out.push(Property {
-                    id: PropertyId(u32::try_from(out.len()).unwrap_or(u32::MAX)),
-                    name: p.name.name.clone().into(),
-                    doc: doc_text(&p.doc),
-                    line: line_of(file, p.name.span),
-                });
-            }
+        let decls = first_declarations(files, names, "property", |item| match item {
+            Item::Property(p) => Some((p, &p.name)),
+            _ => None,
+        });
+        for (file, p) in decls {
+            out.push(Property {
+                id: PropertyId(u32::try_from(out.len()).unwrap_or(u32::MAX)),
+                name: p.name.name.clone().into(),
+                doc: doc_text(&p.doc),
+                line: line_of(file, p.name.span),
+            });
         }
         out
     }
@@ -502,37 +517,35 @@ impl Context {
         names: &Names,
     ) -> Vec<Category> {
         let mut out = Vec::new();
-        for (file, ast) in files {
-            for item in &ast.items {
-                let Item::Category(c) = item else { continue };
-                if names.index("category", &c.name.name) != Some(out.len()) {
+        let decls = first_declarations(files, names, "category", |item| match item {
+            Item::Category(c) => Some((c, &c.name)),
+            _ => None,
+        });
+        for (file, c) in decls {
+            let mut subs: Vec<(Text, Text)> = Vec::new();
+            let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
+            for (doc, sub) in &c.subcategories {
+                if let Some(first) = seen.insert(&sub.name, sub.span) {
+                    self.report(
+                        file,
+                        CheckError::Duplicate {
+                            kind: "sub-category",
+                            name: sub.name.clone(),
+                            span: span(sub.span),
+                            first: Some(span(first)),
+                            help: Some("remove one of the two".into()),
+                        },
+                    );
                     continue;
                 }
-                let mut subs: Vec<(Text, Text)> = Vec::new();
-                let mut seen: BTreeMap<&str, Span> = BTreeMap::new();
-                for (doc, sub) in &c.subcategories {
-                    if let Some(first) = seen.insert(&sub.name, sub.span) {
-                        self.report(
-                            file,
-                            CheckError::Duplicate {
-                                kind: "sub-category",
-                                name: sub.name.clone(),
-                                span: span(sub.span),
-                                first: Some(span(first)),
-                                help: Some("remove one of the two".into()),
-                            },
-                        );
-                        continue;
-                    }
-                    subs.push((sub.name.clone().into(), doc_text(doc)));
-                }
-                out.push(Category {
-                    name: c.name.name.clone().into(),
-                    doc: doc_text(&c.doc),
-                    subcategories: subs.into(),
-                    line: line_of(file, c.name.span),
-                });
+                subs.push((sub.name.clone().into(), doc_text(doc)));
             }
+            out.push(Category {
+                name: c.name.name.clone().into(),
+                doc: doc_text(&c.doc),
+                subcategories: subs.into(),
+                line: line_of(file, c.name.span),
+            });
         }
         out
     }
