@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod ontology;
 pub mod plan;
 pub mod scene;
+pub mod segment;
 #[cfg(feature = "compiler")]
 pub mod syntax;
 

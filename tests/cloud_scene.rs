@@ -276,8 +276,8 @@ fn bad_clouds_and_options_are_errors() {
         "cloud option `up` is `[0, 0, 0]`, expected a direction [x, y, z] of length > 0"
     );
     assert_eq!(
-        with(&|o| o.support_cone_deg = 120.0),
-        "cloud option `support_cone_deg` is `120`, expected an angle in degrees between 0 and 90"
+        with(&|o| o.support_share = 0.0),
+        "cloud option `support_share` is `0`, expected a share greater than 0 and at most 1"
     );
     // Ignored labels are not objects, even when named.
     let ignore = CloudOptions {

@@ -99,6 +99,31 @@ impl LabelNames {
         })
     }
 
+    /// Names made in memory (by a segmenter, say); `origin` is what errors call their source.
+    pub fn new(names: BTreeMap<u32, String>, origin: &str) -> Self {
+        Self {
+            names,
+            file: origin.to_owned(),
+        }
+    }
+
+    /// The label-name file for these names: one JSON object, labels ascending, one per line.
+    pub fn to_json(&self) -> String {
+        let entries: Vec<String> = self
+            .names
+            .iter()
+            .map(|(label, name)| {
+                let key = serde_json::to_string(&label.to_string()).unwrap_or_default();
+                let value = serde_json::to_string(name).unwrap_or_default();
+                format!("  {key}: {value}")
+            })
+            .collect();
+        if entries.is_empty() {
+            return "{}\n".to_owned();
+        }
+        format!("{{\n{}\n}}\n", entries.join(",\n"))
+    }
+
     /// Reads a label-name JSON file.
     pub fn from_path(path: &Path) -> Result<Self, CloudError> {
         let file = path.display().to_string();

@@ -35,3 +35,4 @@ pub use histogram::{Histogram, histogram, histogram_naive};
 pub use reasoner::{Cluster, NeighbourReasoning, NormalStats, ReasonerConfig, Reasoning, reason};
 pub use svg::render_svg;
 pub use voxel::voxel_downsample;
+pub(crate) use voxel::voxel_key;

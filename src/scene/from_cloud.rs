@@ -8,10 +8,19 @@
 //! 3. Two segments touch when their closest voxel pair is within
 //!    [`CloudOptions::contact_distance`] (2 voxels). Their contact direction is the mean of the
 //!    differences over every voxel pair within that distance.
-//! 4. B supports A when they touch, the contact direction from B to A lies within
-//!    [`CloudOptions::support_cone_deg`] of [`CloudOptions::up`], and A's lowest point (along up)
-//!    is not below B's middle. Of several candidates A takes the one with the most close voxel
-//!    pairs (the largest contact), then the lower label. An object with no support is a root.
+//! 4. B supports A when they touch and B lies *under A's base* (heights along
+//!    [`CloudOptions::up`]): A's base is its voxels within one voxel of its lowest; a base voxel
+//!    rests on B when B has voxels within [`CloudOptions::contact_distance`] of it across (in
+//!    the plane perpendicular to up) whose heights lie between `contact_distance` below it and
+//!    half a voxel above it, and more of those than voxels higher up (up to 1.5 ×
+//!    `contact_distance` above it), which a neighbour standing *beside* A has. B supports A when
+//!    at least [`CloudOptions::support_share`] of A's base rests on it and A's centroid is
+//!    higher than B's. Of several candidates A takes the one its base rests on most, then the
+//!    lower label. An object with no support is a root.
+//!
+//!    This holds where a rule on mean contact directions does not: in a single view the table
+//!    is seen only in front of an object (the mean leans towards the camera) and a thin, noisy
+//!    plane puts an object's lowest points below the plane's middle.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -33,8 +42,9 @@ pub struct CloudOptions {
     pub contact_distance: f64,
     /// The up direction of the cloud's frame (any length > 0). Default +z.
     pub up: Vector3<f64>,
-    /// Half-angle (degrees) of the cone around up a supporting contact lies in. Default 30.
-    pub support_cone_deg: f64,
+    /// The share of an object's base that must rest on a segment for it to be the object's
+    /// support (default 0.25: in a single view the table is seen around part of the base only).
+    pub support_share: f64,
     /// Labels that are not objects (e.g. 0 for "unsegmented" in some pipelines). Default none.
     pub ignore_labels: BTreeSet<u32>,
     /// Give every object the convex hull of its voxels as its shape (identity pose), which
@@ -49,7 +59,7 @@ impl Default for CloudOptions {
             voxel: 0.0075,
             contact_distance: 0.015,
             up: Vector3::z(),
-            support_cone_deg: super::SUPPORT_CONE_DEG,
+            support_share: 0.25,
             ignore_labels: BTreeSet::new(),
             shapes: true,
         }
@@ -109,11 +119,14 @@ impl CloudOptions {
                 "a length > 0",
             );
         }
-        if !(self.support_cone_deg.is_finite() && (0.0..=90.0).contains(&self.support_cone_deg)) {
+        if !(self.support_share.is_finite()
+            && self.support_share > 0.0
+            && self.support_share <= 1.0)
+        {
             return bad(
-                "support_cone_deg",
-                self.support_cone_deg.to_string(),
-                "an angle in degrees between 0 and 90",
+                "support_share",
+                self.support_share.to_string(),
+                "a share greater than 0 and at most 1",
             );
         }
         match self.up.try_normalize(1e-12) {
@@ -133,14 +146,14 @@ struct Segment {
     voxels: Vec<Point3<f64>>,
     /// Lowest and highest voxel along up.
     height: (f64, f64),
+    /// The height of the voxels' centroid along up.
+    centroid_height: f64,
 }
 
 /// What the voxels of two segments have in common: the close pairs.
 #[derive(Default)]
 struct Closeness {
     pairs: usize,
-    /// Sum of (voxel of the second segment − voxel of the first) over close pairs.
-    difference: Vector3<f64>,
 }
 
 pub(super) fn from_cloud(
@@ -158,23 +171,7 @@ pub(super) fn from_cloud(
     let segments = segments(cloud, names, options, &up)?;
     let objects = objects(&segments, names, &up, options.voxel, options.shapes)?;
     let closeness = closeness(&segments, options.contact_distance);
-    let cos_cone = options.support_cone_deg.to_radians().cos();
-    let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
-    let mut best: Vec<usize> = vec![0; segments.len()];
-    for (&(s, t), c) in &closeness {
-        let direction = c.difference / c.pairs as f64;
-        // (upper, lower, direction from lower to upper)
-        for (upper, lower, d) in [(t, s, direction), (s, t, -direction)] {
-            let middle = (segments[lower].height.0 + segments[lower].height.1) / 2.0;
-            let cos = d.try_normalize(1e-12).map_or(0.0, |d| d.dot(&up));
-            // Strictly more pairs wins; closeness iterates (s, t) ascending, so ties keep the
-            // lower label.
-            if cos >= cos_cone && segments[upper].height.0 >= middle && c.pairs > best[upper] {
-                best[upper] = c.pairs;
-                supports[upper] = Some(ObjectIndex(lower as u32));
-            }
-        }
-    }
+    let supports = supports(&segments, &closeness, &up, options);
     let contacts: Vec<(ObjectIndex, ObjectIndex)> = closeness
         .keys()
         .map(|&(s, t)| (ObjectIndex(s as u32), ObjectIndex(t as u32)))
@@ -190,6 +187,107 @@ pub(super) fn from_cloud(
         },
         &options.name,
     ))
+}
+
+/// Each segment's support (see step 4 of the module docs), from the touching pairs.
+fn supports(
+    segments: &[Segment],
+    closeness: &BTreeMap<(usize, usize), Closeness>,
+    up: &Vector3<f64>,
+    options: &CloudOptions,
+) -> Vec<Option<ObjectIndex>> {
+    use rayon::prelude::*;
+    let mut all: Vec<Point3<f64>> = Vec::new();
+    let mut owner: Vec<usize> = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        all.extend_from_slice(&s.voxels);
+        owner.resize(all.len(), i);
+    }
+    let grid = PointGrid::new(&all, options.contact_distance);
+    let window = BaseWindow {
+        across: options.contact_distance,
+        below: options.contact_distance,
+        level: options.voxel / 2.0,
+        beside: 1.5 * options.contact_distance,
+    };
+    let pairs: Vec<(usize, usize)> = closeness
+        .keys()
+        .flat_map(|&(s, t)| [(s, t), (t, s)])
+        .filter(|&(upper, lower)| segments[upper].centroid_height > segments[lower].centroid_height)
+        .collect();
+    // (upper, lower, base voxels resting on lower, base voxels of upper)
+    let evidence: Vec<(usize, usize, usize, usize)> = pairs
+        .par_iter()
+        .map(|&(upper, lower)| {
+            let (rests, base) =
+                window.rests_on(&segments[upper], lower, &grid, &owner, up, options);
+            (upper, lower, rests, base)
+        })
+        .collect();
+    let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
+    let mut best: Vec<usize> = vec![0; segments.len()];
+    for (upper, lower, rests, base) in evidence {
+        let enough = rests as f64 >= options.support_share * base as f64 && rests > 0;
+        // Strictly more wins, so of equals the lower label (met first) stays.
+        let better = rests > best[upper]
+            || (rests == best[upper]
+                && supports[upper].is_some_and(|s: ObjectIndex| lower < s.get()));
+        if enough && better {
+            best[upper] = rests;
+            supports[upper] = Some(ObjectIndex(lower as u32));
+        }
+    }
+    supports
+}
+
+/// Where a support's voxels must lie relative to a base voxel: within `across` of it in the
+/// plane perpendicular to up, from `below` under it to `level` over it; voxels from `level` to
+/// `beside` over it are a neighbour standing beside the base rather than under it.
+struct BaseWindow {
+    across: f64,
+    below: f64,
+    level: f64,
+    beside: f64,
+}
+
+impl BaseWindow {
+    /// How many of `upper`'s base voxels rest on segment `lower`, and how many base voxels it has.
+    fn rests_on(
+        &self,
+        upper: &Segment,
+        lower: usize,
+        grid: &PointGrid,
+        owner: &[usize],
+        up: &Vector3<f64>,
+        options: &CloudOptions,
+    ) -> (usize, usize) {
+        let base_top = upper.height.0 + options.voxel;
+        let reach = self.across.hypot(self.below.max(self.beside));
+        let (mut rests, mut base) = (0, 0);
+        for v in upper.voxels.iter().filter(|v| v.coords.dot(up) <= base_top) {
+            base += 1;
+            let (mut under, mut beside) = (0usize, 0usize);
+            grid.for_each_within(v, reach, |j, q| {
+                if owner[j] != lower {
+                    return;
+                }
+                let d = q - v;
+                let rise = d.dot(up);
+                if (d - up * rise).norm_squared() > self.across * self.across {
+                    return;
+                }
+                if (-self.below..=self.level).contains(&rise) {
+                    under += 1;
+                } else if rise > self.level && rise <= self.beside {
+                    beside += 1;
+                }
+            });
+            if under > beside {
+                rests += 1;
+            }
+        }
+        (rests, base)
+    }
 }
 
 /// The downsampled segments, labels ascending; every named label must have points.
@@ -245,10 +343,13 @@ fn segments(
                     let h = v.coords.dot(up);
                     (lo.min(h), hi.max(h))
                 });
+            let centroid_height =
+                voxels.iter().map(|v| v.coords.dot(up)).sum::<f64>() / voxels.len() as f64;
             Ok(Segment {
                 label,
                 voxels,
                 height,
+                centroid_height,
             })
         })
         .collect()
@@ -400,29 +501,15 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
                 if near.iter().all(|&b| gap(p, &boxes[b]) > distance) {
                     continue;
                 }
-                grid.for_each_within(p, distance, |j, q| {
+                grid.for_each_within(p, distance, |j, _| {
                     let b = owner[j];
                     if b == a || !counts_from(a, b) {
                         return;
                     }
-                    // Sum of (voxel of the second segment − voxel of the first).
-                    let (key, d) = if a < b {
-                        ((a, b), q - p)
-                    } else {
-                        ((b, a), p - q)
-                    };
+                    let key = if a < b { (a, b) } else { (b, a) };
                     match local.iter_mut().find(|(k, _)| *k == key) {
-                        Some((_, c)) => {
-                            c.pairs += 1;
-                            c.difference += d;
-                        }
-                        None => local.push((
-                            key,
-                            Closeness {
-                                pairs: 1,
-                                difference: d,
-                            },
-                        )),
+                        Some((_, c)) => c.pairs += 1,
+                        None => local.push((key, Closeness { pairs: 1 })),
                     }
                 });
             }

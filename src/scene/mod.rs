@@ -10,6 +10,7 @@
 //! [`Scene::from_cloud`] builds a scene from a segmented point cloud.
 
 mod contacts;
+mod depth;
 mod dot;
 mod error;
 mod from_cloud;
@@ -26,6 +27,7 @@ use nalgebra::Isometry3;
 use parse::Parts;
 
 pub use contacts::SUPPORT_CONE_DEG;
+pub use depth::DepthCamera;
 pub use error::SceneError;
 pub use from_cloud::CloudOptions;
 pub use graph::{Contact, TouchGraph};
@@ -133,6 +135,16 @@ impl Scene {
         options: &CloudOptions,
     ) -> Result<Scene, SceneError> {
         from_cloud::from_cloud(cloud, names, options)
+    }
+
+    /// What the depth camera `camera` sees of the shaped objects: an occluded single view in
+    /// the camera's frame (+z depth, +y down), labelled object index + 1, rays that hit nothing
+    /// counted in `skipped_non_finite`. A synthetic Kinect for tests and benchmarks.
+    pub fn render_depth(
+        &self,
+        camera: &DepthCamera,
+    ) -> Result<crate::cloud::LabelledCloud, SceneError> {
+        depth::render_depth(self, camera)
     }
 
     /// A scene from validated parts.
