@@ -32,7 +32,9 @@ pub use directions::{Cones, fibonacci_lattice};
 pub use error::GeometryError;
 pub use grid::PointGrid;
 pub use histogram::{Histogram, histogram, histogram_naive};
-pub use reasoner::{Cluster, NeighbourReasoning, NormalStats, ReasonerConfig, Reasoning, reason};
+pub use reasoner::{
+    Cluster, NeighbourReasoning, NormalStats, ReasonerConfig, Reasoning, Surface, reason,
+};
 pub use svg::render_svg;
 pub use voxel::voxel_downsample;
 pub(crate) use voxel::voxel_key;

@@ -197,6 +197,9 @@ pub struct NeighbourReasoning {
     /// Clusters dropped (after merging) for holding less than `min_cluster_share` or fewer than
     /// `min_cluster_voxels` voxels.
     pub dropped_clusters: usize,
+    /// B's flat surface that A rests or leans on, if any; when it `blocks`, `clusters` holds
+    /// the direction into it (weight: the share of close voxels against it).
+    pub surface: Option<Surface>,
     /// Half-angle of the blocked cone around each cluster, degrees.
     pub blocked_half_angle_deg: f64,
 }
@@ -429,7 +432,23 @@ fn reason_one(
         }
     }
     stats.clustered = normals.len();
-    let outcome = cluster_normals(&normals, config);
+    let mut outcome = cluster_normals(&normals, config);
+    let cos_merge = config.merge_angle_deg.to_radians().cos();
+    let surface = surface_under(main, b, &b_grid, &close_voxels, config).map(|mut s| {
+        let into = -s.normal;
+        s.blocks = !outcome
+            .clusters
+            .iter()
+            .any(|c| c.direction.dot(&into) >= cos_merge);
+        s
+    });
+    if let Some(surface) = surface.as_ref().filter(|s| s.blocks) {
+        outcome.clusters.push(Cluster {
+            direction: -surface.normal,
+            weight: surface.share,
+        });
+        sort_clusters(&mut outcome.clusters);
+    }
     Some(NeighbourReasoning {
         index,
         distance: hist.min,
@@ -440,7 +459,97 @@ fn reason_one(
         clusters: outcome.clusters,
         merged_clusters: outcome.merged,
         dropped_clusters: outcome.dropped,
+        surface,
         blocked_half_angle_deg: config.blocked_half_angle_deg,
+    })
+}
+
+/// A flat surface of B that A rests or leans on: B's voxels near A's close voxels lie on one
+/// plane, and A lies on one side of it, against it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    /// The plane's unit normal, pointing out of B towards A; A cannot move along its reverse.
+    pub normal: Unit<Vector3<f64>>,
+    /// B's voxels that make up the patch.
+    pub voxels: usize,
+    /// The share of A's close voxels within twice the contact band of the plane.
+    pub share: f64,
+    /// Whether a cluster into the surface was added: no normal cluster lay within
+    /// `merge_angle_deg` of it already.
+    pub blocks: bool,
+}
+
+/// B's surface under (or against) A, when it is flat: the patch is B's voxels within
+/// `reference_radius` of A's close voxels (a ring around an object standing on a table, when
+/// that is all the camera saw of the table near it). The patch must hold at least 8 voxels,
+/// `min_plane_share` of them within `plane_tolerance` of its least-squares plane, and be no
+/// line; A's centroid must lie on the plane's side and at least a third of A's close voxels
+/// within twice `contact_band` of it (a segmenter that cuts the table 1 cm thick leaves the
+/// object's lowest voxels about that high). A support blocks the directions into itself even where
+/// neither side of the contact shows a facing normal (one-sided views, a table 1–3 mm under
+/// a mug).
+fn surface_under(
+    main: &MainContext<'_>,
+    b: &[Point3<f64>],
+    b_grid: &PointGrid,
+    close_voxels: &[Point3<f64>],
+    config: &ReasonerConfig,
+) -> Option<Surface> {
+    let mut in_patch = vec![false; b.len()];
+    for a in close_voxels {
+        b_grid.for_each_within(a, config.reference_radius, |j, _| in_patch[j] = true);
+    }
+    let patch: Vec<Vector3<f64>> = b
+        .iter()
+        .zip(&in_patch)
+        .filter(|(_, i)| **i)
+        .map(|(q, _)| q.coords)
+        .collect();
+    if patch.len() < 8 {
+        return None;
+    }
+    let centroid = patch.iter().sum::<Vector3<f64>>() / patch.len() as f64;
+    let mut covariance = nalgebra::Matrix3::zeros();
+    for q in &patch {
+        let d = q - centroid;
+        covariance += d * d.transpose();
+    }
+    let eigen = nalgebra::SymmetricEigen::new(covariance / patch.len() as f64);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
+    // A line of voxels (the edge of a table seen edge-on) has no normal.
+    if eigen.eigenvalues[order[1]] < 0.01 * eigen.eigenvalues[order[2]] {
+        return None;
+    }
+    let mut normal = Unit::try_new(eigen.eigenvectors.column(order[0]).into_owned(), 1e-12)?;
+    let height = |p: &Vector3<f64>| normal.dot(&(p - centroid));
+    let flat = patch
+        .iter()
+        .filter(|q| height(q).abs() <= config.plane_tolerance)
+        .count();
+    if (flat as f64) < config.min_plane_share * patch.len() as f64 {
+        return None;
+    }
+    if height(&main.centroid) < 0.0 {
+        normal = -normal;
+    }
+    let height = |p: &Vector3<f64>| normal.dot(&(p - centroid));
+    if height(&main.centroid) < config.voxel {
+        return None;
+    }
+    let against = close_voxels
+        .iter()
+        .filter(|a| height(&a.coords).abs() <= 2.0 * config.contact_band)
+        .count();
+    let share = against as f64 / close_voxels.len().max(1) as f64;
+    if share < 1.0 / 3.0 {
+        return None;
+    }
+    Some(Surface {
+        normal,
+        voxels: patch.len(),
+        share,
+        blocks: true,
     })
 }
 
@@ -563,6 +672,16 @@ fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> C
         .collect();
     clusters.retain(|c| c.weight >= config.min_cluster_share);
     let dropped = before - clusters.len();
+    sort_clusters(&mut clusters);
+    ClusterOutcome {
+        clusters,
+        merged,
+        dropped,
+    }
+}
+
+/// Heaviest first, ties by direction (x, y, z), so the order is reproducible.
+fn sort_clusters(clusters: &mut [Cluster]) {
     clusters.sort_by(|p, q| {
         q.weight.total_cmp(&p.weight).then_with(|| {
             let (u, v) = (p.direction, q.direction);
@@ -571,11 +690,6 @@ fn cluster_normals(normals: &[Unit<Vector3<f64>>], config: &ReasonerConfig) -> C
                 .then(u.z.total_cmp(&v.z))
         })
     });
-    ClusterOutcome {
-        clusters,
-        merged,
-        dropped,
-    }
 }
 
 /// What clustering produced: the kept clusters and how many were merged away or dropped.
