@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use nalgebra::Vector3;
 use secc::scene::{Contact, ObjectIndex, Scene, SceneError, generate};
 
 fn example(name: &str) -> Scene {
@@ -249,6 +250,10 @@ fn unknown_fields_get_help() {
         "did you mean `on`? the fields here are `id`, `name`, `on`, `attributes`, `shape`, `pose`"
     );
     assert_eq!(
+        help(r#"{"name": "s", "upp": [0, 0, 1], "objects": []}"#),
+        "did you mean `up`? the fields here are `name`, `objects`, `touches`, `tolerance`, `up`"
+    );
+    assert_eq!(
         help(r#"{"name": "s", "objects": [{"id": "a", "shape": {"spere": 0.1}}]}"#),
         "did you mean `sphere`? the fields here are `box`, `sphere`, `cylinder`, `hull`"
     );
@@ -376,4 +381,60 @@ fn generated_scenes_have_the_size_asked_for_and_are_deterministic() {
     assert!(scene.touching(id("t1_water"), id("t1_spoon")));
     assert_eq!(scene.support_of(id("t1_block_3")), Some(id("t1_block_2")));
     assert_eq!(scene.object(id("t0_water")).has("liquid"), Some(true));
+}
+
+#[test]
+fn up_is_read_normalised_and_defaults_to_z() {
+    let up = |json: &str| match Scene::from_json_str(json, "s.json") {
+        Ok(scene) => scene.up().into_inner(),
+        Err(e) => panic!("{e}"),
+    };
+    assert_eq!(up(r#"{"name": "s", "objects": []}"#), Vector3::z());
+    assert_eq!(
+        up(r#"{"name": "s", "up": [0, -2.5, 0], "objects": []}"#),
+        -Vector3::y()
+    );
+    let tilted = up(r#"{"name": "s", "up": [3, 0, 4], "objects": []}"#);
+    assert!(
+        (tilted - Vector3::new(0.6, 0.0, 0.8)).norm() < 1e-15,
+        "{tilted}"
+    );
+    // Any length: neither a tiny nor a huge vector under- or overflows on the way to unit length.
+    assert_eq!(
+        up(r#"{"name": "s", "up": [0, 0, 1e-320], "objects": []}"#),
+        Vector3::z()
+    );
+    let huge = up(r#"{"name": "s", "up": [1e300, -1e300, 0], "objects": []}"#);
+    assert!(
+        (huge - Vector3::new(1.0, -1.0, 0.0) / 2f64.sqrt()).norm() < 1e-15,
+        "{huge}"
+    );
+}
+
+#[test]
+fn up_errors_name_their_place() {
+    assert_eq!(
+        error(r#"{"name": "s", "up": [0, 1], "objects": []}"#),
+        "s.json:1:21: expected 3 numbers [x, y, z] at `up`, found 2 values"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "up": "-y", "objects": []}"#),
+        "s.json:1:21: expected 3 numbers [x, y, z] at `up`, found a string"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "up": [0, "1", 0], "objects": []}"#),
+        "s.json:1:25: expected a number at `up[1]`, found a string"
+    );
+    assert_eq!(
+        error(r#"{"name": "s", "up": [0, 0, 1e999], "objects": []}"#),
+        "s.json:1:28: bad number `1e999` at `up[2]`: expected a finite number"
+    );
+    assert_eq!(
+        error("{\"name\": \"s\",\n \"up\": [0, -0, 0.0], \"objects\": []}"),
+        "s.json:2:8: the direction at `up` is the zero vector, expected [x, y, z] of length > 0"
+    );
+    assert!(matches!(
+        Scene::from_json_str(r#"{"name": "s", "up": [0, 0, 0], "objects": []}"#, "s.json"),
+        Err(SceneError::ZeroDirection { .. })
+    ));
 }

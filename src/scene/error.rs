@@ -439,6 +439,30 @@ pub enum SceneError {
         norm: String,
     },
 
+    /// A direction (the scene's `up`) is the zero vector.
+    #[error(
+        "{file}:{line}:{column}: the direction at `{path}` is the zero vector, expected [x, y, z] of length > 0"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::scene::zero_direction),
+            help(
+                "write the direction up points in, any length: `[0, 0, 1]` is +z, `[0, -1, 0]` a camera frame's -y"
+            )
+        )
+    )]
+    ZeroDirection {
+        /// The file.
+        file: String,
+        /// Line of the array.
+        line: usize,
+        /// Column of the array.
+        column: usize,
+        /// JSON path of the array.
+        path: String,
+    },
+
     /// A convex hull has too few points, or all of them lie in one plane.
     #[error("{file}:{line}:{column}: degenerate hull at `{path}`: {reason}")]
     #[cfg_attr(

@@ -187,6 +187,7 @@ pub(super) fn from_cloud(
             supports,
             contacts,
             tolerance: options.contact_distance,
+            up,
         },
         &options.name,
     ))

@@ -21,7 +21,7 @@ mod shape;
 
 use std::path::Path;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Unit, Vector3};
 
 use parse::Parts;
 
@@ -77,8 +77,8 @@ pub struct Object {
     pub attributes: Option<Vec<Attribute>>,
     /// Its shape in its own frame, if the scene gives geometry.
     pub shape: Option<Shape>,
-    /// Where it is: the transform from its frame to the scene's (metres, +z up); given with
-    /// `shape`.
+    /// Where it is: the transform from its frame to the scene's (metres, up along
+    /// [`Scene::up`]); given with `shape`.
     pub pose: Option<Isometry3<f64>>,
     /// Where its `{` was written (0:0 for an object made from a cloud segment).
     pub at: Location,
@@ -105,6 +105,8 @@ pub struct Scene {
     graph: TouchGraph,
     /// Distance (metres) under which shapes touch.
     tolerance: f64,
+    /// The up direction of the scene's frame, unit length.
+    up: Vector3<f64>,
 }
 
 impl Scene {
@@ -145,6 +147,7 @@ impl Scene {
             graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
             name: parts.name,
             tolerance: parts.tolerance,
+            up: parts.up,
             file: file_name.to_string(),
             objects: parts.objects,
         }
@@ -236,6 +239,13 @@ impl Scene {
     /// [`DEFAULT_TOLERANCE`].
     pub fn tolerance(&self) -> f64 {
         self.tolerance
+    }
+
+    /// The up direction of the scene's frame: the file's `up` (normalised), the cloud's
+    /// [`CloudOptions::up`], else +z. Supports lie below what they hold along it.
+    pub fn up(&self) -> Unit<Vector3<f64>> {
+        // Stored normalised by the parser and by `from_cloud`.
+        Unit::new_unchecked(self.up)
     }
 
     /// Surface points of every shaped object, labelled with the object's index + 1 (label 0 is

@@ -25,9 +25,11 @@ pub(crate) struct Parts {
     pub supports: Vec<Option<ObjectIndex>>,
     pub contacts: Vec<(ObjectIndex, ObjectIndex)>,
     pub tolerance: f64,
+    /// Unit length.
+    pub up: nalgebra::Vector3<f64>,
 }
 
-const ROOT_FIELDS: [&str; 4] = ["name", "objects", "touches", "tolerance"];
+const ROOT_FIELDS: [&str; 5] = ["name", "objects", "touches", "tolerance", "up"];
 const OBJECT_FIELDS: [&str; 6] = ["id", "name", "on", "attributes", "shape", "pose"];
 
 /// Parses and validates a scene file.
@@ -136,7 +138,7 @@ impl<'t> Ctx<'t> {
     fn scene(&self, root: &Value<'t>) -> Result<Parts, SceneError> {
         let path = JsonPath::Root;
         let obj = self.object(root, path)?;
-        let [name, objects, touches, tolerance] = self.fields(obj, path, ROOT_FIELDS)?;
+        let [name, objects, touches, tolerance, up] = self.fields(obj, path, ROOT_FIELDS)?;
         let name = self.required(name, obj, path, "name")?;
         let name = self
             .string(name, JsonPath::Field(&path, "name"))?
@@ -144,6 +146,10 @@ impl<'t> Ctx<'t> {
         let tolerance = match tolerance {
             Some(v) => self.tolerance(v, JsonPath::Field(&path, "tolerance"))?,
             None => super::DEFAULT_TOLERANCE,
+        };
+        let up = match up {
+            Some(v) => self.up(v, JsonPath::Field(&path, "up"))?,
+            None => nalgebra::Vector3::z(),
         };
         let objects_value = self.required(objects, obj, path, "objects")?;
         let objects_path = JsonPath::Field(&path, "objects");
@@ -176,6 +182,7 @@ impl<'t> Ctx<'t> {
             supports,
             contacts,
             tolerance,
+            up,
         })
     }
 

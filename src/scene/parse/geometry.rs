@@ -1,4 +1,5 @@
-//! The geometry fields of a scene file: `shape`, `pose` and the top-level `tolerance`.
+//! The geometry fields of a scene file: `shape`, `pose` and the top-level `tolerance` and
+//! `up`.
 
 use jsonc_parser::ast::Value;
 use jsonc_parser::common::Ranged;
@@ -121,6 +122,28 @@ impl<'t> Ctx<'t> {
     /// The top-level `tolerance`: a length.
     pub(super) fn tolerance(&self, value: &Value<'t>, path: JsonPath) -> Result<f64, SceneError> {
         self.length(value, path)
+    }
+
+    /// The top-level `up`: three finite numbers, not all zero, normalised (any length).
+    pub(super) fn up(&self, value: &Value<'t>, path: JsonPath) -> Result<Vector3<f64>, SceneError> {
+        let [x, y, z] = self.numbers::<3>(value, path, "3 numbers [x, y, z]")?;
+        let v = Vector3::new(x, y, z);
+        // Scaled by the largest component first, so that neither 1e300 overflows nor 1e-300
+        // underflows on the way to unit length.
+        let scale = v.amax();
+        if scale == 0.0 {
+            return Err(
+                self.at(value.range().start, path, |file, line, column, path| {
+                    SceneError::ZeroDirection {
+                        file,
+                        line,
+                        column,
+                        path,
+                    }
+                }),
+            );
+        }
+        Ok((v / scale).normalize())
     }
 
     /// An object's `shape`: `{"box": [hx, hy, hz]}`, `{"sphere": r}`,
