@@ -210,6 +210,40 @@ fn tilted_boxes_rest_on_what_is_under_them() {
 }
 
 #[test]
+fn supports_follow_the_scenes_up() {
+    // A stack and a box beside it, built along +y: with `"up": [0, 1, 0]` they rest on the table
+    // and on each other; with the default +z every contact is sideways.
+    let objects = [
+        r#"{"id": "table", "shape": {"box": [0.6, 0.02, 0.4]}, "pose": {"position": [0, -0.02, 0]}}"#
+            .to_string(),
+        obj("a", CUBE, [0.0, 0.05, 0.0]),
+        obj("b", CUBE, [0.01, 0.15, 0.0]),
+        obj("c", CUBE, [0.1, 0.05, 0.0]),
+    ]
+    .join(", ");
+    let y_up = scene(&format!(
+        r#"{{"name": "s", "up": [0, 2, 0], "objects": [{objects}]}}"#
+    ));
+    assert_eq!(support(&y_up, "a").as_deref(), Some("table"));
+    assert_eq!(support(&y_up, "b").as_deref(), Some("a"));
+    assert_eq!(support(&y_up, "c").as_deref(), Some("table"));
+    assert!(touch(&y_up, "a", "c") && touch(&y_up, "b", "c"));
+    let z_up = scene(&format!(r#"{{"name": "s", "objects": [{objects}]}}"#));
+    assert!(z_up.indices().all(|o| z_up.support_of(o).is_none()));
+    assert!(touch(&z_up, "a", "table") && touch(&z_up, "a", "b"));
+    // A given `on` is checked against the same up.
+    let given = format!(
+        r#"{{"name": "s", "objects": [{}]}}"#,
+        objects.replacen(r#"{"id": "a","#, r#"{"id": "a", "on": "table","#, 1)
+    );
+    assert!(
+        error(&given).contains("`a` is `on` `table`, but their contact is 90° from up"),
+        "{}",
+        error(&given)
+    );
+}
+
+#[test]
 fn an_object_on_two_supports_takes_the_one_under_most_of_it() {
     // A board bridging two pedestals, three quarters of it over the right one.
     let pedestal = r#"{"cylinder": {"radius": 0.05, "half_height": 0.1}}"#;

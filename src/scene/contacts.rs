@@ -2,12 +2,13 @@
 //!
 //! - **touch**: two shapes touch when parry's distance between them is at most the tolerance.
 //! - **support**: B supports A when they touch, the contact normal from B towards A lies within
-//!   [`SUPPORT_CONE_DEG`] of up (+z), and A's lowest point is not below B's middle height. The
-//!   second condition makes the relation antisymmetric and acyclic (A above B's middle and B
-//!   above A's middle cannot both hold), so derived supports never form a cycle.
+//!   [`SUPPORT_CONE_DEG`] of the scene's up (+z unless the file says otherwise), and A's lowest
+//!   point is not below B's middle height, heights measured along up. The second condition makes
+//!   the relation antisymmetric and acyclic (A above B's middle and B above A's middle cannot
+//!   both hold), so derived supports never form a cycle.
 //! - **choice**: of several supporting candidates, A rests on the one under the largest part of
-//!   its footprint (the area where their world bounding boxes overlap seen from above), then the
-//!   higher one, then the first in file order.
+//!   its footprint (the area where their world bounding boxes overlap seen from above, i.e.
+//!   projected along up), then the higher one, then the first in file order.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -28,12 +29,13 @@ pub(crate) struct Placed {
     pose: Isometry3<f32>,
     /// World bounding box, for the broad phase and footprints.
     aabb: Aabb,
-    /// Lowest and highest world z.
-    z: (f64, f64),
+    /// Lowest and highest height along the scene's up.
+    height: (f64, f64),
 }
 
 impl Placed {
-    pub(crate) fn new(shape: &Shape, pose: &Isometry3<f64>) -> Placed {
+    /// `shape` at `pose`, its heights measured along the unit vector `up`.
+    pub(crate) fn new(shape: &Shape, pose: &Isometry3<f64>, up: &Vector3<f64>) -> Placed {
         let (offset, parry) = shape.parry_part();
         let object: Isometry3<f32> = pose.cast::<f32>();
         let placed = match offset {
@@ -44,7 +46,7 @@ impl Placed {
             aabb: parry.compute_aabb(&placed),
             shape: parry,
             pose: placed,
-            z: shape.z_range(pose),
+            height: shape.height_range(pose, up),
         }
     }
 }
@@ -61,13 +63,14 @@ pub(crate) struct Touch {
 /// Step (metres) of the finite differences that give the contact normal.
 const NORMAL_STEP: f32 = 1e-3;
 
-/// The contact between `a` and `b` if they are at most `tolerance` apart.
+/// The contact between `a` and `b` if they are at most `tolerance` apart; `up` is the normal
+/// where the distance has no gradient.
 ///
 /// The normal is the gradient of the signed distance with respect to moving `b`, by central
 /// differences, not parry's contact normal: for shapes that touch exactly (a jar standing on a
 /// pedestal, distance 0) parry's GJK normal is arbitrary, while the distance itself is exact.
 /// On a face the gradient is the face normal; beside a box it is horizontal.
-fn touch(a: &Placed, b: &Placed, tolerance: f64) -> Option<Touch> {
+fn touch(a: &Placed, b: &Placed, tolerance: f64, up: &Vector3<f64>) -> Option<Touch> {
     if !aabbs_within(&a.aabb, &b.aabb, tolerance) {
         return None;
     }
@@ -81,7 +84,7 @@ fn touch(a: &Placed, b: &Placed, tolerance: f64) -> Option<Touch> {
         let behind = signed_distance(a, b, -step, prediction)?;
         gradient[axis] = (ahead - behind) / (2.0 * f64::from(NORMAL_STEP));
     }
-    let normal = gradient.try_normalize(1e-6).unwrap_or_else(Vector3::z);
+    let normal = gradient.try_normalize(1e-6).unwrap_or(*up);
     Some(Touch { distance, normal })
 }
 
@@ -122,42 +125,30 @@ fn aabbs_within(a: &Aabb, b: &Aabb, margin: f64) -> bool {
     (0..3).all(|i| a.mins[i] - m <= b.maxs[i] && b.mins[i] - m <= a.maxs[i])
 }
 
-/// Why `lower` does not support `upper` given their contact (normal from `lower` towards
-/// `upper`), or `None` when it does.
-pub(crate) fn not_a_support(lower: &Placed, upper: &Placed, touch: &Touch) -> Option<String> {
-    let angle = touch.normal.z.clamp(-1.0, 1.0).acos().to_degrees();
-    if angle > SUPPORT_CONE_DEG {
-        return Some(format!(
-            "their contact is {angle:.0}° from up (a support's is within {SUPPORT_CONE_DEG:.0}°)"
-        ));
-    }
-    let middle = (lower.z.0 + lower.z.1) / 2.0;
-    if upper.z.0 < middle {
-        return Some(format!(
-            "its lowest point ({:.3} m) is below the middle of the support ({middle:.3} m)",
-            upper.z.0
-        ));
-    }
-    None
-}
-
 /// Every touching pair of a set of placed shapes.
 pub(crate) struct Touching {
     /// `(a, b)` with `a < b`; the normal points from `a` towards `b`.
     pairs: BTreeMap<(usize, usize), Touch>,
+    /// The scene's up, unit length.
+    up: Vector3<f64>,
 }
 
 /// Two shapes interpenetrate by more than the tolerance: `(a, b, depth)`, `a < b`.
 pub(crate) struct Overlap(pub usize, pub usize, pub f64);
 
 impl Touching {
-    /// The pairs of `placed` at most `tolerance` apart. Scenes have tens of objects; the
-    /// bounding-box test in [`touch`] keeps the quadratic loop cheap.
-    pub(crate) fn find(placed: &[Placed], tolerance: f64) -> Result<Touching, Overlap> {
+    /// The pairs of `placed` at most `tolerance` apart, in a scene whose up is the unit vector
+    /// `up`. Scenes have tens of objects; the bounding-box test in [`touch`] keeps the
+    /// quadratic loop cheap.
+    pub(crate) fn find(
+        placed: &[Placed],
+        tolerance: f64,
+        up: Vector3<f64>,
+    ) -> Result<Touching, Overlap> {
         let mut pairs = BTreeMap::new();
         for a in 0..placed.len() {
             for b in a + 1..placed.len() {
-                let Some(t) = touch(&placed[a], &placed[b], tolerance) else {
+                let Some(t) = touch(&placed[a], &placed[b], tolerance, &up) else {
                     continue;
                 };
                 if t.distance < -tolerance {
@@ -166,7 +157,36 @@ impl Touching {
                 pairs.insert((a, b), t);
             }
         }
-        Ok(Touching { pairs })
+        Ok(Touching { pairs, up })
+    }
+
+    /// Why `lower` does not support `upper` given their contact (normal from `lower` towards
+    /// `upper`), or `None` when it does.
+    pub(crate) fn not_a_support(
+        &self,
+        lower: &Placed,
+        upper: &Placed,
+        touch: &Touch,
+    ) -> Option<String> {
+        let angle = touch
+            .normal
+            .dot(&self.up)
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees();
+        if angle > SUPPORT_CONE_DEG {
+            return Some(format!(
+                "their contact is {angle:.0}° from up (a support's is within {SUPPORT_CONE_DEG:.0}°)"
+            ));
+        }
+        let middle = (lower.height.0 + lower.height.1) / 2.0;
+        if upper.height.0 < middle {
+            return Some(format!(
+                "its lowest point ({:.3} m) is below the middle of the support ({middle:.3} m)",
+                upper.height.0
+            ));
+        }
+        None
     }
 
     /// The contact between `from` and `to`, its normal pointing from `from` towards `to`.
@@ -192,7 +212,12 @@ impl Touching {
         upper: usize,
         side_only: &BTreeSet<(usize, usize)>,
     ) -> Option<usize> {
-        let key = |s: usize| (footprint_overlap(&placed[upper], &placed[s]), placed[s].z.1);
+        let key = |s: usize| {
+            (
+                footprint_overlap(&placed[upper], &placed[s], &self.up),
+                placed[s].height.1,
+            )
+        };
         self.pairs()
             .filter_map(|(a, b)| match (a == upper, b == upper) {
                 (true, _) => Some(b),
@@ -202,7 +227,7 @@ impl Touching {
             .filter(|&s| !side_only.contains(&(upper.min(s), upper.max(s))))
             .filter(|&s| {
                 self.between(s, upper)
-                    .is_some_and(|t| not_a_support(&placed[s], &placed[upper], &t).is_none())
+                    .is_some_and(|t| self.not_a_support(&placed[s], &placed[upper], &t).is_none())
             })
             .max_by(|&x, &y| {
                 let (kx, ky) = (key(x), key(y));
@@ -214,12 +239,17 @@ impl Touching {
     }
 }
 
-/// The area (m²) where the bounding boxes of `a` and `b` overlap seen from above.
-fn footprint_overlap(a: &Placed, b: &Placed) -> f64 {
+/// The area (m²) where the bounding boxes of `a` and `b` overlap seen from above: the box where
+/// they intersect, projected along the unit vector `up` (for +z, its x-extent times its
+/// y-extent).
+fn footprint_overlap(a: &Placed, b: &Placed, up: &Vector3<f64>) -> f64 {
     let side = |i: usize| {
         f64::from(
             (a.aabb.maxs[i].min(b.aabb.maxs[i]) - a.aabb.mins[i].max(b.aabb.mins[i])).max(0.0),
         )
     };
-    side(0) * side(1)
+    let (x, y, z) = (side(0), side(1), side(2));
+    // A box's shadow along `up`: each face's area weighted by how squarely it faces up (exactly
+    // x * y for +z).
+    up.x.abs() * y * z + up.y.abs() * x * z + up.z.abs() * x * y
 }

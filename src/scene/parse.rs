@@ -167,6 +167,7 @@ impl<'t> Ctx<'t> {
                 objects: objects_path,
                 touches: touches.map(|v| (v, touches_path)),
                 tolerance,
+                up,
             };
             self.with_shapes(&shapes, &mut supports, listed.as_deref())?
         } else {

@@ -1,6 +1,6 @@
 //! Object geometry: a shape in the object's own frame, placed in the scene by its pose.
 //!
-//! Sizes and positions are in metres, the scene frame has +z up. Shapes are stored in `f64`;
+//! Sizes and positions are in metres, in the scene's frame (up along `Scene::up`, default +z). Shapes are stored in `f64`;
 //! [`Shape::to_parry`] converts them for parry3d, which this crate builds in `f32` (sub-micrometre
 //! rounding at table scale, far below the millimetre tolerances contacts use).
 
@@ -118,12 +118,12 @@ impl Shape {
         )
     }
 
-    /// The lowest and highest world z of the shape placed at `pose` (exact for every kind).
-    pub(crate) fn z_range(&self, pose: &Isometry3<f64>) -> (f64, f64) {
-        let up = Vector3::z();
-        let centre = pose.translation.vector.z;
+    /// The lowest and highest height of the shape placed at `pose`, measured along the unit
+    /// vector `up` (exact for every kind).
+    pub(crate) fn height_range(&self, pose: &Isometry3<f64>, up: &Vector3<f64>) -> (f64, f64) {
+        let centre = pose.translation.vector.dot(up);
         // Extent of the shape along the local direction that maps to world up.
-        let local_up = pose.rotation.inverse_transform_vector(&up);
+        let local_up = pose.rotation.inverse_transform_vector(up);
         match self {
             Shape::Box { half_extents } => {
                 let e = half_extents.component_mul(&local_up.abs()).sum();
@@ -143,8 +143,8 @@ impl Shape {
                 points
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                        let z = (pose * p).z;
-                        (lo.min(z), hi.max(z))
+                        let h = (pose * p).coords.dot(up);
+                        (lo.min(h), hi.max(h))
                     })
             }
         }

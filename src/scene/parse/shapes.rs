@@ -17,6 +17,8 @@ pub(super) struct Shapes<'d, 'v, 't> {
     /// The `touches` value and its path, when the file has one.
     pub touches: Option<(&'d Value<'t>, JsonPath<'d>)>,
     pub tolerance: f64,
+    /// The scene's up direction, unit length.
+    pub up: nalgebra::Vector3<f64>,
 }
 
 impl<'t> Ctx<'t> {
@@ -75,11 +77,12 @@ impl<'t> Ctx<'t> {
                 Some(Placed::new(
                     d.object.shape.as_ref()?,
                     d.object.pose.as_ref()?,
+                    &shapes.up,
                 ))
             })
             .collect();
         let tolerance = shapes.tolerance;
-        let touching = Touching::find(&placed, tolerance)
+        let touching = Touching::find(&placed, tolerance, shapes.up)
             .map_err(|Overlap(a, b, depth)| self.overlap(shapes, a, b, depth))?;
         let id = |i: usize| declared[i].object.id.as_str();
         for (i, d) in declared.iter().enumerate() {
@@ -94,7 +97,8 @@ impl<'t> Ctx<'t> {
                     id(s),
                     contacts::distance(&placed[i], &placed[s])
                 )),
-                Some(t) => contacts::not_a_support(&placed[s], &placed[i], &t)
+                Some(t) => touching
+                    .not_a_support(&placed[s], &placed[i], &t)
                     .map(|why| format!("`{}` is `on` `{}`, but {why}", id(i), id(s))),
             };
             if let Some(message) = problem {
