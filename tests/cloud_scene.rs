@@ -88,20 +88,24 @@ fn example_clouds_are_regenerated_bit_for_bit() {
     }
 }
 
+/// An example cloud as a scene, its objects with or without their hulls.
+fn example_cloud(stem: &str, shapes: bool) -> Scene {
+    let path = root().join(format!("examples/clouds/{stem}.pcd"));
+    let cloud = read_path(&path, None).unwrap_or_else(|e| panic!("{e}"));
+    let names = LabelNames::from_path(&root().join(format!("examples/clouds/{stem}.labels.json")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = CloudOptions {
+        name: stem.to_string(),
+        shapes,
+        ..CloudOptions::default()
+    };
+    Scene::from_cloud(&cloud, &names, &options).unwrap_or_else(|e| panic!("{e}"))
+}
+
 #[test]
 fn example_clouds_give_their_scenes_touch_graph() {
     for (stem, _, expected) in EXAMPLES {
-        let path = root().join(format!("examples/clouds/{stem}.pcd"));
-        let cloud = read_path(&path, None).unwrap_or_else(|e| panic!("{e}"));
-        let names =
-            LabelNames::from_path(&root().join(format!("examples/clouds/{stem}.labels.json")))
-                .unwrap_or_else(|e| panic!("{e}"));
-        let options = CloudOptions {
-            name: stem.to_string(),
-            ..CloudOptions::default()
-        };
-        let from_cloud =
-            Scene::from_cloud(&cloud, &names, &options).unwrap_or_else(|e| panic!("{e}"));
+        let from_cloud = example_cloud(stem, true);
         assert_eq!(
             relations(&from_cloud),
             relations(&scene(expected)),
@@ -354,4 +358,114 @@ fn without_shapes_the_touch_graph_is_the_same() {
     assert!(with.has_geometry());
     assert!(!graph_only.has_geometry());
     assert_eq!(with.to_dot(), graph_only.to_dot());
+}
+
+/// `scene` written as a scene file and read back: the same touch graph, and the same text when
+/// written again.
+fn assert_round_trip(scene: &Scene, what: &str) -> Scene {
+    let json = scene.to_scene_json();
+    let back = Scene::from_json_str(&json, &format!("{what}.json"))
+        .unwrap_or_else(|e| panic!("{what} does not read back: {e}"));
+    assert_eq!(relations(&back), relations(scene), "{what}");
+    assert_eq!(back.to_dot(), scene.to_dot(), "{what}");
+    assert_eq!(back.has_geometry(), scene.has_geometry(), "{what}");
+    assert_eq!(back.up(), scene.up(), "{what}");
+    // A cloud's hulls may lie closer than its voxels: then the file gets a smaller tolerance,
+    // at which the hulls touch where the voxels did.
+    if scene.has_geometry() {
+        assert!(back.tolerance() <= scene.tolerance(), "{what}");
+    } else {
+        assert_eq!(back.tolerance(), scene.tolerance(), "{what}");
+    }
+    assert_eq!(
+        back.to_scene_json(),
+        json,
+        "{what}: written twice, the same text"
+    );
+    back
+}
+
+#[test]
+fn example_clouds_round_trip_through_scene_files() {
+    for (stem, _, _) in EXAMPLES {
+        let graph_only = example_cloud(stem, false);
+        assert_round_trip(&graph_only, stem);
+        // With their hulls the read-back scene checks every `on` and `touches` against the
+        // shapes, at the cloud's contact distance.
+        let hulls = example_cloud(stem, true);
+        assert_round_trip(&hulls, &format!("{stem} with hulls"));
+    }
+}
+
+#[test]
+fn a_cloud_with_another_up_round_trips_with_its_up() {
+    // The stack of `the_up_axis_decides_who_rests_on_whom`, lying on its side: +y is up.
+    let mut cloud = sampled(&TWO_BOXES.replace("GAP", "0.3"));
+    for p in &mut cloud.points {
+        *p = Point3::new(p.x, p.z, -p.y);
+    }
+    let names = names(r#"{"1": "table", "2": "a", "3": "b"}"#);
+    for shapes in [false, true] {
+        let y_up = CloudOptions {
+            up: Vector3::new(0.0, 2.0, 0.0),
+            shapes,
+            ..CloudOptions::default()
+        };
+        let scene = Scene::from_cloud(&cloud, &names, &y_up).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(scene.up().into_inner(), Vector3::y());
+        assert!(scene.to_scene_json().contains("\"up\": [0, 1, 0],"));
+        let back = assert_round_trip(&scene, &format!("y up, shapes: {shapes}"));
+        let a = back.index("a").expect("known");
+        assert_eq!(back.support_of(a), back.index("table"));
+    }
+}
+
+#[test]
+fn the_two_cubes_cloud_as_a_scene_file() {
+    insta::assert_snapshot!(
+        "two_cubes_scene_json",
+        example_cloud("two_cubes", false).to_scene_json()
+    );
+}
+
+#[test]
+fn a_hull_that_swallows_a_neighbour_is_a_clear_error_when_read_back() {
+    // Two pillars with a cube between them, 3 cm from each: one segment (an arch), so its convex
+    // hull holds the cube it never touches.
+    let mut cloud = sampled(
+        r#"{"name": "s", "objects": [
+        {"id": "table", "shape": {"box": [0.3, 0.3, 0.01]}, "pose": {"position": [0, 0, -0.01]}},
+        {"id": "left", "shape": {"box": [0.02, 0.04, 0.06]}, "pose": {"position": [-0.08, 0, 0.06]}},
+        {"id": "cube", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [0, 0, 0.03]}},
+        {"id": "right", "shape": {"box": [0.02, 0.04, 0.06]}, "pose": {"position": [0.08, 0, 0.06]}}]}"#,
+    );
+    for label in &mut cloud.labels {
+        if *label == 4 {
+            *label = 2;
+        }
+    }
+    let names = names(r#"{"1": "table", "2": "arch", "3": "cube"}"#);
+    let scene = Scene::from_cloud(&cloud, &names, &CloudOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let expected = [
+        ("arch".to_string(), "table".to_string(), "on"),
+        ("cube".to_string(), "table".to_string(), "on"),
+    ];
+    assert_eq!(relations(&scene), expected);
+    let err = Scene::from_json_str(&scene.to_scene_json(), "arch.json")
+        .expect_err("the arch's hull holds the cube")
+        .to_string();
+    assert!(
+        err.starts_with("arch.json:")
+            && err.contains(": the shapes of `arch` and `cube` overlap by "),
+        "{err}"
+    );
+    assert!(err.ends_with(" m at `objects[2].pose`"), "{err}");
+    // Without hulls it reads back as it was.
+    let graph_only = CloudOptions {
+        shapes: false,
+        ..CloudOptions::default()
+    };
+    let scene = Scene::from_cloud(&cloud, &names, &graph_only).unwrap_or_else(|e| panic!("{e}"));
+    assert_round_trip(&scene, "arch without hulls");
 }

@@ -1,9 +1,13 @@
-//! Scene files: the format, the touch graph queries, DOT, and every error with its place.
+//! Scene files: the format, the touch graph queries, DOT, writing scenes back as scene files,
+//! and every error with its place.
+
+mod support;
 
 use std::path::Path;
 
 use nalgebra::Vector3;
 use secc::scene::{Contact, ObjectIndex, Scene, SceneError, generate};
+use support::relations;
 
 fn example(name: &str) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("examples/scenes/{name}.json"));
@@ -437,4 +441,104 @@ fn up_errors_name_their_place() {
         Scene::from_json_str(r#"{"name": "s", "up": [0, 0, 0], "objects": []}"#, "s.json"),
         Err(SceneError::ZeroDirection { .. })
     ));
+}
+
+/// The stems of `examples/scenes/*.json`, sorted.
+fn example_names() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("examples/scenes")
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().into_string().ok()?;
+            name.strip_suffix(".json").map(str::to_string)
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn example_scenes_round_trip_through_scene_json() {
+    let names = example_names();
+    assert!(names.len() >= 8, "{names:?}");
+    for name in names {
+        let scene = example(&name);
+        let json = scene.to_scene_json();
+        let back = Scene::from_json_str(&json, "back.json")
+            .unwrap_or_else(|e| panic!("{name} does not read back: {e}\n{json}"));
+        assert_eq!(relations(&back), relations(&scene), "{name}");
+        // DOT shows ids, display names and attributes too.
+        assert_eq!(back.to_dot(), scene.to_dot(), "{name}");
+        assert_eq!(back.has_geometry(), scene.has_geometry(), "{name}");
+        assert_eq!(
+            (back.up(), back.tolerance()),
+            (scene.up(), scene.tolerance()),
+            "{name}"
+        );
+        assert_eq!(
+            back.to_scene_json(),
+            json,
+            "{name}: written twice, the same text"
+        );
+    }
+}
+
+#[test]
+fn scene_json_of_a_scene_with_every_kind_of_shape() {
+    let scene = example("scene3_shapes");
+    insta::assert_snapshot!("scene_json_scene3_shapes", scene.to_scene_json());
+    // Positions and orientations survive to a micrometre.
+    let back = Scene::from_json_str(&scene.to_scene_json(), "back.json").expect("reads back");
+    for o in scene.indices() {
+        let ((shape, pose), (shape_back, pose_back)) = (
+            scene.geometry(o).expect("shaped"),
+            back.geometry(o).expect("shaped"),
+        );
+        assert_eq!(
+            std::mem::discriminant(shape),
+            std::mem::discriminant(shape_back)
+        );
+        let moved = (pose.translation.vector - pose_back.translation.vector).norm();
+        let turned = pose.rotation.angle_to(&pose_back.rotation);
+        assert!(
+            moved < 1e-6 && turned < 1e-5,
+            "{}: {moved} m, {turned} rad",
+            scene.id(o)
+        );
+    }
+}
+
+#[test]
+fn scene_json_writes_names_attributes_and_contacts_exactly() {
+    let scene = Scene::from_json_str(
+        r#"{"name": "q\"uote", "objects": [
+            {"id": "t"},
+            {"id": "b", "name": "say \"hi\"\\\n\u0001 ü", "on": "t", "attributes": ["x", "y"]},
+            {"id": "a", "name": "a", "on": "t", "attributes": []}],
+            "touches": [["b", "a"]]}"#,
+        "q.json",
+    )
+    .expect("valid");
+    let json = scene.to_scene_json();
+    assert_eq!(
+        json,
+        r#"{
+  "name": "q\"uote",
+  "up": [0, 0, 1],
+  "tolerance": 0.005,
+  "objects": [
+    {"id": "t"},
+    {"id": "b", "name": "say \"hi\"\\\n\u0001 ü", "on": "t", "attributes": ["x", "y"]},
+    {"id": "a", "on": "t", "attributes": []}
+  ],
+  "touches": [
+    ["a", "b"]
+  ]
+}
+"#
+    );
+    let back = Scene::from_json_str(&json, "back.json").expect("reads back");
+    assert_eq!(back.objects()[1].name, scene.objects()[1].name);
+    assert_eq!(back.objects()[2].has("x"), Some(false));
+    assert_eq!(relations(&back), relations(&scene));
 }

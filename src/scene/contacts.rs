@@ -114,6 +114,26 @@ fn signed_distance(a: &Placed, b: &Placed, shift: Vector3<f32>, prediction: f32)
     }
 }
 
+/// The signed distance (negative: they interpenetrate by that much) of every pair of `placed`
+/// at most `within` apart, `(a, b)` with `a < b`, ascending: the pairs [`Touching::find`] sees
+/// at a tolerance of `within`.
+pub(crate) fn pairs_within(placed: &[Placed], within: f64) -> Vec<((usize, usize), f64)> {
+    let mut pairs = Vec::new();
+    for a in 0..placed.len() {
+        for b in a + 1..placed.len() {
+            if !aabbs_within(&placed[a].aabb, &placed[b].aabb, within) {
+                continue;
+            }
+            if let Some(d) =
+                signed_distance(&placed[a], &placed[b], Vector3::zeros(), within as f32)
+            {
+                pairs.push(((a, b), d));
+            }
+        }
+    }
+    pairs
+}
+
 /// The distance between two placed shapes (0 when they interpenetrate).
 pub(crate) fn distance(a: &Placed, b: &Placed) -> f64 {
     query::distance(&a.pose, a.shape.as_ref(), &b.pose, b.shape.as_ref())

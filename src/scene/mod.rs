@@ -18,6 +18,7 @@ mod graph;
 mod parse;
 mod sample;
 mod shape;
+mod write;
 
 use std::path::Path;
 
@@ -275,6 +276,15 @@ impl Scene {
     /// as plain edges, all sorted (see `docs/scenes.md`).
     pub fn to_dot(&self) -> String {
         dot::to_dot(self)
+    }
+
+    /// The scene as a scene file, which [`Scene::from_json_str`] reads back into the same touch
+    /// graph: `name`, `up`, `tolerance`, every object (in scene order) with its `on`, its
+    /// `attributes` when listed and its `shape` and `pose` when it has geometry, and every side
+    /// contact in `touches`. Deterministic: fixed field order, sorted contacts, numbers rounded to
+    /// a micrometre, 2-space indent (see `docs/scenes.md`).
+    pub fn to_scene_json(&self) -> String {
+        write::to_scene_json(self)
     }
 }
 
