@@ -277,6 +277,62 @@ fn graph_prints_dot_with_support_arrows() {
     assert!(dot.contains("\"apple\" -- \"yellow_pedestal\";"), "{dot}");
 }
 
+#[test]
+fn graph_json_of_a_cloud_is_a_scene_file_afford_reads() {
+    let cloud = [
+        "examples/clouds/scene2.pcd",
+        "--labels",
+        "examples/clouds/scene2.labels.json",
+    ];
+    let dir = std::env::temp_dir().join(format!("secc-graph-json-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dot = secc(&[&["graph"][..], &cloud[..]].concat());
+    assert_eq!(code(&dot), 0, "{}", String::from_utf8_lossy(&dot.stderr));
+    let query = [
+        "--main",
+        "apple",
+        "--primary",
+        "yellow_pedestal",
+        "--secondary",
+        "blue_plate",
+        "--format",
+        "json",
+    ];
+    let from_cloud = secc(&[&["afford"][..], &cloud[..], &query[..]].concat());
+    assert_eq!(code(&from_cloud), 0);
+    for extra in [&[][..], &["--shapes"][..]] {
+        let json = secc(&[&["graph"][..], &cloud[..], &["--format", "json"][..], extra].concat());
+        assert_eq!(code(&json), 0, "{}", String::from_utf8_lossy(&json.stderr));
+        let text = String::from_utf8_lossy(&json.stdout).to_string();
+        assert!(text.starts_with("{\n  \"name\": \"scene2\",\n"), "{text}");
+        assert_eq!(text.contains("\"hull\""), !extra.is_empty(), "{extra:?}");
+        let file = dir.join(format!("scene2{}.json", extra.concat()));
+        std::fs::write(&file, &text).expect("write the scene file");
+        let file = file.display().to_string();
+        let again = secc(&["graph", &file]);
+        assert_eq!(
+            code(&again),
+            0,
+            "{}",
+            String::from_utf8_lossy(&again.stderr)
+        );
+        assert_eq!(
+            again.stdout, dot.stdout,
+            "{extra:?}: the same touch graph as DOT"
+        );
+        let from_file = secc(&[&["afford", &file][..], &query[..]].concat());
+        assert_eq!(
+            code(&from_file),
+            0,
+            "{}",
+            String::from_utf8_lossy(&from_file.stderr)
+        );
+        assert_eq!(verdicts(&from_file), verdicts(&from_cloud), "{extra:?}");
+    }
+    let bad = secc(&["graph", "examples/scenes/scene2.json", "--format", "svg"]);
+    assert_eq!(code(&bad), 2);
+}
+
 /// A labelled PCD of the paper's Fig. 6: two 6 cm cubes 1 cm apart on a table, in a temp dir.
 fn fig6_cloud() -> (std::path::PathBuf, std::path::PathBuf) {
     use nalgebra::{Point3, Vector3};

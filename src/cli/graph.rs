@@ -1,4 +1,5 @@
-//! `secc graph SCENE`: the touch graph as DOT.
+//! `secc graph SCENE`: the touch graph as DOT, or the scene as a scene file (JSON) that can be
+//! saved, edited and read again.
 
 use super::{Exit, input};
 use std::path::PathBuf;
@@ -8,16 +9,37 @@ use std::path::PathBuf;
 pub struct Args {
     /// A scene file, or a labelled point cloud (`.pcd`, `.ply`).
     pub scene: PathBuf,
+    /// What to print.
+    #[arg(long, value_enum, default_value_t = Format::Dot)]
+    pub format: Format,
+    /// With `--format json`, give a cloud's objects the convex hulls of their voxels as shapes
+    /// (a scene file keeps the shapes it has).
+    #[arg(long)]
+    pub shapes: bool,
     /// Point-cloud options.
     #[command(flatten)]
     pub cloud: input::CloudArgs,
 }
 
+/// Output formats of `secc graph`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Graphviz DOT: supports as bold arrows, side contacts as plain edges.
+    Dot,
+    /// A scene file (`docs/scenes.md`) with every support and side contact spelt out.
+    Json,
+}
+
 /// Runs `secc graph`.
 pub fn run(args: &Args) -> Exit {
-    match input::scene(&args.scene, &args.cloud) {
+    // DOT shows no shapes, so hulls are computed only for JSON.
+    let shapes = args.shapes && args.format == Format::Json;
+    match input::scene_with(&args.scene, &args.cloud, shapes) {
         Ok(scene) => {
-            print!("{}", scene.to_dot());
+            match args.format {
+                Format::Dot => print!("{}", scene.to_dot()),
+                Format::Json => print!("{}", scene.to_scene_json()),
+            }
             Exit::Success
         }
         Err(exit) => exit,

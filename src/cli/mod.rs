@@ -47,7 +47,7 @@ pub enum Command {
     Compile(compile::Args),
     /// What the robot can do with an object in a scene, and why not.
     Afford(afford::Args),
-    /// The touch graph of a scene, as DOT.
+    /// The touch graph of a scene, as DOT or as a scene file (JSON).
     Graph(graph::Args),
     /// Free and blocked directions around an object (geometric reasoning on points).
     Reason(reason::Args),
