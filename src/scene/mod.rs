@@ -19,10 +19,11 @@ mod graph;
 mod parse;
 mod sample;
 mod shape;
+mod write;
 
 use std::path::Path;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Unit, Vector3};
 
 use parse::Parts;
 
@@ -79,8 +80,8 @@ pub struct Object {
     pub attributes: Option<Vec<Attribute>>,
     /// Its shape in its own frame, if the scene gives geometry.
     pub shape: Option<Shape>,
-    /// Where it is: the transform from its frame to the scene's (metres, +z up); given with
-    /// `shape`.
+    /// Where it is: the transform from its frame to the scene's (metres, up along
+    /// [`Scene::up`]); given with `shape`.
     pub pose: Option<Isometry3<f64>>,
     /// Where its `{` was written (0:0 for an object made from a cloud segment).
     pub at: Location,
@@ -107,6 +108,8 @@ pub struct Scene {
     graph: TouchGraph,
     /// Distance (metres) under which shapes touch.
     tolerance: f64,
+    /// The up direction of the scene's frame, unit length.
+    up: Vector3<f64>,
 }
 
 impl Scene {
@@ -157,6 +160,7 @@ impl Scene {
             graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
             name: parts.name,
             tolerance: parts.tolerance,
+            up: parts.up,
             file: file_name.to_string(),
             objects: parts.objects,
         }
@@ -250,6 +254,13 @@ impl Scene {
         self.tolerance
     }
 
+    /// The up direction of the scene's frame: the file's `up` (normalised), the cloud's
+    /// [`CloudOptions::up`], else +z. Supports lie below what they hold along it.
+    pub fn up(&self) -> Unit<Vector3<f64>> {
+        // Stored normalised by the parser and by `from_cloud`.
+        Unit::new_unchecked(self.up)
+    }
+
     /// Surface points of every shaped object, labelled with the object's index + 1 (label 0 is
     /// left for "unsegmented"): one random point per surface cell of about `spacing` × `spacing`
     /// metres (stratified sampling), drawn from `seed`. Same scene, spacing and seed: the same
@@ -277,6 +288,15 @@ impl Scene {
     /// as plain edges, all sorted (see `docs/scenes.md`).
     pub fn to_dot(&self) -> String {
         dot::to_dot(self)
+    }
+
+    /// The scene as a scene file, which [`Scene::from_json_str`] reads back into the same touch
+    /// graph: `name`, `up`, `tolerance`, every object (in scene order) with its `on`, its
+    /// `attributes` when listed and its `shape` and `pose` when it has geometry, and every side
+    /// contact in `touches`. Deterministic: fixed field order, sorted contacts, numbers rounded to
+    /// a micrometre, 2-space indent (see `docs/scenes.md`).
+    pub fn to_scene_json(&self) -> String {
+        write::to_scene_json(self)
     }
 }
 
