@@ -1,7 +1,7 @@
 //! Ground truth for the geometric reasoner: synthetic scenes whose free and blocked directions
 //! are known, plus the exactness, determinism and edge-case guarantees of the API.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point3, Rotation3, Vector3};
 use secc::geometry::synth::{Sampling, Shape, sample};
 use secc::geometry::{
     NeighbourReasoning, ReasonerConfig, Reasoning, histogram, histogram_naive, kmeans, reason,
@@ -114,11 +114,11 @@ fn cube_with_another_on_top() {
     assert!(n.is_free(&-Vector3::z()));
 }
 
-/// The main cube in a pit: four walls 5 mm away and the table 5 mm below.
-fn boxed_in(noise: f64) -> Reasoning {
+/// The main cube in a pit: four walls 5 mm away and the table 5 mm below (main, others).
+fn boxed_in_clouds(noise: f64) -> (Cloud, Vec<Cloud>) {
     let a = noisy_cube([0.0, 0.0, 0.03], [0.03; 3], 7, noise);
     let gap = 0.005;
-    let walls = [
+    let walls = vec![
         noisy_cube([0.03 + gap + 0.02, 0.0, 0.04], [0.02, 0.06, 0.04], 8, noise),
         noisy_cube(
             [-0.03 - gap - 0.02, 0.0, 0.04],
@@ -140,17 +140,39 @@ fn boxed_in(noise: f64) -> Reasoning {
         ),
         noisy_cube([0.0, 0.0, -0.005 - gap], [0.15, 0.15, 0.005], 12, noise),
     ];
+    (a, walls)
+}
+
+fn boxed_in(noise: f64) -> Reasoning {
+    let (a, walls) = boxed_in_clouds(noise);
     let others: Vec<&[Point3<f64>]> = walls.iter().map(|w| w.as_slice()).collect();
     run(&a, &others)
 }
 
+/// From the table's frame to that of a Kinect tilted 40° below the horizontal (+z depth, +y
+/// down): up becomes (0, −cos 40°, −sin 40°) = (0, −0.77, −0.64).
+fn camera_tilt() -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::x_axis(), 130f64.to_radians())
+}
+
+fn turned(rotation: &Rotation3<f64>, cloud: &[Point3<f64>]) -> Cloud {
+    cloud.iter().map(|p| rotation * p).collect()
+}
+
 fn assert_only_up_is_free(r: &Reasoning) {
+    assert_only_up_is_free_in(r, &Rotation3::identity());
+}
+
+/// [`assert_only_up_is_free`] for a scene turned by `rotation`: the free cap is around the
+/// turned +z, the turned sides and bottom are blocked.
+fn assert_only_up_is_free_in(r: &Reasoning, rotation: &Rotation3<f64>) {
     for n in &r.neighbours {
         eprintln!("{}", describe(n));
     }
     assert_eq!(r.neighbours.len(), 5);
-    let best = r.best_free(&Vector3::z()).unwrap();
-    assert!(angle_deg(&best, &Vector3::z()) < 10.0, "{best:?}");
+    let up = rotation * Vector3::z();
+    let best = r.best_free(&up).unwrap();
+    assert!(angle_deg(&best, &up) < 10.0, "{best:?}");
     for side in [
         Vector3::x(),
         -Vector3::x(),
@@ -158,6 +180,7 @@ fn assert_only_up_is_free(r: &Reasoning) {
         -Vector3::y(),
         -Vector3::z(),
     ] {
+        let side = rotation * side;
         assert!(!r.is_free(&side), "{side:?} should be blocked");
     }
     // Only a cap of at most 10° around "up" remains: 1 - cos 10° over 2 = 0.76 % of the sphere.
@@ -174,6 +197,31 @@ fn boxed_in_with_kinect_like_noise() {
     // 3 mm: a Kinect at about 1.5 m. The normals scatter; merged clusters still do not tilt
     // far enough to close the cap above the cube.
     assert_only_up_is_free(&boxed_in(0.003));
+}
+
+#[test]
+fn a_boxed_in_cube_seen_by_a_tilted_camera_is_free_only_along_the_tilted_up() {
+    // The reasoner has no preferred axis: in the camera's frame the same pit gives the same cap,
+    // around the camera-frame up, up to voxel quantisation (the grid does not turn with it).
+    let (a, walls) = boxed_in_clouds(0.001);
+    let camera = camera_tilt();
+    let up = camera * Vector3::z();
+    assert!(
+        (up - Vector3::new(0.0, -0.766, -0.643)).norm() < 1e-3,
+        "{up:?}"
+    );
+    let a = turned(&camera, &a);
+    let walls: Vec<Cloud> = walls.iter().map(|w| turned(&camera, w)).collect();
+    let others: Vec<&[Point3<f64>]> = walls.iter().map(|w| w.as_slice()).collect();
+    let tilted = run(&a, &others);
+    assert_only_up_is_free_in(&tilted, &camera);
+    let upright = boxed_in(0.001);
+    let off_upright = angle_deg(&upright.best_free(&Vector3::z()).unwrap(), &Vector3::z());
+    let off_tilted = angle_deg(&tilted.best_free(&up).unwrap(), &up);
+    assert!(
+        (off_tilted - off_upright).abs() < 3.0,
+        "upright {off_upright:.2}°, tilted {off_tilted:.2}°"
+    );
 }
 
 #[test]
