@@ -69,6 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let reasoning = reason(&main, &slices, &ReasonerConfig::default())?;
     let named: Vec<(&str, &[Point3<f64>])> =
         others.iter().map(|(n, p)| (*n, p.as_slice())).collect();
-    std::fs::write(out, render_svg(&main, &named, &reasoning, main_name))?;
+    let up = Vector3::z();
+    std::fs::write(out, render_svg(&main, &named, &reasoning, main_name, &up))?;
     Ok(())
 }

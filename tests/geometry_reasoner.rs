@@ -2,6 +2,7 @@
 //! are known, plus the exactness, determinism and edge-case guarantees of the API.
 
 use nalgebra::{Point3, Rotation3, Vector3};
+use secc::geometry::svg::UpFrame;
 use secc::geometry::synth::{Sampling, Shape, sample};
 use secc::geometry::{
     NeighbourReasoning, ReasonerConfig, Reasoning, histogram, histogram_naive, kmeans, reason,
@@ -305,8 +306,8 @@ fn runs_are_identical_including_svg_bytes() {
     // On the table, the far side and "up" stay free: the table blocks only downwards.
     assert!(first.is_free(&-Vector3::x()) && first.is_free(&Vector3::z()));
     assert!(!first.is_free(&-Vector3::z()) && !first.is_free(&Vector3::x()));
-    let svg1 = render_svg(&a, &named, &first, "green cube");
-    let svg2 = render_svg(&a, &named, &second, "green cube");
+    let svg1 = render_svg(&a, &named, &first, "green cube", &Vector3::z());
+    let svg2 = render_svg(&a, &named, &second, "green cube", &Vector3::z());
     assert_eq!(svg1, svg2);
     assert!(svg1.starts_with("<svg") && svg1.trim_end().ends_with("</svg>"));
     assert!(svg1.contains("blue cube") && svg1.contains("table") && svg1.contains("green cube"));
@@ -314,6 +315,159 @@ fn runs_are_identical_including_svg_bytes() {
     let a2 = cube([0.0, 0.0, 0.03], [0.03; 3], 31);
     let again = run(&a2, &others);
     assert!(again.is_free(&Vector3::z()) && !again.is_free(&Vector3::x()));
+}
+
+#[test]
+fn the_svg_for_up_z_does_not_depend_on_its_length() {
+    let (a, b, table) = fig6_scene();
+    let named = [("blue cube", b.as_slice()), ("table", table.as_slice())];
+    let r = run(&a, &[&b, &table]);
+    let svg = render_svg(&a, &named, &r, "green cube", &Vector3::z());
+    assert_eq!(
+        svg,
+        render_svg(&a, &named, &r, "green cube", &Vector3::new(0.0, 0.0, 2.0))
+    );
+    // No direction at all: drawn as for +z rather than failing.
+    assert_eq!(
+        svg,
+        render_svg(&a, &named, &r, "green cube", &Vector3::zeros())
+    );
+    assert!(svg.contains("top (x right, y up)") && svg.contains("front (x right, z up)"));
+    assert!(
+        !svg.contains(">up ("),
+        "+z is named in the titles, not the legend"
+    );
+}
+
+/// The dots of each object group in each panel, in drawing order: `(name, [(x, y)])`.
+fn dot_groups(svg: &str) -> Vec<(String, Vec<(f64, f64)>)> {
+    let attribute = |line: &str, key: &str| -> f64 {
+        let start = line.find(&format!(" {key}=\"")).expect(key) + key.len() + 3;
+        let end = start + line[start..].find('"').expect("closing quote");
+        line[start..end].parse().expect("a number")
+    };
+    let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut inside = false;
+    for line in svg.lines() {
+        if let Some(rest) = line.strip_prefix("<g fill=") {
+            let name = rest
+                .split("<title>")
+                .nth(1)
+                .and_then(|t| t.split('<').next());
+            groups.push((name.expect("a title").to_string(), Vec::new()));
+            inside = true;
+        } else if line == "</g>" {
+            inside = false;
+        } else if inside && line.starts_with("<circle") {
+            let dot = (attribute(line, "cx"), attribute(line, "cy"));
+            groups.last_mut().expect("a group").1.push(dot);
+        }
+    }
+    groups
+}
+
+fn mean_y(dots: &[(f64, f64)]) -> f64 {
+    dots.iter().map(|d| d.1).sum::<f64>() / dots.len() as f64
+}
+
+/// The green arrow's start and end, pixels, when it is drawn as a line in one panel only (the
+/// other looks along it and shows a ring).
+fn only_free_arrow(svg: &str) -> (f64, f64, f64, f64) {
+    let lines: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.starts_with("<line") && l.contains("head-free"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    let line = lines[0];
+    let number = |key: &str| -> f64 {
+        let start = line.find(&format!(" {key}=\"")).expect(key) + key.len() + 3;
+        let end = start + line[start..].find('"').expect("closing quote");
+        line[start..end].parse().expect("a number")
+    };
+    (number("x1"), number("y1"), number("x2"), number("y2"))
+}
+
+#[test]
+fn a_tilted_scene_is_drawn_upright_in_its_up_frame() {
+    let (a, b, table) = fig6_scene();
+    let camera = camera_tilt();
+    let (a, b, table) = (
+        turned(&camera, &a),
+        turned(&camera, &b),
+        turned(&camera, &table),
+    );
+    let up = camera * Vector3::z();
+    let r = run(&a, &[&b, &table]);
+    let best = r.best_free(&up).unwrap();
+    assert!(angle_deg(&best, &up) < 1e-6, "{best:?}");
+    let named = [("blue cube", b.as_slice()), ("table", table.as_slice())];
+    let svg = render_svg(&a, &named, &r, "green cube", &up);
+    assert!(
+        svg.contains("top (looking along \u{2212}up)"),
+        "{}",
+        &svg[..2000]
+    );
+    assert!(svg.contains("front (up is up the page)"));
+    assert!(svg.contains(">up (0.000, -0.766, -0.643), right (1.000, 0.000, 0.000)"));
+    // Others first, then the main, in each panel: the front panel's groups are the last three.
+    let groups = dot_groups(&svg);
+    assert_eq!(groups.len(), 6);
+    let front = &groups[3..];
+    let dots = |name: &str| &front.iter().find(|g| g.0 == name).expect(name).1;
+    let (cube, support) = (dots("green cube"), dots("table"));
+    // Pixel y grows down the page: the cube sits above the table. About 1 px a millimetre, so
+    // the 1 mm noise blurs the contact by a few pixels: nearly all, not all, of the cube's dots
+    // are above the middle of the 1 cm table.
+    assert!(mean_y(cube) + 20.0 < mean_y(support));
+    let above = cube.iter().filter(|d| d.1 < mean_y(support)).count();
+    assert!(
+        above as f64 > 0.95 * cube.len() as f64,
+        "{above} of {}",
+        cube.len()
+    );
+    // The best free direction (up) is a ring in the top view, which looks along it, and goes
+    // straight up the page in the front view.
+    assert!(svg.contains(r##"fill="none" stroke="#2ca02c""##));
+    let (x1, y1, x2, y2) = only_free_arrow(&svg);
+    assert!(
+        y1 - y2 > 100.0 && (x2 - x1).abs() < 1.0,
+        "{x1} {y1} {x2} {y2}"
+    );
+    // Drawn with +z instead, the camera frame's x–z view has the cube below the table.
+    let wrong = dot_groups(&render_svg(&a, &named, &r, "green cube", &Vector3::z()));
+    let dots = |name: &str| &wrong[3..].iter().find(|g| g.0 == name).expect(name).1;
+    assert!(mean_y(dots("green cube")) > mean_y(dots("table")));
+}
+
+#[test]
+fn the_up_frame_is_right_handed_and_keeps_x_to_the_right() {
+    let frame = UpFrame::new(&Vector3::z());
+    assert_eq!(
+        (frame.right, frame.forward, frame.up),
+        (Vector3::x(), Vector3::y(), Vector3::z())
+    );
+    // A camera looking level: up is −y, forward is the depth +z.
+    let frame = UpFrame::new(&-Vector3::y());
+    assert!((frame.right - Vector3::x()).norm() < 1e-12);
+    assert!((frame.forward - Vector3::z()).norm() < 1e-12);
+    let kinect = Vector3::new(0.016, -0.838, -0.546);
+    for up in [
+        kinect,
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::new(1.0, 0.1, 0.0),
+        Vector3::new(0.3, -2.0, 0.7),
+    ] {
+        let f = UpFrame::new(&up);
+        assert!(angle_deg(&f.up, &up) < 1e-9);
+        for (u, v) in [(f.right, f.forward), (f.forward, f.up), (f.up, f.right)] {
+            assert!(u.dot(&v).abs() < 1e-12 && (u.norm() - 1.0).abs() < 1e-12);
+        }
+        assert!((f.right.cross(&f.forward) - f.up).norm() < 1e-12, "{up:?}");
+    }
+    // x is kept as "right" while it is more than 10° from up, y takes over nearer than that.
+    assert!(UpFrame::new(&kinect).right.x > 0.99);
+    assert!(UpFrame::new(&Vector3::new(1.0, 0.1, 0.0)).right.y > 0.99);
 }
 
 #[test]
@@ -366,7 +520,7 @@ fn empty_inputs_give_empty_results() {
     let r = reason(&a, &[&[]], &config).unwrap();
     assert!(r.neighbours.is_empty());
     assert!(voxel_downsample(&[], 0.01).unwrap().is_empty());
-    let svg = render_svg(&[], &[], &r, "nothing");
+    let svg = render_svg(&[], &[], &r, "nothing", &Vector3::z());
     assert!(svg.contains("no points"));
     assert!(!r.is_free(&Vector3::zeros()));
 }

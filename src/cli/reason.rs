@@ -90,7 +90,7 @@ pub fn run(args: &Args) -> Exit {
         }
     };
     if let Some(path) = &args.svg {
-        let svg = render_svg(main, &others, &reasoning, &args.main);
+        let svg = render_svg(main, &others, &reasoning, &args.main, &UP);
         if let Err(e) = std::fs::write(path, svg) {
             eprintln!("error: cannot write `{}`: {e}", path.display());
             return Exit::Usage;

@@ -1,7 +1,9 @@
 //! A picture of the reasoning, like the paper's Figs. 6 and 8–11: the objects' points seen from
-//! the top (x–y) and the front (x–z), red arrows for the blocked cluster directions (length ∝
-//! weight, the heaviest cluster at full length) and a green arrow for the free direction closest to "up". Deterministic text: fixed
-//! float formatting, objects in input order.
+//! the top and the front of the *up frame* (right, forward, up; see [`UpFrame`]), red arrows for
+//! the blocked cluster directions (length ∝ weight, the heaviest cluster at full length) and a
+//! green arrow for the free direction closest to up. With up = +z the frame is (x, y, z): the top
+//! view is x–y and the front view x–z. Deterministic text: fixed float formatting, objects in
+//! input order.
 
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -27,41 +29,105 @@ const PALETTE: [&str; 7] = [
 const BLOCKED: &str = "#d62728";
 const FREE: &str = "#2ca02c";
 
-/// Which coordinates a panel shows.
+/// An orthonormal, right-handed frame whose third axis is up: the picture's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UpFrame {
+    /// The cloud's +x projected onto the plane perpendicular to up (+y, then +z, when +x is
+    /// within 10° of ±up): to the right in both views.
+    pub right: Vector3<f64>,
+    /// `up × right`: up the page in the top view, away from the viewer in the front view.
+    pub forward: Vector3<f64>,
+    /// The up direction, normalised.
+    pub up: Vector3<f64>,
+}
+
+impl UpFrame {
+    /// The frame for `up` (any length); an `up` that is no direction (zero, not finite) is
+    /// taken as +z. With up = +z (or any positive multiple) the frame is exactly (x, y, z).
+    pub fn new(up: &Vector3<f64>) -> Self {
+        let up = up
+            .try_normalize(1e-12)
+            .filter(|u| u.iter().all(|c| c.is_finite()))
+            .unwrap_or_else(Vector3::z);
+        let within_10_deg = 10f64.to_radians().cos();
+        // A unit `up` is within 10° of at most one axis, so +y or +z always qualifies.
+        let seed = [Vector3::x(), Vector3::y(), Vector3::z()]
+            .into_iter()
+            .find(|a| a.dot(&up).abs() < within_10_deg)
+            .unwrap_or_else(Vector3::x);
+        let right = (seed - up * seed.dot(&up)).normalize();
+        let forward = up.cross(&right).normalize();
+        Self { right, forward, up }
+    }
+
+    /// `p` in this frame's coordinates (right, forward, up).
+    pub fn coordinates(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(self.right.dot(p), self.forward.dot(p), self.up.dot(p))
+    }
+
+    /// Whether every axis of the frame is a coordinate axis (`x`, `−y`, ...), so the panel
+    /// titles can name them.
+    fn axis_names(&self) -> Option<[String; 3]> {
+        Some([
+            axis_name(&self.right)?,
+            axis_name(&self.forward)?,
+            axis_name(&self.up)?,
+        ])
+    }
+}
+
+/// `x`, `−y`, ... for a unit vector along a coordinate axis.
+fn axis_name(v: &Vector3<f64>) -> Option<String> {
+    let i = v.iamax();
+    if (v[i].abs() - 1.0).abs() > 1e-9 {
+        return None;
+    }
+    let sign = if v[i] < 0.0 { "\u{2212}" } else { "" };
+    Some(format!("{sign}{}", ["x", "y", "z"][i]))
+}
+
+/// Which coordinates of the up frame a panel shows.
 #[derive(Clone, Copy)]
 enum View {
-    /// Looking down: x to the right, y up the page.
+    /// Looking down along −up: right to the right, forward up the page.
     Top,
-    /// Looking along +y: x to the right, z up the page.
+    /// Looking along +forward: right to the right, up up the page.
     Front,
 }
 
 impl View {
+    /// The panel's (horizontal, vertical) from up-frame coordinates.
     fn pick(self, v: &Vector3<f64>) -> (f64, f64) {
         match self {
             View::Top => (v.x, v.y),
             View::Front => (v.x, v.z),
         }
     }
-    fn title(self) -> &'static str {
-        match self {
-            View::Top => "top (x right, y up)",
-            View::Front => "front (x right, z up)",
+    /// Names the axes when they are coordinate axes (`top (x right, y up)` for up = +z), else
+    /// says how the panel looks at the scene.
+    fn title(self, frame: &UpFrame) -> String {
+        match (self, frame.axis_names()) {
+            (View::Top, Some([r, f, _])) => format!("top ({r} right, {f} up)"),
+            (View::Front, Some([r, _, u])) => format!("front ({r} right, {u} up)"),
+            (View::Top, None) => "top (looking along \u{2212}up)".to_owned(),
+            (View::Front, None) => "front (up is up the page)".to_owned(),
         }
     }
 }
 
 /// Maps scene coordinates of one view to pixels of one panel.
-struct Frame {
+struct Frame<'a> {
     left: f64,
     lo: (f64, f64),
     scale: f64,
     view: View,
+    axes: &'a UpFrame,
 }
 
-impl Frame {
+impl Frame<'_> {
+    /// Pixels of a point or vector given in the cloud's coordinates.
     fn px(&self, p: &Vector3<f64>) -> (f64, f64) {
-        let (u, v) = self.view.pick(p);
+        let (u, v) = self.view.pick(&self.axes.coordinates(p));
         (
             self.left + (u - self.lo.0) * self.scale,
             MARGIN + PANEL - (v - self.lo.1) * self.scale,
@@ -70,13 +136,16 @@ impl Frame {
 }
 
 /// The SVG document for `reasoning` about `main` among `others` (names and points, in the same
-/// order as given to [`super::reason`]).
+/// order as given to [`super::reason`]), drawn in the [`UpFrame`] of `up` (any length; one that
+/// is no direction is taken as +z); the green arrow is `reasoning.best_free(up)`.
 pub fn render_svg(
     main: &[Point3<f64>],
     others: &[(&str, &[Point3<f64>])],
     reasoning: &Reasoning,
     main_name: &str,
+    up: &Vector3<f64>,
 ) -> String {
+    let axes = UpFrame::new(up);
     let objects: Vec<(&str, &[Point3<f64>], &str)> =
         std::iter::once((main_name, main, MAIN_COLOUR))
             .chain(
@@ -89,13 +158,17 @@ pub fn render_svg(
     let finite = |p: &&Point3<f64>| p.coords.iter().all(|c| c.is_finite());
     let mut lo = Vector3::repeat(f64::INFINITY);
     let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    // Bounds in up-frame coordinates, so the panels frame the objects whatever the tilt.
     for (_, pts, _) in &objects {
         for p in pts.iter().filter(finite) {
-            lo = lo.inf(&p.coords);
-            hi = hi.sup(&p.coords);
+            let q = axes.coordinates(&p.coords);
+            lo = lo.inf(&q);
+            hi = hi.sup(&q);
         }
     }
-    let legend_lines = objects.len() + 2 * reasoning.neighbours.len() + 2;
+    // An up that is no axis gets a legend line (an axis is named in the panel titles).
+    let up_line = axes.axis_names().is_none();
+    let legend_lines = objects.len() + 2 * reasoning.neighbours.len() + 2 + usize::from(up_line);
     let width = 2.0 * PANEL + 3.0 * MARGIN;
     let height = PANEL + 2.0 * MARGIN + LINE * legend_lines as f64;
     let mut s = String::new();
@@ -118,9 +191,11 @@ pub fn render_svg(
     }
     let extent = (hi - lo).max().max(1e-3);
     let centre = (lo + hi) / 2.0;
-    let main_centre = centroid(main).unwrap_or(centre);
+    // `centre` is in up-frame coordinates, `main_centre` in the cloud's (like the arrows).
+    let main_centre = centroid(main)
+        .unwrap_or_else(|| axes.right * centre.x + axes.forward * centre.y + axes.up * centre.z);
     let arrow_length = 0.3 * extent;
-    let best = reasoning.best_free(&Vector3::z());
+    let best = reasoning.best_free(&axes.up);
     // The heaviest cluster gets the full length, so light scenes are still readable.
     let heaviest = reasoning
         .neighbours
@@ -135,6 +210,7 @@ pub fn render_svg(
             lo: (cu - extent / 2.0, cv - extent / 2.0),
             scale: PANEL / extent,
             view,
+            axes: &axes,
         };
         let _ = writeln!(
             s,
@@ -144,7 +220,7 @@ pub fn render_svg(
             s,
             r#"<text x="{left:.1}" y="{:.1}">{}</text>"#,
             MARGIN - 8.0,
-            view.title()
+            view.title(&axes)
         );
         scale_bar(&mut s, &frame, extent);
         // Others first, the main last, so the main is drawn on top.
@@ -231,6 +307,17 @@ pub fn render_svg(
             y + LINE,
         );
         y += 2.0 * LINE;
+    }
+    if up_line {
+        let v = |v: &Vector3<f64>| format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z);
+        let _ = writeln!(
+            s,
+            r#"<text x="{MARGIN:.1}" y="{y:.1}">up {}, right {}, forward {}</text>"#,
+            v(&axes.up),
+            v(&axes.right),
+            v(&axes.forward)
+        );
+        y += LINE;
     }
     let free = match best {
         Some(b) => format!(
