@@ -367,6 +367,65 @@ fn reason_on_a_cloud_finds_the_blocked_side() {
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("did you mean `green_cube`?"));
 }
 
+fn reason_json(args: &[&str]) -> serde_json::Value {
+    let o = secc(&[&["reason"][..], args, &["--format", "json"][..]].concat());
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("JSON")
+}
+
+fn json_vector(v: &serde_json::Value) -> [f64; 3] {
+    let c = |i: usize| v[i].as_f64().unwrap_or(f64::NAN);
+    [c(0), c(1), c(2)]
+}
+
+#[test]
+fn reason_takes_the_up_direction() {
+    let cloud = [
+        "examples/clouds/two_cubes.pcd",
+        "--labels",
+        "examples/clouds/two_cubes.labels.json",
+        "--main",
+        "cube_a",
+    ];
+    let default = reason_json(&cloud);
+    assert_eq!(default["up"], serde_json::json!([0.0, 0.0, 1.0]));
+    // The side away from cube_b is free, so with up = -y the best free direction is up itself.
+    let sideways = reason_json(&[&cloud[..], &["--up", "-y"][..]].concat());
+    assert_eq!(sideways["up"], serde_json::json!([0.0, -1.0, 0.0]));
+    assert_eq!(sideways["best_free"], sideways["up"]);
+    for n in sideways["neighbours"].as_array().expect("neighbours") {
+        assert_eq!(n["best_free"], sideways["up"], "{n}");
+    }
+    // cube_b blocks about +x: the best free direction is the nearest one outside its 80° cone,
+    // on the cone's edge.
+    let blocked = reason_json(&[&cloud[..], &["--up", "2,0,0"][..]].concat());
+    assert_eq!(blocked["up"], serde_json::json!([1.0, 0.0, 0.0]));
+    let best = json_vector(&blocked["best_free"]);
+    let half_angle = blocked["blocked_half_angle_deg"]
+        .as_f64()
+        .expect("half-angle");
+    let degrees = |a: [f64; 3], b: [f64; 3]| {
+        let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+        dot.clamp(-1.0, 1.0).acos().to_degrees()
+    };
+    let cube_b = blocked["neighbours"]
+        .as_array()
+        .and_then(|n| n.iter().find(|n| n["id"] == "cube_b"))
+        .expect("cube_b");
+    let towards_b = json_vector(&cube_b["clusters"][0]["direction"]);
+    let off_b = degrees(best, towards_b);
+    assert!(
+        off_b > half_angle - 0.1 && off_b < half_angle + 0.5,
+        "{best:?} is {off_b:.2}° from {towards_b:?}"
+    );
+    assert!(
+        (degrees(best, [1.0, 0.0, 0.0]) - half_angle).abs() < 2.0,
+        "{best:?}"
+    );
+    let o = secc(&[&cloud[..], &["--up", "0,0,0"][..]].concat());
+    assert_eq!(code(&o), 2);
+}
+
 /// The verdict kinds of `secc afford --format json`.
 fn verdicts(o: &Output) -> Vec<(String, String)> {
     let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");

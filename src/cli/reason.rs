@@ -43,10 +43,17 @@ pub enum Format {
 
 /// Runs `secc reason`.
 pub fn run(args: &Args) -> Exit {
-    let objects = match input::object_points(&args.input, &args.cloud) {
-        Ok(o) => o,
-        Err(exit) => return exit,
-    };
+    match reason_and_print(args) {
+        Ok(()) => Exit::Success,
+        Err(exit) => exit,
+    }
+}
+
+fn reason_and_print(args: &Args) -> Result<(), Exit> {
+    // The up direction: the best free direction is the free one closest to it, and the picture
+    // is drawn with it up the page.
+    let up = direction(args.cloud.up_vector()?)?;
+    let objects = input::object_points(&args.input, &args.cloud)?;
     let Some(main_index) = objects.iter().position(|(id, _)| *id == args.main) else {
         let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
         eprintln!(
@@ -55,7 +62,7 @@ pub fn run(args: &Args) -> Exit {
             args.main
         );
         eprintln!("  help: {}", input::did_you_mean(&args.main, &ids));
-        return Exit::Usage;
+        return Err(Exit::Usage);
     };
     for other in &args.others {
         if !objects.iter().any(|(id, _)| id == other) {
@@ -65,7 +72,7 @@ pub fn run(args: &Args) -> Exit {
                 args.input.display()
             );
             eprintln!("  help: {}", input::did_you_mean(other, &ids));
-            return Exit::Usage;
+            return Err(Exit::Usage);
         }
     }
     let main = &objects[main_index].1;
@@ -82,33 +89,47 @@ pub fn run(args: &Args) -> Exit {
         ..ReasonerConfig::default()
     };
     let point_sets: Vec<&[Point3<f64>]> = others.iter().map(|(_, p)| *p).collect();
-    let reasoning = match reason(main, &point_sets, &config) {
-        Ok(r) => r,
-        Err(e) => {
-            input::report(&e);
-            return Exit::Usage;
-        }
-    };
+    let reasoning = reason(main, &point_sets, &config).map_err(|e| {
+        input::report(&e);
+        Exit::Usage
+    })?;
     if let Some(path) = &args.svg {
-        let svg = render_svg(main, &others, &reasoning, &args.main, &UP);
-        if let Err(e) = std::fs::write(path, svg) {
+        let svg = render_svg(main, &others, &reasoning, &args.main, &up);
+        std::fs::write(path, svg).map_err(|e| {
             eprintln!("error: cannot write `{}`: {e}", path.display());
-            return Exit::Usage;
-        }
+            Exit::Usage
+        })?;
     }
     let names: Vec<&str> = others.iter().map(|(id, _)| *id).collect();
     match args.format {
         Format::Json => println!(
             "{}",
-            serde_json::to_string_pretty(&to_json(&args.main, &names, &reasoning))
+            serde_json::to_string_pretty(&to_json(&args.main, &names, &reasoning, &up))
                 .unwrap_or_default()
         ),
-        Format::Text => print!("{}", to_text(&args.main, &names, &reasoning)),
+        Format::Text => print!("{}", to_text(&args.main, &names, &reasoning, &up)),
     }
-    Exit::Success
+    Ok(())
 }
 
-const UP: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+/// `up` normalised, or exit 2 when it is no direction (`--up 0,0,0`), with the message a
+/// cloud's scene gives.
+fn direction(up: Vector3<f64>) -> Result<Vector3<f64>, Exit> {
+    match up.try_normalize(1e-12) {
+        // `-y` is (-0, -1, -0): without the signed zeros, the text shows (+0.000, -1.000, +0.000).
+        Some(unit) if unit.iter().all(|c| c.is_finite()) => {
+            Ok(unit.map(|c| if c == 0.0 { 0.0 } else { c }))
+        }
+        _ => {
+            input::report(&secc::scene::SceneError::BadCloudOption {
+                option: "up",
+                value: format!("[{}, {}, {}]", up.x, up.y, up.z),
+                expected: "a direction [x, y, z] of length > 0",
+            });
+            Err(Exit::Usage)
+        }
+    }
+}
 
 /// Rounds to 4 decimals (0.1 mm, 0.0001 of a unit vector): stable, readable output.
 fn round(x: f64) -> f64 {
@@ -120,7 +141,12 @@ fn vector(v: &Vector3<f64>) -> serde_json::Value {
     json!([round(v.x), round(v.y), round(v.z)])
 }
 
-fn to_json(main: &str, names: &[&str], reasoning: &Reasoning) -> serde_json::Value {
+fn to_json(
+    main: &str,
+    names: &[&str],
+    reasoning: &Reasoning,
+    up: &Vector3<f64>,
+) -> serde_json::Value {
     let neighbours: Vec<_> = reasoning
         .neighbours
         .iter()
@@ -136,14 +162,15 @@ fn to_json(main: &str, names: &[&str], reasoning: &Reasoning) -> serde_json::Val
                 "clusters": clusters,
                 "dropped_clusters": n.dropped_clusters,
                 "free_fraction": round(n.free_fraction()),
-                "best_free": n.best_free(&UP).map(|d| vector(&d)),
+                "best_free": n.best_free(up).map(|d| vector(&d)),
             })
         })
         .collect();
     json!({
         "main": main,
+        "up": vector(up),
         "free_fraction": round(reasoning.free_fraction()),
-        "best_free": reasoning.best_free(&UP).map(|d| vector(&d)),
+        "best_free": reasoning.best_free(up).map(|d| vector(&d)),
         "blocked_half_angle_deg": reasoning.blocked_half_angle_deg,
         "neighbours": neighbours,
     })
@@ -153,13 +180,19 @@ fn text_vector(v: &Vector3<f64>) -> String {
     format!("({:+.3}, {:+.3}, {:+.3})", v.x, v.y, v.z)
 }
 
-fn to_text(main: &str, names: &[&str], reasoning: &Reasoning) -> String {
+fn to_text(main: &str, names: &[&str], reasoning: &Reasoning, up: &Vector3<f64>) -> String {
     let best =
         |b: Option<nalgebra::Unit<Vector3<f64>>>| b.map_or("none".to_string(), |d| text_vector(&d));
+    // The default +z goes unsaid, as it always did; any other up is shown.
+    let which_up = if *up == Vector3::z() {
+        String::new()
+    } else {
+        format!(" {}", text_vector(up))
+    };
     let mut out = format!(
-        "{main}: {:.1}% of directions free, best free direction (closest to up) {}\n",
+        "{main}: {:.1}% of directions free, best free direction (closest to up{which_up}) {}\n",
         100.0 * reasoning.free_fraction(),
-        best(reasoning.best_free(&UP))
+        best(reasoning.best_free(up))
     );
     if reasoning.neighbours.is_empty() {
         out.push_str("  no neighbour within the radius\n");
@@ -170,7 +203,7 @@ fn to_text(main: &str, names: &[&str], reasoning: &Reasoning) -> String {
             "  {id}: {:.4} m away, {:.1}% free, best free {}\n",
             n.distance,
             100.0 * n.free_fraction(),
-            best(n.best_free(&UP))
+            best(n.best_free(up))
         ));
         for c in &n.clusters {
             out.push_str(&format!(
