@@ -35,7 +35,7 @@ fn cloud() -> LabelledCloud {
         points,
         labels,
         colors: None,
-        skipped_non_finite: 0,
+        ..Default::default()
     }
 }
 

@@ -290,7 +290,7 @@ fn fig6_cloud() -> (std::path::PathBuf, std::path::PathBuf) {
         points: Vec::new(),
         labels: Vec::new(),
         colors: None,
-        skipped_non_finite: 0,
+        ..Default::default()
     };
     for (label, center, half) in boxes {
         let shape = Shape::Box {
@@ -432,6 +432,31 @@ fn cloud_options_are_checked() {
     let no_shapes = secc(&["reason", "examples/scenes/scene2.json", "--main", "apple"]);
     assert_eq!(code(&no_shapes), 2);
     assert!(String::from_utf8_lossy(&no_shapes.stderr).contains("gives no shapes"));
+}
+
+#[test]
+fn a_padded_cloud_is_read_with_a_warning() {
+    let original = std::fs::read("examples/clouds/two_cubes.pcd").expect("the example cloud");
+    let dir = std::env::temp_dir().join(format!("secc-padded-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let padded = dir.join("two_cubes.pcd");
+    // PCL pads its binary_compressed files after the data.
+    std::fs::write(&padded, [original.as_slice(), &[0; 5]].concat()).expect("write");
+    let labels = "examples/clouds/two_cubes.labels.json";
+    let plain = secc(&["graph", "examples/clouds/two_cubes.pcd", "--labels", labels]);
+    let o = secc(&["graph", &padded.display().to_string(), "--labels", labels]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(code(&o), 0, "{stderr}");
+    assert_eq!(o.stdout, plain.stdout);
+    assert!(
+        stderr.contains(&format!(
+            "warning: `{}`: byte {}: ignored 5 bytes after the declared data",
+            padded.display(),
+            original.len()
+        )),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).expect("clean up");
 }
 
 #[test]

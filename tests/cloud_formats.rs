@@ -1,13 +1,13 @@
 //! The point-cloud readers: round trips through every encoding, hand-written files as PCL and
-//! other tools write them, every error with its location, and a mutation test that feeds
-//! truncated and damaged files through the readers.
+//! other tools write them, what they tolerate as PCL does (with a warning), every error with its
+//! location, and a mutation test that feeds truncated and damaged files through the readers.
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 use secc::cloud::{
-    CloudError, LabelNames, LabelledCloud, PcdData, PlyFormat, read_path, read_pcd, read_ply,
-    write_pcd, write_ply,
+    CloudError, CloudWarning, LabelNames, LabelledCloud, Location, PcdData, PlyFormat, read_path,
+    read_pcd, read_ply, write_pcd, write_ply,
 };
 
 fn data(name: &str) -> PathBuf {
@@ -69,6 +69,7 @@ fn sample_cloud(n: usize, with_colors: bool) -> LabelledCloud {
         labels,
         colors,
         skipped_non_finite: 0,
+        warnings: Vec::new(),
     }
 }
 
@@ -542,10 +543,6 @@ fn pcd_ascii_data_errors() {
             "t.pcd:12:1: expected 4 values on this line, found 6",
         ),
         ("1 2 3 4\n", "t.pcd:12:1: expected 2 point lines, found 1"),
-        (
-            "1 2 3 4\n1 2 3 4\n\n1 2 3 4\n1 2 3 4\n",
-            "t.pcd:14:1: unexpected data after the last declared point (2 more lines)",
-        ),
     ];
     for (body, expected) in cases {
         assert_eq!(pcd_error(ascii(body).as_bytes()), expected, "for\n{body}");
@@ -566,15 +563,6 @@ fn pcd_binary_data_errors() {
     assert_eq!(
         pcd_error(&binary[..binary.len() - 1]),
         format!("t.pcd:byte {start}: truncated point data: expected 32 bytes, found 31")
-    );
-    let mut longer = binary.clone();
-    longer.extend([0, 0, 0]);
-    assert_eq!(
-        pcd_error(&longer),
-        format!(
-            "t.pcd:byte {}: unexpected data after the last declared point (3 bytes)",
-            binary.len()
-        )
     );
     let mut float_label =
         format!("{}DATA binary\n", xyzl_with("TYPE", "TYPE F F F F")).into_bytes();
@@ -641,6 +629,193 @@ fn pcd_compressed_data_errors() {
         pcd_error(&float_label),
         "t.pcd:point 1: label `0.5` is not a whole number from 0 to 4294967295"
     );
+}
+
+// ---- what PCL tolerates is read, with a located and counted warning ----
+
+/// Reads `bytes` as PCD, which must succeed.
+fn pcd_ok(bytes: &[u8]) -> LabelledCloud {
+    read_pcd(bytes, "t.pcd", None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn padded_binary_compressed_pcd_reads_with_one_warning() {
+    let cloud = sample_cloud(40, true);
+    let written = write_pcd(&cloud, PcdData::BinaryCompressed);
+    // PCL pads its compressed files after the LZF stream (its raw test cloud has 3901 bytes).
+    let mut padded = written.clone();
+    padded.extend(vec![0; 3901]);
+    let back = pcd_ok(&padded);
+    let warning = CloudWarning::TrailingBytes {
+        file: "t.pcd".into(),
+        at: Location::Byte(written.len()),
+        bytes: 3901,
+    };
+    assert_eq!(back.warnings, vec![warning.clone()]);
+    assert_eq!(
+        LabelledCloud {
+            warnings: Vec::new(),
+            ..back
+        },
+        cloud
+    );
+    assert_eq!(
+        warning.to_string(),
+        format!(
+            "`t.pcd`: byte {}: ignored 3901 bytes after the declared data (PCL pads binary_compressed files)",
+            written.len()
+        )
+    );
+    // The hand-made LZF of the padded-record file, padded by one byte.
+    let mut literal = padded_compressed();
+    let end = literal.len();
+    literal.push(0xee);
+    assert_eq!(
+        read_pcd(&literal, "t.pcd", None).unwrap().warnings,
+        vec![CloudWarning::TrailingBytes {
+            file: "t.pcd".into(),
+            at: Location::Byte(end),
+            bytes: 1,
+        }]
+    );
+}
+
+#[test]
+fn binary_pcd_with_trailing_bytes_reads_with_one_warning() {
+    let cloud = sample_cloud(2, false);
+    let binary = write_pcd(&cloud, PcdData::Binary);
+    let mut longer = binary.clone();
+    longer.extend([0, 0, 0]);
+    let back = pcd_ok(&longer);
+    assert_eq!(back.points, cloud.points);
+    assert_eq!(
+        back.warnings,
+        vec![CloudWarning::TrailingBytes {
+            file: "t.pcd".into(),
+            at: Location::Byte(binary.len()),
+            bytes: 3,
+        }]
+    );
+    assert_eq!(
+        back.warnings[0].to_string(),
+        format!(
+            "`t.pcd`: byte {}: ignored 3 bytes after the declared data (PCL pads binary_compressed files)",
+            binary.len()
+        )
+    );
+}
+
+#[test]
+fn ascii_pcd_with_surplus_lines_reads_with_a_warning() {
+    let one = format!("{XYZL}DATA ascii\n1 2 3 4\n1 2 3 5\n\n0.5 0.5 0.5 6\n");
+    let cloud = pcd_ok(one.as_bytes());
+    assert_eq!(cloud.labels, vec![4, 5]);
+    let warning = CloudWarning::SurplusLines {
+        file: "t.pcd".into(),
+        at: Location::Line {
+            line: 14,
+            column: 1,
+        },
+        lines: 1,
+    };
+    assert_eq!(cloud.warnings, vec![warning.clone()]);
+    assert_eq!(
+        warning.to_string(),
+        "`t.pcd`: 14:1: ignored 1 line after the declared data (PCL reads only the points the header declares)"
+    );
+    // Surplus lines are counted, not parsed (PCL does not read them either); blank ones are not
+    // counted.
+    let more = format!("{XYZL}DATA ascii\n1 2 3 4\n1 2 3 4\n\n1 2 3 4\nnot a point\n\n");
+    assert_eq!(
+        pcd_ok(more.as_bytes()).warnings,
+        vec![CloudWarning::SurplusLines {
+            file: "t.pcd".into(),
+            at: Location::Line {
+                line: 14,
+                column: 1
+            },
+            lines: 2,
+        }]
+    );
+    // Trailing blank lines are no surplus.
+    let blank = format!("{XYZL}DATA ascii\n1 2 3 4\n1 2 3 4\n\n \n");
+    assert_eq!(pcd_ok(blank.as_bytes()).warnings, Vec::new());
+}
+
+#[test]
+fn ply_trailing_data_is_a_warning() {
+    let cloud = sample_cloud(2, false);
+    let binary = write_ply(&cloud, PlyFormat::BinaryLittleEndian);
+    let mut longer = binary.clone();
+    longer.push(0);
+    let back = read_ply(&longer, "t.ply", None).unwrap();
+    assert_eq!(back.points, cloud.points);
+    assert_eq!(
+        back.warnings,
+        vec![CloudWarning::TrailingBytes {
+            file: "t.ply".into(),
+            at: Location::Byte(binary.len()),
+            bytes: 1,
+        }]
+    );
+    let ascii = format!(
+        "ply\nformat ascii 1.0\n{VERTEX_XYZL}element face 2\nproperty list char int vertex_indices\n\
+         end_header\n1 2 3 4\n3 0 0 0\n1 0\n1 0\n"
+    );
+    let back = read_ply(ascii.as_bytes(), "t.ply", None).unwrap();
+    assert_eq!(back.labels, vec![4]);
+    assert_eq!(
+        back.warnings,
+        vec![CloudWarning::SurplusLines {
+            file: "t.ply".into(),
+            at: Location::Line {
+                line: 14,
+                column: 1
+            },
+            lines: 1,
+        }]
+    );
+}
+
+#[test]
+fn files_shorter_than_declared_are_still_errors() {
+    let cloud = sample_cloud(3, true);
+    for encoding in PCD_ENCODINGS {
+        let bytes = write_pcd(&cloud, encoding);
+        // The last byte of an ascii file is its final newline: drop the last value instead.
+        let cut = if encoding == PcdData::Ascii {
+            let text = String::from_utf8(bytes.clone()).unwrap();
+            text.trim_end().rsplit_once('\n').unwrap().0.len() + 1
+        } else {
+            bytes.len() - 1
+        };
+        let error = read_pcd(&bytes[..cut], "t.pcd", None).unwrap_err();
+        assert!(
+            matches!(
+                error,
+                CloudError::Truncated { .. } | CloudError::RowCount { .. }
+            ),
+            "{encoding:?}: {error}"
+        );
+    }
+    let compressed = write_pcd(&cloud, PcdData::BinaryCompressed);
+    let start = header_len(&compressed) + 8;
+    let stream = compressed.len() - start;
+    assert_eq!(
+        pcd_error(&compressed[..compressed.len() - 2]),
+        format!(
+            "t.pcd:byte {start}: truncated compressed block: expected {stream} bytes, found {}",
+            stream - 2
+        )
+    );
+    for format in [PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian] {
+        let bytes = write_ply(&cloud, format);
+        let error = read_ply(&bytes[..bytes.len() - 1], "t.ply", None).unwrap_err();
+        assert!(
+            matches!(error, CloudError::Truncated { .. }),
+            "{format:?}: {error}"
+        );
+    }
 }
 
 const VERTEX_XYZL: &str = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
@@ -770,10 +945,6 @@ fn ply_data_errors() {
             "t.ply:13:1: expected 3 values on this line, found 2",
         ),
         (
-            ascii(faces, "1 2 3 4\n3 0 0 0\n1 0\n1 0\n"),
-            "t.ply:14:1: unexpected data after the last declared element (1 more line)",
-        ),
-        (
             ascii(
                 "property float red\nproperty float green\nproperty float blue\n",
                 "1 2 3 4 1 0.5 1.5\n",
@@ -797,15 +968,6 @@ fn ply_data_errors() {
     assert_eq!(
         ply_error(&binary[..binary.len() - 5], None),
         format!("t.ply:byte {header_len}: truncated vertex data: expected 56 bytes, found 51")
-    );
-    let mut longer = binary.clone();
-    longer.push(0);
-    assert_eq!(
-        ply_error(&longer, None),
-        format!(
-            "t.ply:byte {}: unexpected data after the last declared element (1 byte)",
-            binary.len()
-        )
     );
     let faces_first = faces_first_big_endian();
     // The first face's list claims 200 indices.
@@ -965,7 +1127,10 @@ fn read_without_panic(bytes: &[u8], is_pcd: bool, what: &str) -> Result<Labelled
 fn every_truncation_is_handled() {
     for (name, bytes, is_pcd) in valid_files() {
         let full = read_without_panic(&bytes, is_pcd, &name);
-        assert!(full.is_ok(), "{name}: {full:?}");
+        assert!(
+            full.as_ref().is_ok_and(|c| c.warnings.is_empty()),
+            "{name}: {full:?}"
+        );
         let is_binary =
             !name.contains("Ascii") && !name.ends_with("pcl.pcd") && name != "faces.ply";
         for len in 0..bytes.len() {
@@ -982,7 +1147,7 @@ fn every_truncation_is_handled() {
 fn seeded_byte_mutations_are_handled() {
     let mut rng = SplitMix(0x5ecc);
     let files = valid_files();
-    let mut rejected = 0;
+    let (mut rejected, mut warned) = (0, 0);
     let mut total = 0;
     for round in 0..20_000 {
         let (name, original, is_pcd) = &files[round % files.len()];
@@ -998,15 +1163,18 @@ fn seeded_byte_mutations_are_handled() {
             }
         }
         total += 1;
-        if read_without_panic(&bytes, *is_pcd, &format!("{name}, mutation round {round}")).is_err()
-        {
-            rejected += 1;
+        match read_without_panic(&bytes, *is_pcd, &format!("{name}, mutation round {round}")) {
+            Err(_) => rejected += 1,
+            Ok(cloud) if !cloud.warnings.is_empty() => warned += 1,
+            Ok(_) => {}
         }
     }
-    // Most damage must be noticed (a flipped bit in a coordinate is legitimately a valid file).
+    // Most damage must be noticed, as an error or (a byte inserted into binary data makes it
+    // longer than declared, which PCL tolerates) a warning; a flipped bit in a coordinate is
+    // legitimately a valid file.
     assert!(
-        rejected * 2 > total,
-        "only {rejected} of {total} mutated files were rejected"
+        (rejected + warned) * 2 > total,
+        "only {rejected} of {total} mutated files were rejected and {warned} warned about"
     );
 }
 

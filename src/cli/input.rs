@@ -76,6 +76,9 @@ fn read_cloud(
             report(&e);
             Exit::Usage
         })?;
+    for warning in &cloud.warnings {
+        eprintln!("warning: {warning}");
+    }
     if cloud.skipped_non_finite > 0 {
         eprintln!(
             "warning: `{}`: skipped {} point(s) with NaN or infinite coordinates",

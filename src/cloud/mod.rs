@@ -6,11 +6,14 @@
 //! name for a label the cloud has no points of (the pairing, not either file alone, is wrong).
 //! Voxelising the segments is a later stage.
 //!
-//! Readers are strict: a file that is malformed, inconsistent, truncated or carries unexpected
-//! trailing data is an error naming the place (header line, `line:column` of an ascii value, or
-//! byte offset) and saying how to fix it. The only thing they drop is points whose position is
-//! NaN or infinite (organized PCL clouds mark missing depth that way); those are counted in
-//! [`LabelledCloud::skipped_non_finite`].
+//! Readers are strict where PCL is: a file that is malformed, inconsistent or shorter than its
+//! header says is an error naming the place (header line, `line:column` of an ascii value, or
+//! byte offset) and saying how to fix it. What PCL accepts they accept too, with a located,
+//! counted [`CloudWarning`] in [`LabelledCloud::warnings`]: bytes after the declared binary data
+//! (PCL pads `binary_compressed` files) and non-blank lines after the last declared ascii point.
+//! PLY files get the same rule (PLY readers such as rply ignore what follows the last element).
+//! The only points they drop are those whose position is NaN or infinite (organized PCL clouds
+//! mark missing depth that way); those are counted in [`LabelledCloud::skipped_non_finite`].
 //!
 //! Label 0 is a label like any other here; whether it means "unsegmented" is for later stages.
 
@@ -48,6 +51,8 @@ pub struct LabelledCloud {
     pub colors: Option<Vec<[u8; 3]>>,
     /// How many points of the file were dropped because a coordinate was NaN or infinite.
     pub skipped_non_finite: usize,
+    /// What the reader tolerated, as PCL does (trailing bytes, surplus ascii lines), in file order.
+    pub warnings: Vec<CloudWarning>,
 }
 
 impl LabelledCloud {
@@ -68,6 +73,46 @@ impl LabelledCloud {
     /// Whether the cloud has no points.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
+    }
+}
+
+/// Something a reader accepted the way PCL does, but the user should know about.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CloudWarning {
+    /// Bytes after the declared data (PCL pads `binary_compressed` files; also `binary`).
+    TrailingBytes {
+        /// The file.
+        file: String,
+        /// Where the ignored bytes start.
+        at: Location,
+        /// How many bytes were ignored.
+        bytes: usize,
+    },
+    /// Non-blank lines after the last declared point of an ascii file (read and ignored).
+    SurplusLines {
+        /// The file.
+        file: String,
+        /// The first surplus line.
+        at: Location,
+        /// How many non-blank lines were ignored.
+        lines: usize,
+    },
+}
+
+impl fmt::Display for CloudWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::TrailingBytes { file, at, bytes } => write!(
+                f,
+                "`{file}`: {at}: ignored {} after the declared data (PCL pads binary_compressed files)",
+                count(*bytes, "byte")
+            ),
+            Self::SurplusLines { file, at, lines } => write!(
+                f,
+                "`{file}`: {at}: ignored {} after the declared data (PCL reads only the points the header declares)",
+                count(*lines, "line")
+            ),
+        }
     }
 }
 
@@ -525,28 +570,6 @@ pub enum CloudError {
         actual: usize,
     },
 
-    /// Data follows the last point (or the last element) the header declares.
-    #[error("{file}:{at}: unexpected data after the last declared {what} ({extra})")]
-    #[cfg_attr(
-        feature = "compiler",
-        diagnostic(
-            code(secc::cloud::trailing_data),
-            help(
-                "the header declares fewer points than the file holds; fix `POINTS`/`WIDTH` (PCD) or the element count (PLY)"
-            )
-        )
-    )]
-    TrailingData {
-        /// The file.
-        file: String,
-        /// Where the extra data starts.
-        at: Location,
-        /// What the header declares ("point", "element").
-        what: &'static str,
-        /// How much there is ("12 bytes", "3 lines").
-        extra: String,
-    },
-
     /// A `binary_compressed` block is not a valid LZF stream.
     #[error("{file}:{at}: bad LZF stream: {reason}")]
     #[cfg_attr(
@@ -856,9 +879,14 @@ impl CloudBuilder {
                 points: Vec::with_capacity(capacity),
                 labels: Vec::with_capacity(capacity),
                 colors: with_colors.then(|| Vec::with_capacity(capacity)),
-                skipped_non_finite: 0,
+                ..LabelledCloud::default()
             },
         }
+    }
+
+    /// Records something the reader tolerated.
+    pub(crate) fn warn(&mut self, warning: CloudWarning) {
+        self.cloud.warnings.push(warning);
     }
 
     /// Adds one point; a non-finite position skips it (counted) before its label is looked at.

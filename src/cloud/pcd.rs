@@ -5,11 +5,16 @@
 //! `binary_compressed` data is a `u32` compressed size, a `u32` decoded size, then an LZF stream
 //! whose decoded bytes are field-major: every point's first field, then every point's second...
 //! Both layouts are read through [`Column`]s, which say where point `i`'s value of a field is.
+//!
+//! As PCL's reader does, data after the declared points is ignored with a [`CloudWarning`]
+//! (PCL pads `binary_compressed` files: the compressed size word is then smaller than the bytes
+//! that follow it), and data short of them is an error.
 
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, count, list_fields, lzf,
+    CloudBuilder, CloudError, CloudWarning, DEFAULT_LABEL_FIELD, LabelledCloud, Location,
+    list_fields, lzf,
 };
 
 /// How a PCD file stores its points.
@@ -538,16 +543,16 @@ impl Columns {
     }
 }
 
-/// Reads `points` points from decoded binary data (records or field-major blocks); `at` says
-/// where point `i`'s label is, for errors.
+/// Reads `points` points from decoded binary data (records or field-major blocks) into `cloud`;
+/// `at` says where point `i`'s value of a column is, for errors.
 fn read_columns(
+    cloud: &mut CloudBuilder,
     data: &[u8],
     points: usize,
     columns: &Columns,
     file: &str,
     at: impl Fn(usize, Column) -> Location,
-) -> Result<LabelledCloud, CloudError> {
-    let mut cloud = CloudBuilder::new(points, columns.rgb.is_some());
+) -> Result<(), CloudError> {
     // The callers check that `data` holds every point, so `None` means a bug, reported safely.
     let short = |i: usize, column: Column| CloudError::Truncated {
         file: file.to_owned(),
@@ -571,7 +576,7 @@ fn read_columns(
         };
         cloud.push(xyz, label, color, file, || at(i, columns.label))?;
     }
-    Ok(cloud.finish())
+    Ok(())
 }
 
 /// PCL's packed colour 0x(AA)RRGGBB as `[r, g, b]`.
@@ -589,14 +594,15 @@ fn record_size(header: &Header) -> usize {
     header.fields.iter().map(Field::bytes).sum()
 }
 
-/// Checks that `body` holds exactly `expected` bytes of `what`.
+/// Checks that `body` (at byte `start` of the file) holds at least `expected` bytes of `what`;
+/// more is what PCL ignores too, so it is a warning.
 fn check_length(
     body: &[u8],
     expected: usize,
     start: usize,
     file: &str,
     what: &'static str,
-) -> Result<(), CloudError> {
+) -> Result<Option<CloudWarning>, CloudError> {
     if body.len() < expected {
         return Err(CloudError::Truncated {
             file: file.to_owned(),
@@ -606,15 +612,22 @@ fn check_length(
             actual: body.len(),
         });
     }
-    if body.len() > expected {
-        return Err(CloudError::TrailingData {
+    Ok(
+        (body.len() > expected).then(|| CloudWarning::TrailingBytes {
             file: file.to_owned(),
             at: Location::Byte(start + expected),
-            what: "point",
-            extra: count(body.len() - expected, "byte"),
-        });
+            bytes: body.len() - expected,
+        }),
+    )
+}
+
+/// A builder for the fields of `roles`, carrying `warning` if there is one.
+fn builder(roles: &Roles, capacity: usize, warning: Option<CloudWarning>) -> CloudBuilder {
+    let mut cloud = CloudBuilder::new(capacity, roles.rgb.is_some());
+    if let Some(warning) = warning {
+        cloud.warn(warning);
     }
-    Ok(())
+    cloud
 }
 
 fn read_binary(
@@ -624,7 +637,7 @@ fn read_binary(
     file: &str,
 ) -> Result<LabelledCloud, CloudError> {
     let record = record_size(header);
-    check_length(
+    let trailing = check_length(
         body,
         header.points.saturating_mul(record),
         header.data_start,
@@ -641,9 +654,16 @@ fn read_binary(
         })
         .collect();
     let columns = Columns::new(header, roles, |i| (offsets[i], record));
-    read_columns(body, header.points, &columns, file, |i, column| {
-        Location::Byte(header.data_start + column.offset(i))
-    })
+    let mut cloud = builder(roles, header.points, trailing);
+    read_columns(
+        &mut cloud,
+        body,
+        header.points,
+        &columns,
+        file,
+        |i, column| Location::Byte(header.data_start + column.offset(i)),
+    )?;
+    Ok(cloud.finish())
 }
 
 fn read_compressed(
@@ -679,7 +699,9 @@ fn read_compressed(
         });
     }
     let stream = &body[8..];
-    check_length(stream, compressed_size, start + 8, file, "compressed block")?;
+    // PCL pads the file after the stream, so the size word may be less than what follows.
+    let trailing = check_length(stream, compressed_size, start + 8, file, "compressed block")?;
+    let stream = &stream[..compressed_size];
     let data = lzf::decompress(stream, decoded_size).map_err(|e| CloudError::BadLzf {
         file: file.to_owned(),
         at: Location::Byte(start + 8 + e.offset),
@@ -695,9 +717,11 @@ fn read_compressed(
         })
         .collect();
     let columns = Columns::new(header, roles, |i| (blocks[i], header.fields[i].bytes()));
-    read_columns(&data, header.points, &columns, file, |i, _| {
+    let mut cloud = builder(roles, header.points, trailing);
+    read_columns(&mut cloud, &data, header.points, &columns, file, |i, _| {
         Location::Point(i)
-    })
+    })?;
+    Ok(cloud.finish())
 }
 
 fn read_ascii(
@@ -716,9 +740,8 @@ fn read_ascii(
         .map(|(f, &r)| (f.scalar, r, f.count))
         .collect();
     let per_line: usize = slots.iter().map(|s| s.2).sum();
-    let has_rgb = roles.rgb.is_some();
     // A point takes at least two bytes ("0\n"), so this caps a forged `POINTS`.
-    let mut cloud = CloudBuilder::new(header.points.min(body.len() / 2), has_rgb);
+    let mut cloud = builder(roles, header.points.min(body.len() / 2), None);
     let mut lines = Lines::new(body, 0, header.data_line + 1);
     let mut rows = 0;
     while let Some(line) = lines.next() {
@@ -726,13 +749,14 @@ fn read_ascii(
             continue;
         }
         if rows == header.points {
-            let extra = 1 + lines.by_ref().filter(|l| !is_blank(l.bytes)).count();
-            return Err(CloudError::TrailingData {
+            // PCL stops at the declared count; the rest is counted, not read.
+            let surplus = 1 + lines.by_ref().filter(|l| !is_blank(l.bytes)).count();
+            cloud.warn(CloudWarning::SurplusLines {
                 file: file.to_owned(),
                 at: line.at(1),
-                what: "point",
-                extra: count(extra, "more line"),
+                lines: surplus,
             });
+            break;
         }
         rows += 1;
         let text = line.text(file)?;

@@ -4,12 +4,16 @@
 //! `property list <length type> <item type> <name>`). Points come from the `vertex` element; the
 //! other elements (faces, edges...) are walked over so that their data is still checked, then
 //! dropped.
+//!
+//! Data after the last element (bytes in binary, non-blank lines in ascii) is ignored with a
+//! [`CloudWarning`], as PLY readers such as rply ignore it and as the PCD reader treats PCL's
+//! padding; data short of the declared elements is an error.
 
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, color_channel, count,
-    list_fields,
+    CloudBuilder, CloudError, CloudWarning, DEFAULT_LABEL_FIELD, LabelledCloud, Location,
+    color_channel, list_fields,
 };
 
 /// How a PLY file stores its elements.
@@ -489,11 +493,10 @@ impl Reader<'_> {
             }
         }
         if pos < bytes.len() {
-            return Err(CloudError::TrailingData {
+            cloud.warn(CloudWarning::TrailingBytes {
                 file: file.to_owned(),
                 at: Location::Byte(pos),
-                what: "element",
-                extra: count(bytes.len() - pos, "byte"),
+                bytes: bytes.len() - pos,
             });
         }
         Ok(())
@@ -531,12 +534,10 @@ impl Reader<'_> {
             }
         }
         if let Some(line) = rows.next() {
-            let extra = 1 + rows.count();
-            return Err(CloudError::TrailingData {
+            cloud.warn(CloudWarning::SurplusLines {
                 file: file.to_owned(),
                 at: line.at(1),
-                what: "element",
-                extra: count(extra, "more line"),
+                lines: 1 + rows.count(),
             });
         }
         Ok(())
