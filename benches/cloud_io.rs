@@ -35,6 +35,7 @@ fn cloud() -> LabelledCloud {
         points,
         labels,
         colors: None,
+        labelled: true,
         ..Default::default()
     }
 }

@@ -290,6 +290,7 @@ fn fig6_cloud() -> (std::path::PathBuf, std::path::PathBuf) {
         points: Vec::new(),
         labels: Vec::new(),
         colors: None,
+        labelled: true,
         ..Default::default()
     };
     for (label, center, half) in boxes {

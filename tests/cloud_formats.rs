@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 use secc::cloud::{
-    CloudError, CloudWarning, LabelNames, LabelledCloud, Location, PcdData, PlyFormat, read_path,
-    read_pcd, read_ply, write_pcd, write_ply,
+    CloudError, CloudWarning, LabelNames, LabelledCloud, Location, PcdData, PlyFormat, ReadOptions,
+    read_path, read_path_with, read_pcd, read_pcd_with, read_ply, read_ply_with, write_pcd,
+    write_ply,
 };
 
 fn data(name: &str) -> PathBuf {
@@ -69,6 +70,7 @@ fn sample_cloud(n: usize, with_colors: bool) -> LabelledCloud {
         labels,
         colors,
         skipped_non_finite: 0,
+        labelled: true,
         warnings: Vec::new(),
     }
 }
@@ -818,6 +820,134 @@ fn files_shorter_than_declared_are_still_errors() {
     }
 }
 
+/// An organized 2 × 2 `x y z rgba` cloud without labels, as PCL's raw test clouds are (one point
+/// without depth), in `encoding`; the compressed one padded as PCL pads it.
+fn raw_xyz_rgba(encoding: PcdData) -> Vec<u8> {
+    let points = [
+        [0.25f32, -0.5, 1.0],
+        [f32::NAN, f32::NAN, f32::NAN],
+        [0.5, 0.5, 1.25],
+        [-1.0, 0.0, 2.0],
+    ];
+    let rgba = [0xff10_2030u32, 0, 0xff00_ff00, 0xffff_ffff];
+    let mut bytes = format!(
+        "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z rgba\n\
+         SIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 2\nVIEWPOINT 0 0 0 0 1 0 0\n\
+         POINTS 4\nDATA {}\n",
+        match encoding {
+            PcdData::Ascii => "ascii",
+            PcdData::Binary => "binary",
+            PcdData::BinaryCompressed => "binary_compressed",
+        }
+    )
+    .into_bytes();
+    match encoding {
+        PcdData::Ascii => {
+            for (p, c) in points.iter().zip(rgba) {
+                bytes.extend(format!("{} {} {} {c}\n", p[0], p[1], p[2]).bytes());
+            }
+        }
+        PcdData::Binary => {
+            for (p, c) in points.iter().zip(rgba) {
+                p.iter().for_each(|v| bytes.extend(v.to_le_bytes()));
+                bytes.extend(c.to_le_bytes());
+            }
+        }
+        PcdData::BinaryCompressed => {
+            let mut raw = Vec::new();
+            for axis in 0..3 {
+                points
+                    .iter()
+                    .for_each(|p| raw.extend(p[axis].to_le_bytes()));
+            }
+            rgba.iter().for_each(|c| raw.extend(c.to_le_bytes()));
+            let stream = lzf_literals(&raw);
+            bytes.extend((stream.len() as u32).to_le_bytes());
+            bytes.extend((raw.len() as u32).to_le_bytes());
+            bytes.extend(stream);
+            bytes.extend([0; 16]);
+        }
+    }
+    bytes
+}
+
+#[test]
+fn unlabelled_clouds_read_when_labels_are_not_required() {
+    let raw = ReadOptions {
+        label_field: None,
+        require_labels: false,
+    };
+    for encoding in PCD_ENCODINGS {
+        let bytes = raw_xyz_rgba(encoding);
+        let cloud = read_pcd_with(&bytes, "raw.pcd", &raw).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!cloud.labelled, "{encoding:?}");
+        assert_eq!(cloud.labels, vec![0; 3], "{encoding:?}");
+        assert_eq!(
+            cloud.points,
+            vec![
+                Point3::new(0.25, -0.5, 1.0),
+                Point3::new(0.5, 0.5, 1.25),
+                Point3::new(-1.0, 0.0, 2.0)
+            ],
+            "{encoding:?}"
+        );
+        assert_eq!(
+            cloud.colors,
+            Some(vec![[0x10, 0x20, 0x30], [0, 0xff, 0], [0xff, 0xff, 0xff]])
+        );
+        assert_eq!(cloud.skipped_non_finite, 1);
+        let padded = encoding == PcdData::BinaryCompressed;
+        assert_eq!(cloud.warnings.len(), usize::from(padded), "{encoding:?}");
+        // Required (the default, and `read_pcd`), the missing field is an error.
+        for error in [
+            read_pcd_with(&bytes, "raw.pcd", &ReadOptions::default()).unwrap_err(),
+            read_pcd(&bytes, "raw.pcd", None).unwrap_err(),
+        ] {
+            assert_eq!(
+                error.to_string(),
+                "raw.pcd:3:1: no label field `label` (the fields are `x`, `y`, `z`, `rgba`)"
+            );
+        }
+        // A field named explicitly must exist, required or not.
+        let named = ReadOptions {
+            label_field: Some("segment"),
+            require_labels: false,
+        };
+        assert!(matches!(
+            read_pcd_with(&bytes, "raw.pcd", &named),
+            Err(CloudError::MissingLabelField { .. })
+        ));
+    }
+    // A file with labels is labelled, whether they are required or not.
+    let labelled = write_pcd(&sample_cloud(5, false), PcdData::Binary);
+    assert!(read_pcd_with(&labelled, "l.pcd", &raw).unwrap().labelled);
+    assert!(read_pcd(&labelled, "l.pcd", None).unwrap().labelled);
+
+    let ply = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n\
+               property float z\nend_header\n1 2 3\n4 5 6\n";
+    let cloud = read_ply_with(ply.as_bytes(), "raw.ply", &raw).unwrap();
+    assert!(!cloud.labelled);
+    assert_eq!(cloud.labels, vec![0, 0]);
+    assert!(matches!(
+        read_ply(ply.as_bytes(), "raw.ply", None),
+        Err(CloudError::MissingLabelField { .. })
+    ));
+    let with_labels = write_ply(&sample_cloud(3, true), PlyFormat::BinaryBigEndian);
+    assert!(read_ply_with(&with_labels, "l.ply", &raw).unwrap().labelled);
+
+    let dir = std::env::temp_dir().join(format!("secc-raw-cloud-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("raw.pcd");
+    std::fs::write(&path, raw_xyz_rgba(PcdData::BinaryCompressed)).unwrap();
+    let cloud = read_path_with(&path, &raw).unwrap();
+    assert_eq!((cloud.len(), cloud.labelled), (3, false));
+    assert!(matches!(
+        read_path(&path, None),
+        Err(CloudError::MissingLabelField { .. })
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 const VERTEX_XYZL: &str = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
     property uint label\n";
 
@@ -1239,13 +1369,14 @@ fn errors_carry_codes_and_help() {
         missing.code().unwrap().to_string(),
         "secc::cloud::missing_label_field"
     );
-    assert!(
-        missing
-            .help()
-            .unwrap()
-            .to_string()
-            .contains("`--label-field`")
-    );
+    let help = missing.help().unwrap().to_string();
+    for way in [
+        "`--label-field`",
+        "`--segment`",
+        "`secc segment CLOUD -o OUT.pcd`",
+    ] {
+        assert!(help.contains(way), "{help}");
+    }
     let json = LabelNames::from_json_str("[", "n.json").unwrap_err();
     assert_eq!(
         json.help().unwrap().to_string(),

@@ -15,6 +15,10 @@
 //! The only points they drop are those whose position is NaN or infinite (organized PCL clouds
 //! mark missing depth that way); those are counted in [`LabelledCloud::skipped_non_finite`].
 //!
+//! A cloud without a label field is an error, unless it is read with
+//! [`ReadOptions::require_labels`] off: then every label is 0 and [`LabelledCloud::labelled`] is
+//! false (a raw cloud that a later stage segments).
+//!
 //! Label 0 is a label like any other here; whether it means "unsegmented" is for later stages.
 
 mod labels;
@@ -31,8 +35,8 @@ use std::path::Path;
 use nalgebra::Point3;
 
 pub use labels::LabelNames;
-pub use pcd::{PcdData, read_pcd, write_pcd};
-pub use ply::{PlyFormat, read_ply, write_ply};
+pub use pcd::{PcdData, read_pcd, read_pcd_with, write_pcd};
+pub use ply::{PlyFormat, read_ply, read_ply_with, write_ply};
 
 /// The label field (PCD) or property (PLY) read when the caller names none.
 pub const DEFAULT_LABEL_FIELD: &str = "label";
@@ -51,6 +55,9 @@ pub struct LabelledCloud {
     pub colors: Option<Vec<[u8; 3]>>,
     /// How many points of the file were dropped because a coordinate was NaN or infinite.
     pub skipped_non_finite: usize,
+    /// Whether the labels come from the file. False when the file has no label field and it was
+    /// read with `ReadOptions { require_labels: false, .. }`: every label is then 0.
+    pub labelled: bool,
     /// What the reader tolerated, as PCL does (trailing bytes, surplus ascii lines), in file order.
     pub warnings: Vec<CloudWarning>,
 }
@@ -73,6 +80,40 @@ impl LabelledCloud {
     /// Whether the cloud has no points.
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
+    }
+}
+
+/// How the readers treat the label field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReadOptions<'a> {
+    /// The field (PCD) or vertex property (PLY) holding segment labels; `None` means
+    /// [`DEFAULT_LABEL_FIELD`].
+    pub label_field: Option<&'a str>,
+    /// Whether a file without the label field is an error. When false and the file has no
+    /// [`DEFAULT_LABEL_FIELD`], the cloud is read with every label 0 and
+    /// [`LabelledCloud::labelled`] false; a field named in `label_field` must still exist.
+    pub require_labels: bool,
+}
+
+impl Default for ReadOptions<'_> {
+    /// The default label field, required.
+    fn default() -> Self {
+        Self {
+            label_field: None,
+            require_labels: true,
+        }
+    }
+}
+
+impl ReadOptions<'_> {
+    /// The label field to look for.
+    pub(crate) fn field(&self) -> &str {
+        self.label_field.unwrap_or(DEFAULT_LABEL_FIELD)
+    }
+
+    /// Whether a missing label field is an error: labels are required, or the field was named.
+    pub(crate) fn missing_label_is_error(&self) -> bool {
+        self.require_labels || self.label_field.is_some()
     }
 }
 
@@ -119,8 +160,17 @@ impl fmt::Display for CloudWarning {
 /// Reads a `.pcd` or `.ply` file (chosen by extension, case-insensitively).
 ///
 /// `label_field` names the field/property holding segment labels; `None` means
-/// [`DEFAULT_LABEL_FIELD`].
+/// [`DEFAULT_LABEL_FIELD`]. The labels are required; [`read_path_with`] can do without them.
 pub fn read_path(path: &Path, label_field: Option<&str>) -> Result<LabelledCloud, CloudError> {
+    let options = ReadOptions {
+        label_field,
+        ..ReadOptions::default()
+    };
+    read_path_with(path, &options)
+}
+
+/// Reads a `.pcd` or `.ply` file (chosen by extension, case-insensitively) with `options`.
+pub fn read_path_with(path: &Path, options: &ReadOptions) -> Result<LabelledCloud, CloudError> {
     let file = path.display().to_string();
     let extension = path
         .extension()
@@ -133,8 +183,8 @@ pub fn read_path(path: &Path, label_field: Option<&str>) -> Result<LabelledCloud
         })
     };
     match extension.as_str() {
-        "pcd" => read_pcd(&read(&file)?, &file, label_field),
-        "ply" => read_ply(&read(&file)?, &file, label_field),
+        "pcd" => read_pcd_with(&read(&file)?, &file, options),
+        "ply" => read_ply_with(&read(&file)?, &file, options),
         _ => Err(CloudError::UnsupportedExtension { file, extension }),
     }
 }
@@ -449,7 +499,7 @@ pub enum CloudError {
         diagnostic(
             code(secc::cloud::missing_label_field),
             help(
-                "name the field that holds the segment labels with `--label-field`, or segment the cloud first (PCL's LCCP writes a `label` field)"
+                "name the field that holds the segment labels with `--label-field`, add `--segment` to segment the cloud in memory (dominant plane + Euclidean clusters), or run `secc segment CLOUD -o OUT.pcd` first"
             )
         )
     )]
@@ -872,13 +922,15 @@ pub(crate) struct CloudBuilder {
 }
 
 impl CloudBuilder {
-    /// A builder for about `capacity` points (a hint; callers cap it by the bytes available).
-    pub(crate) fn new(capacity: usize, with_colors: bool) -> Self {
+    /// A builder for about `capacity` points (a hint; callers cap it by the bytes available);
+    /// `labelled` says whether the file has a label field.
+    pub(crate) fn new(capacity: usize, with_colors: bool, labelled: bool) -> Self {
         Self {
             cloud: LabelledCloud {
                 points: Vec::with_capacity(capacity),
                 labels: Vec::with_capacity(capacity),
                 colors: with_colors.then(|| Vec::with_capacity(capacity)),
+                labelled,
                 ..LabelledCloud::default()
             },
         }

@@ -13,8 +13,7 @@
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, CloudWarning, DEFAULT_LABEL_FIELD, LabelledCloud, Location,
-    list_fields, lzf,
+    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, ReadOptions, list_fields, lzf,
 };
 
 /// How a PCD file stores its points.
@@ -408,12 +407,14 @@ enum Role {
 struct Roles {
     of_field: Vec<Role>,
     xyz: [usize; 3],
-    label: usize,
+    /// `None` when the file has no label field and `ReadOptions` lets it go without.
+    label: Option<usize>,
     rgb: Option<usize>,
 }
 
-/// Finds the fields secc reads, checking that x, y, z and the label exist and are single values.
-fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudError> {
+/// Finds the fields secc reads, checking that x, y, z and the label (unless `options` let it
+/// go without) exist and are single values.
+fn roles(header: &Header, file: &str, options: &ReadOptions) -> Result<Roles, CloudError> {
     let names = || list_fields(header.fields.iter().map(|f| f.name.as_str()));
     let find = |name: &str| header.fields.iter().position(|f| f.name == name);
     let mut roles = vec![Role::Skip; header.fields.len()];
@@ -429,13 +430,18 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudE
         roles[i] = role;
         *index = i;
     }
-    let label = find(label_field).ok_or_else(|| CloudError::MissingLabelField {
-        file: file.to_owned(),
-        at: header.fields_at,
-        field: label_field.to_owned(),
-        available: names(),
-    })?;
-    roles[label] = Role::Label;
+    let label = find(options.field());
+    if label.is_none() && options.missing_label_is_error() {
+        return Err(CloudError::MissingLabelField {
+            file: file.to_owned(),
+            at: header.fields_at,
+            field: options.field().to_owned(),
+            available: names(),
+        });
+    }
+    if let Some(label) = label {
+        roles[label] = Role::Label;
+    }
     let rgb = find("rgb")
         .or_else(|| find("rgba"))
         .filter(|&i| roles[i] == Role::Skip);
@@ -472,17 +478,33 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudE
 
 /// Reads a PCD file held in `bytes`; `file` names it in errors.
 ///
-/// The cloud needs `x`, `y`, `z` and a label field: `label_field`, or [`DEFAULT_LABEL_FIELD`]
-/// when `None` (PCL's `PointXYZL`, as LCCP writes it). A 4-byte `rgb` or `rgba` field (a packed
-/// 0xRRGGBB, as PCL stores colours) gives colours. Other fields, padding `_` and `COUNT` > 1
-/// fields are skipped. Points with a NaN or infinite coordinate are skipped and counted.
+/// The cloud needs `x`, `y`, `z` and a label field: `label_field`, or
+/// [`DEFAULT_LABEL_FIELD`](super::DEFAULT_LABEL_FIELD) when `None` (PCL's `PointXYZL`, as LCCP
+/// writes it). A 4-byte `rgb` or `rgba` field (a packed 0xRRGGBB, as PCL stores colours) gives
+/// colours. Other fields, padding `_` and `COUNT` > 1 fields are skipped. Points with a NaN or
+/// infinite coordinate are skipped and counted. [`read_pcd_with`] can do without labels.
 pub fn read_pcd(
     bytes: &[u8],
     file: &str,
     label_field: Option<&str>,
 ) -> Result<LabelledCloud, CloudError> {
+    let options = ReadOptions {
+        label_field,
+        ..ReadOptions::default()
+    };
+    read_pcd_with(bytes, file, &options)
+}
+
+/// Reads a PCD file held in `bytes` as [`read_pcd`] does, the label field as `options` say.
+///
+/// Data after the declared points becomes a [`CloudWarning`].
+pub fn read_pcd_with(
+    bytes: &[u8],
+    file: &str,
+    options: &ReadOptions,
+) -> Result<LabelledCloud, CloudError> {
     let header = parse_header(bytes, file)?;
-    let roles = roles(&header, file, label_field.unwrap_or(DEFAULT_LABEL_FIELD))?;
+    let roles = roles(&header, file, options)?;
     let body = bytes.get(header.data_start..).unwrap_or_default();
     match header.data {
         PcdData::Ascii => read_ascii(&header, &roles, body, file),
@@ -520,7 +542,7 @@ impl Column {
 /// The columns secc reads, from the byte offset of each field's first value and its stride.
 struct Columns {
     xyz: [Column; 3],
-    label: Column,
+    label: Option<Column>,
     rgb: Option<Column>,
 }
 
@@ -537,7 +559,7 @@ impl Columns {
         };
         Self {
             xyz: roles.xyz.map(column),
-            label: column(roles.label),
+            label: roles.label.map(column),
             rgb: roles.rgb.map(column),
         }
     }
@@ -561,20 +583,22 @@ fn read_columns(
         expected: column.offset(i) + column.scalar.size(),
         actual: data.len(),
     };
+    // Without a label field every label is 0, which is always valid: the column is never used.
+    let label_column = columns.label.unwrap_or(columns.xyz[0]);
     for i in 0..points {
         let mut xyz = [0.0; 3];
         for (value, column) in xyz.iter_mut().zip(columns.xyz) {
             *value = column.value(data, i).ok_or_else(|| short(i, column))?;
         }
-        let label = columns
-            .label
-            .value(data, i)
-            .ok_or_else(|| short(i, columns.label))?;
+        let label = match columns.label {
+            Some(column) => column.value(data, i).ok_or_else(|| short(i, column))?,
+            None => 0.0,
+        };
         let color = match columns.rgb {
             Some(rgb) => Some(unpack_rgb(rgb.bits(data, i).ok_or_else(|| short(i, rgb))?)),
             None => None,
         };
-        cloud.push(xyz, label, color, file, || at(i, columns.label))?;
+        cloud.push(xyz, label, color, file, || at(i, label_column))?;
     }
     Ok(())
 }
@@ -623,7 +647,7 @@ fn check_length(
 
 /// A builder for the fields of `roles`, carrying `warning` if there is one.
 fn builder(roles: &Roles, capacity: usize, warning: Option<CloudWarning>) -> CloudBuilder {
-    let mut cloud = CloudBuilder::new(capacity, roles.rgb.is_some());
+    let mut cloud = CloudBuilder::new(capacity, roles.rgb.is_some(), roles.label.is_some());
     if let Some(warning) = warning {
         cloud.warn(warning);
     }

@@ -12,8 +12,8 @@
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, CloudWarning, DEFAULT_LABEL_FIELD, LabelledCloud, Location,
-    color_channel, list_fields,
+    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, ReadOptions, color_channel,
+    list_fields,
 };
 
 /// How a PLY file stores its elements.
@@ -259,8 +259,9 @@ enum Role {
     Skip,
 }
 
-/// The role of each vertex property, after checking that the needed ones exist and are scalars.
-fn roles(vertex: &Element, file: &str, label_field: &str) -> Result<Vec<Role>, CloudError> {
+/// The role of each vertex property, after checking that the needed ones exist (the label unless
+/// `options` let it go without) and are scalars.
+fn roles(vertex: &Element, file: &str, options: &ReadOptions) -> Result<Vec<Role>, CloudError> {
     let names = || list_fields(vertex.properties.iter().map(|p| p.name.as_str()));
     let find = |name: &str| vertex.properties.iter().position(|p| p.name == name);
     let mut roles = vec![Role::Skip; vertex.properties.len()];
@@ -273,13 +274,18 @@ fn roles(vertex: &Element, file: &str, label_field: &str) -> Result<Vec<Role>, C
         })?;
         roles[i] = role;
     }
-    let label = find(label_field).ok_or_else(|| CloudError::MissingLabelField {
-        file: file.to_owned(),
-        at: vertex.at,
-        field: label_field.to_owned(),
-        available: names(),
-    })?;
-    roles[label] = Role::Label;
+    let label = find(options.field());
+    if label.is_none() && options.missing_label_is_error() {
+        return Err(CloudError::MissingLabelField {
+            file: file.to_owned(),
+            at: vertex.at,
+            field: options.field().to_owned(),
+            available: names(),
+        });
+    }
+    if let Some(label) = label {
+        roles[label] = Role::Label;
+    }
     let channels = [
         ("red", Role::Red),
         ("green", Role::Green),
@@ -374,13 +380,29 @@ impl Vertex {
 /// Reads a PLY file held in `bytes`; `file` names it in errors.
 ///
 /// Points come from the `vertex` element: `x`, `y`, `z`, the label property `label_field` (or
-/// [`DEFAULT_LABEL_FIELD`] when `None`), and `red`/`green`/`blue` colours if present (integers
-/// 0..=255, or floats 0..=1). Other properties and elements are skipped after their data is
-/// checked. Points with a NaN or infinite coordinate are skipped and counted.
+/// [`DEFAULT_LABEL_FIELD`](super::DEFAULT_LABEL_FIELD) when `None`), and `red`/`green`/`blue`
+/// colours if present (integers 0..=255, or floats 0..=1). Other properties and elements are
+/// skipped after their data is checked. Points with a NaN or infinite coordinate are skipped and
+/// counted. [`read_ply_with`] can do without labels.
 pub fn read_ply(
     bytes: &[u8],
     file: &str,
     label_field: Option<&str>,
+) -> Result<LabelledCloud, CloudError> {
+    let options = ReadOptions {
+        label_field,
+        ..ReadOptions::default()
+    };
+    read_ply_with(bytes, file, &options)
+}
+
+/// Reads a PLY file held in `bytes` as [`read_ply`] does, the label property as `options` say.
+///
+/// Data after the last element becomes a [`CloudWarning`].
+pub fn read_ply_with(
+    bytes: &[u8],
+    file: &str,
+    options: &ReadOptions,
 ) -> Result<LabelledCloud, CloudError> {
     let header = parse_header(bytes, file)?;
     let vertex =
@@ -392,14 +414,15 @@ pub fn read_ply(
                 file: file.to_owned(),
                 key: "element vertex",
             })?;
-    let roles = roles(vertex, file, label_field.unwrap_or(DEFAULT_LABEL_FIELD))?;
+    let roles = roles(vertex, file, options)?;
     let has_color = roles.contains(&Role::Red);
+    let labelled = roles.contains(&Role::Label);
     let body = bytes.get(header.data_start..).unwrap_or_default();
     // A vertex takes at least one byte per property, which caps a forged count.
     let capacity = vertex
         .count
         .min(body.len() / vertex.properties.len().max(1));
-    let mut cloud = CloudBuilder::new(capacity, has_color);
+    let mut cloud = CloudBuilder::new(capacity, has_color, labelled);
     let reader = Reader {
         file,
         roles: &roles,

@@ -35,7 +35,10 @@ pub(super) fn sample_cloud(
             reason: format!("it would give about {estimate:.0} points, more than {MAX_SAMPLES:.0}"),
         });
     }
-    let mut cloud = LabelledCloud::default();
+    let mut cloud = LabelledCloud {
+        labelled: true,
+        ..LabelledCloud::default()
+    };
     for o in scene.indices() {
         let Some((shape, pose)) = scene.geometry(o) else {
             continue;
