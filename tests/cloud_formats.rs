@@ -70,8 +70,17 @@ fn sample_cloud(n: usize, with_colors: bool) -> LabelledCloud {
         labels,
         colors,
         skipped_non_finite: 0,
+        viewpoint: Some(Point3::new(0.5, -0.25, 1.0)),
         labelled: true,
         warnings: Vec::new(),
+    }
+}
+
+/// `cloud` as the PLY reader gives it back: PLY has no viewpoint.
+fn without_viewpoint(cloud: &LabelledCloud) -> LabelledCloud {
+    LabelledCloud {
+        viewpoint: None,
+        ..cloud.clone()
     }
 }
 
@@ -103,7 +112,11 @@ fn ply_round_trips_in_every_format() {
         for format in PLY_FORMATS {
             let bytes = write_ply(&cloud, format);
             let back = read_ply(&bytes, "round.ply", None).unwrap();
-            assert_eq!(back, cloud, "{format:?}, colours {with_colors}");
+            assert_eq!(
+                back,
+                without_viewpoint(&cloud),
+                "{format:?}, colours {with_colors}"
+            );
         }
     }
 }
@@ -132,7 +145,7 @@ fn windows_line_ends_are_read() {
         let bytes = crlf_header(&write_ply(&cloud, format));
         assert_eq!(
             read_ply(&bytes, "crlf.ply", None).unwrap(),
-            cloud,
+            without_viewpoint(&cloud),
             "{format:?}"
         );
     }
@@ -376,7 +389,7 @@ fn non_finite_points_are_skipped_and_counted() {
     }
     for format in PLY_FORMATS {
         let back = read_ply(&write_ply(&cloud, format), "nan.ply", None).unwrap();
-        assert_eq!(back, expected, "{format:?}");
+        assert_eq!(back, without_viewpoint(&expected), "{format:?}");
     }
 }
 
@@ -896,6 +909,7 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
             Some(vec![[0x10, 0x20, 0x30], [0, 0xff, 0], [0xff, 0xff, 0xff]])
         );
         assert_eq!(cloud.skipped_non_finite, 1);
+        assert_eq!(cloud.viewpoint, Some(Point3::origin()));
         let padded = encoding == PcdData::BinaryCompressed;
         assert_eq!(cloud.warnings.len(), usize::from(padded), "{encoding:?}");
         // Required (the default, and `read_pcd`), the missing field is an error.
@@ -928,6 +942,7 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
     let cloud = read_ply_with(ply.as_bytes(), "raw.ply", &raw).unwrap();
     assert!(!cloud.labelled);
     assert_eq!(cloud.labels, vec![0, 0]);
+    assert_eq!(cloud.viewpoint, None);
     assert!(matches!(
         read_ply(ply.as_bytes(), "raw.ply", None),
         Err(CloudError::MissingLabelField { .. })
@@ -946,6 +961,53 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
         Err(CloudError::MissingLabelField { .. })
     ));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn pcd_viewpoint_translation_is_kept() {
+    let at = |line: &str| {
+        let text = xyzl_with("VIEWPOINT", line) + "DATA ascii\n1 2 3 4\n1 2 3 4\n";
+        pcd_ok(text.as_bytes()).viewpoint
+    };
+    assert_eq!(
+        at("VIEWPOINT 0.5 -1 2e-3 0 1 0 0"),
+        Some(Point3::new(0.5, -1.0, 2e-3))
+    );
+    assert_eq!(at("# no viewpoint"), None);
+    // The writer keeps it (its rotation is not kept: the cloud has none).
+    let cloud = sample_cloud(3, false);
+    for encoding in PCD_ENCODINGS {
+        let back = pcd_ok(&write_pcd(&cloud, encoding));
+        assert_eq!(back.viewpoint, cloud.viewpoint, "{encoding:?}");
+    }
+    let ply = write_ply(&cloud, PlyFormat::Ascii);
+    assert_eq!(read_ply(&ply, "t.ply", None).unwrap().viewpoint, None);
+}
+
+#[test]
+fn non_finite_viewpoints_are_refused() {
+    let cases = [
+        (
+            "VIEWPOINT nan 0 0 1 0 0 0",
+            "t.pcd:8:11: bad `VIEWPOINT` value `nan`: expected a finite number",
+        ),
+        (
+            "VIEWPOINT 0 0 inf 1 0 0 0",
+            "t.pcd:8:15: bad `VIEWPOINT` value `inf`: expected a finite number",
+        ),
+        (
+            "VIEWPOINT 0 0 0 1 0 0 -Infinity",
+            "t.pcd:8:23: bad `VIEWPOINT` value `-Infinity`: expected a finite number",
+        ),
+        (
+            "VIEWPOINT 0 0 0 1 0 0 x",
+            "t.pcd:8:23: bad `VIEWPOINT` value `x`: expected a finite number",
+        ),
+    ];
+    for (line, expected) in cases {
+        let text = xyzl_with("VIEWPOINT", line) + "DATA ascii\n1 2 3 4\n1 2 3 4\n";
+        assert_eq!(pcd_error(text.as_bytes()), expected, "for {line}");
+    }
 }
 
 const VERTEX_XYZL: &str = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n\

@@ -55,6 +55,10 @@ pub struct LabelledCloud {
     pub colors: Option<Vec<[u8; 3]>>,
     /// How many points of the file were dropped because a coordinate was NaN or infinite.
     pub skipped_non_finite: usize,
+    /// The sensor's position in the cloud's frame: the translation of PCD `VIEWPOINT` (PLY: None).
+    ///
+    /// `None` too for a PCD file without a `VIEWPOINT` line (PCL then assumes the origin).
+    pub viewpoint: Option<Point3<f64>>,
     /// Whether the labels come from the file. False when the file has no label field and it was
     /// read with `ReadOptions { require_labels: false, .. }`: every label is then 0.
     pub labelled: bool,

@@ -10,6 +10,8 @@
 //! (PCL pads `binary_compressed` files: the compressed size word is then smaller than the bytes
 //! that follow it), and data short of them is an error.
 
+use nalgebra::Point3;
+
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
@@ -71,6 +73,8 @@ struct Header {
     data_start: usize,
     /// Line number of the `DATA` line.
     data_line: usize,
+    /// The translation of `VIEWPOINT`, if the header has one.
+    viewpoint: Option<Point3<f64>>,
 }
 
 /// A header line split into its keyword's values, each with its column.
@@ -131,6 +135,7 @@ struct RawHeader<'a> {
     height: Option<KeyLine<'a>>,
     points: Option<KeyLine<'a>>,
     data: Option<(PcdData, usize, usize)>,
+    viewpoint: Option<Point3<f64>>,
 }
 
 /// Splits the header into its keyword lines, checking shapes that need no other line.
@@ -174,7 +179,7 @@ fn split_header<'a>(bytes: &'a [u8], file: &str) -> Result<RawHeader<'a>, CloudE
                 if key == "VERSION" {
                     key_line.single(file, "VERSION 0.7")?;
                 } else {
-                    check_viewpoint(file, &key_line)?;
+                    raw.viewpoint = Some(parse_viewpoint(file, &key_line)?);
                 }
                 continue;
             }
@@ -225,23 +230,28 @@ fn duplicate(file: &str, line: &KeyLine<'_>, key: &str, first_line: usize) -> Cl
     }
 }
 
-/// `VIEWPOINT` takes seven numbers (translation, then a quaternion); they are not applied.
-fn check_viewpoint(file: &str, line: &KeyLine<'_>) -> Result<(), CloudError> {
+/// `VIEWPOINT` takes seven finite numbers (translation, then a quaternion); the translation is
+/// kept (the sensor's position), nothing is applied to the points.
+fn parse_viewpoint(file: &str, line: &KeyLine<'_>) -> Result<Point3<f64>, CloudError> {
     if line.values.len() != 7 {
         return Err(line.malformed(file, "VIEWPOINT tx ty tz qw qx qy qz"));
     }
-    for &(column, token) in &line.values {
-        if token.parse::<f64>().is_err() {
-            return Err(CloudError::BadHeaderValue {
+    let mut numbers = [0.0; 7];
+    for (number, &(column, token)) in numbers.iter_mut().zip(&line.values) {
+        // `parse` takes `nan` and `inf`; a viewpoint must be a place.
+        *number = token
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| CloudError::BadHeaderValue {
                 file: file.to_owned(),
                 at: line.at(column),
                 key: "VIEWPOINT".to_owned(),
                 value: token.to_owned(),
-                expected: "a number",
-            });
-        }
+                expected: "a finite number",
+            })?;
     }
-    Ok(())
+    Ok(Point3::new(numbers[0], numbers[1], numbers[2]))
 }
 
 /// Parses and cross-checks the header.
@@ -389,6 +399,7 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
         data,
         data_start,
         data_line,
+        viewpoint: raw.viewpoint,
     })
 }
 
@@ -497,7 +508,8 @@ pub fn read_pcd(
 
 /// Reads a PCD file held in `bytes` as [`read_pcd`] does, the label field as `options` say.
 ///
-/// Data after the declared points becomes a [`CloudWarning`].
+/// The `VIEWPOINT` translation becomes [`LabelledCloud::viewpoint`]; data after the declared
+/// points becomes a [`CloudWarning`].
 pub fn read_pcd_with(
     bytes: &[u8],
     file: &str,
@@ -506,11 +518,13 @@ pub fn read_pcd_with(
     let header = parse_header(bytes, file)?;
     let roles = roles(&header, file, options)?;
     let body = bytes.get(header.data_start..).unwrap_or_default();
-    match header.data {
+    let mut cloud = match header.data {
         PcdData::Ascii => read_ascii(&header, &roles, body, file),
         PcdData::Binary => read_binary(&header, &roles, body, file),
         PcdData::BinaryCompressed => read_compressed(&header, &roles, body, file),
-    }
+    }?;
+    cloud.viewpoint = header.viewpoint;
+    Ok(cloud)
 }
 
 /// Where point `i`'s value of one field is: `base + i * stride` in the decoded data.
@@ -870,9 +884,14 @@ fn ascii_rgb(scalar: Scalar, token: &str) -> Option<[u8; 3]> {
 /// `F4` (written in ascii as the packed integer, as PCL does).
 ///
 /// Positions are rounded to `f32`. `labels` and `colors` are expected to be as long as `points`;
-/// missing entries are written as 0 (black).
+/// missing entries are written as 0 (black). `VIEWPOINT` is [`LabelledCloud::viewpoint`] with
+/// no rotation (the origin when it is `None` or not finite).
 pub fn write_pcd(cloud: &LabelledCloud, data: PcdData) -> Vec<u8> {
     let n = cloud.points.len();
+    let viewpoint = cloud
+        .viewpoint
+        .filter(|p| p.iter().all(|c| c.is_finite()))
+        .unwrap_or_else(Point3::origin);
     let with_rgb = cloud.colors.is_some();
     let (fields, size, kind, count) = if with_rgb {
         ("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1")
@@ -881,8 +900,11 @@ pub fn write_pcd(cloud: &LabelledCloud, data: PcdData) -> Vec<u8> {
     };
     let mut out = format!(
         "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS {fields}\nSIZE {size}\n\
-         TYPE {kind}\nCOUNT {count}\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\n\
-         DATA {}\n",
+         TYPE {kind}\nCOUNT {count}\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT {} {} {} 1 0 0 0\n\
+         POINTS {n}\nDATA {}\n",
+        viewpoint.x,
+        viewpoint.y,
+        viewpoint.z,
         data.keyword()
     )
     .into_bytes();

@@ -398,7 +398,8 @@ pub fn read_ply(
 
 /// Reads a PLY file held in `bytes` as [`read_ply`] does, the label property as `options` say.
 ///
-/// Data after the last element becomes a [`CloudWarning`].
+/// PLY has no viewpoint: [`LabelledCloud::viewpoint`] is `None`. Data after the last element
+/// becomes a [`CloudWarning`].
 pub fn read_ply_with(
     bytes: &[u8],
     file: &str,
