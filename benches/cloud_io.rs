@@ -35,7 +35,8 @@ fn cloud() -> LabelledCloud {
         points,
         labels,
         colors: None,
-        skipped_non_finite: 0,
+        labelled: true,
+        ..Default::default()
     }
 }
 

@@ -6,11 +6,18 @@
 //! name for a label the cloud has no points of (the pairing, not either file alone, is wrong).
 //! Voxelising the segments is a later stage.
 //!
-//! Readers are strict: a file that is malformed, inconsistent, truncated or carries unexpected
-//! trailing data is an error naming the place (header line, `line:column` of an ascii value, or
-//! byte offset) and saying how to fix it. The only thing they drop is points whose position is
-//! NaN or infinite (organized PCL clouds mark missing depth that way); those are counted in
-//! [`LabelledCloud::skipped_non_finite`].
+//! Readers are strict where PCL is: a file that is malformed, inconsistent or shorter than its
+//! header says is an error naming the place (header line, `line:column` of an ascii value, or
+//! byte offset) and saying how to fix it. What PCL accepts they accept too, with a located,
+//! counted [`CloudWarning`] in [`LabelledCloud::warnings`]: bytes after the declared binary data
+//! (PCL pads `binary_compressed` files) and non-blank lines after the last declared ascii point.
+//! PLY files get the same rule (PLY readers such as rply ignore what follows the last element).
+//! The only points they drop are those whose position is NaN or infinite (organized PCL clouds
+//! mark missing depth that way); those are counted in [`LabelledCloud::skipped_non_finite`].
+//!
+//! A cloud without a label field is an error, unless it is read with
+//! [`ReadOptions::require_labels`] off: then every label is 0 and [`LabelledCloud::labelled`] is
+//! false (a raw cloud that a later stage segments).
 //!
 //! Label 0 is a label like any other here; whether it means "unsegmented" is for later stages.
 
@@ -28,8 +35,8 @@ use std::path::Path;
 use nalgebra::Point3;
 
 pub use labels::LabelNames;
-pub use pcd::{PcdData, read_pcd, write_pcd};
-pub use ply::{PlyFormat, read_ply, write_ply};
+pub use pcd::{PcdData, read_pcd, read_pcd_with, write_pcd};
+pub use ply::{PlyFormat, read_ply, read_ply_with, write_ply};
 
 /// The label field (PCD) or property (PLY) read when the caller names none.
 pub const DEFAULT_LABEL_FIELD: &str = "label";
@@ -48,6 +55,15 @@ pub struct LabelledCloud {
     pub colors: Option<Vec<[u8; 3]>>,
     /// How many points of the file were dropped because a coordinate was NaN or infinite.
     pub skipped_non_finite: usize,
+    /// The sensor's position in the cloud's frame: the translation of PCD `VIEWPOINT` (PLY: None).
+    ///
+    /// `None` too for a PCD file without a `VIEWPOINT` line (PCL then assumes the origin).
+    pub viewpoint: Option<Point3<f64>>,
+    /// Whether the labels come from the file. False when the file has no label field and it was
+    /// read with `ReadOptions { require_labels: false, .. }`: every label is then 0.
+    pub labelled: bool,
+    /// What the reader tolerated, as PCL does (trailing bytes, surplus ascii lines), in file order.
+    pub warnings: Vec<CloudWarning>,
 }
 
 impl LabelledCloud {
@@ -71,11 +87,94 @@ impl LabelledCloud {
     }
 }
 
+/// How the readers treat the label field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReadOptions<'a> {
+    /// The field (PCD) or vertex property (PLY) holding segment labels; `None` means
+    /// [`DEFAULT_LABEL_FIELD`].
+    pub label_field: Option<&'a str>,
+    /// Whether a file without the label field is an error. When false and the file has no
+    /// [`DEFAULT_LABEL_FIELD`], the cloud is read with every label 0 and
+    /// [`LabelledCloud::labelled`] false; a field named in `label_field` must still exist.
+    pub require_labels: bool,
+}
+
+impl Default for ReadOptions<'_> {
+    /// The default label field, required.
+    fn default() -> Self {
+        Self {
+            label_field: None,
+            require_labels: true,
+        }
+    }
+}
+
+impl ReadOptions<'_> {
+    /// The label field to look for.
+    pub(crate) fn field(&self) -> &str {
+        self.label_field.unwrap_or(DEFAULT_LABEL_FIELD)
+    }
+
+    /// Whether a missing label field is an error: labels are required, or the field was named.
+    pub(crate) fn missing_label_is_error(&self) -> bool {
+        self.require_labels || self.label_field.is_some()
+    }
+}
+
+/// Something a reader accepted the way PCL does, but the user should know about.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CloudWarning {
+    /// Bytes after the declared data (PCL pads `binary_compressed` files; also `binary`).
+    TrailingBytes {
+        /// The file.
+        file: String,
+        /// Where the ignored bytes start.
+        at: Location,
+        /// How many bytes were ignored.
+        bytes: usize,
+    },
+    /// Non-blank lines after the last declared point of an ascii file (read and ignored).
+    SurplusLines {
+        /// The file.
+        file: String,
+        /// The first surplus line.
+        at: Location,
+        /// How many non-blank lines were ignored.
+        lines: usize,
+    },
+}
+
+impl fmt::Display for CloudWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::TrailingBytes { file, at, bytes } => write!(
+                f,
+                "`{file}`: {at}: ignored {} after the declared data (PCL pads binary_compressed files)",
+                count(*bytes, "byte")
+            ),
+            Self::SurplusLines { file, at, lines } => write!(
+                f,
+                "`{file}`: {at}: ignored {} after the declared data (PCL reads only the points the header declares)",
+                count(*lines, "line")
+            ),
+        }
+    }
+}
+
 /// Reads a `.pcd` or `.ply` file (chosen by extension, case-insensitively).
 ///
 /// `label_field` names the field/property holding segment labels; `None` means
-/// [`DEFAULT_LABEL_FIELD`].
+/// [`DEFAULT_LABEL_FIELD`]. The labels are required; [`read_path_with`] can do without them.
 pub fn read_path(path: &Path, label_field: Option<&str>) -> Result<LabelledCloud, CloudError> {
+    let options = ReadOptions {
+        label_field,
+        ..ReadOptions::default()
+    };
+    read_path_with(path, &options)
+}
+
+/// Reads a `.pcd` or `.ply` file (chosen by extension, case-insensitively) with `options`.
+pub fn read_path_with(path: &Path, options: &ReadOptions) -> Result<LabelledCloud, CloudError> {
     let file = path.display().to_string();
     let extension = path
         .extension()
@@ -88,8 +187,8 @@ pub fn read_path(path: &Path, label_field: Option<&str>) -> Result<LabelledCloud
         })
     };
     match extension.as_str() {
-        "pcd" => read_pcd(&read(&file)?, &file, label_field),
-        "ply" => read_ply(&read(&file)?, &file, label_field),
+        "pcd" => read_pcd_with(&read(&file)?, &file, options),
+        "ply" => read_ply_with(&read(&file)?, &file, options),
         _ => Err(CloudError::UnsupportedExtension { file, extension }),
     }
 }
@@ -404,7 +503,7 @@ pub enum CloudError {
         diagnostic(
             code(secc::cloud::missing_label_field),
             help(
-                "name the field that holds the segment labels with `--label-field`, or segment the cloud first (PCL's LCCP writes a `label` field)"
+                "name the field that holds the segment labels with `--label-field`, add `--segment` to segment the cloud in memory (dominant plane + Euclidean clusters), or run `secc segment CLOUD -o OUT.pcd` first"
             )
         )
     )]
@@ -523,28 +622,6 @@ pub enum CloudError {
         expected: usize,
         /// Bytes present.
         actual: usize,
-    },
-
-    /// Data follows the last point (or the last element) the header declares.
-    #[error("{file}:{at}: unexpected data after the last declared {what} ({extra})")]
-    #[cfg_attr(
-        feature = "compiler",
-        diagnostic(
-            code(secc::cloud::trailing_data),
-            help(
-                "the header declares fewer points than the file holds; fix `POINTS`/`WIDTH` (PCD) or the element count (PLY)"
-            )
-        )
-    )]
-    TrailingData {
-        /// The file.
-        file: String,
-        /// Where the extra data starts.
-        at: Location,
-        /// What the header declares ("point", "element").
-        what: &'static str,
-        /// How much there is ("12 bytes", "3 lines").
-        extra: String,
     },
 
     /// A `binary_compressed` block is not a valid LZF stream.
@@ -849,16 +926,23 @@ pub(crate) struct CloudBuilder {
 }
 
 impl CloudBuilder {
-    /// A builder for about `capacity` points (a hint; callers cap it by the bytes available).
-    pub(crate) fn new(capacity: usize, with_colors: bool) -> Self {
+    /// A builder for about `capacity` points (a hint; callers cap it by the bytes available);
+    /// `labelled` says whether the file has a label field.
+    pub(crate) fn new(capacity: usize, with_colors: bool, labelled: bool) -> Self {
         Self {
             cloud: LabelledCloud {
                 points: Vec::with_capacity(capacity),
                 labels: Vec::with_capacity(capacity),
                 colors: with_colors.then(|| Vec::with_capacity(capacity)),
-                skipped_non_finite: 0,
+                labelled,
+                ..LabelledCloud::default()
             },
         }
+    }
+
+    /// Records something the reader tolerated.
+    pub(crate) fn warn(&mut self, warning: CloudWarning) {
+        self.cloud.warnings.push(warning);
     }
 
     /// Adds one point; a non-finite position skips it (counted) before its label is looked at.

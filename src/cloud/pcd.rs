@@ -5,11 +5,17 @@
 //! `binary_compressed` data is a `u32` compressed size, a `u32` decoded size, then an LZF stream
 //! whose decoded bytes are field-major: every point's first field, then every point's second...
 //! Both layouts are read through [`Column`]s, which say where point `i`'s value of a field is.
+//!
+//! As PCL's reader does, data after the declared points is ignored with a [`CloudWarning`]
+//! (PCL pads `binary_compressed` files: the compressed size word is then smaller than the bytes
+//! that follow it), and data short of them is an error.
+
+use nalgebra::Point3;
 
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, DEFAULT_LABEL_FIELD, LabelledCloud, Location, count, list_fields, lzf,
+    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, ReadOptions, list_fields, lzf,
 };
 
 /// How a PCD file stores its points.
@@ -67,6 +73,8 @@ struct Header {
     data_start: usize,
     /// Line number of the `DATA` line.
     data_line: usize,
+    /// The translation of `VIEWPOINT`, if the header has one.
+    viewpoint: Option<Point3<f64>>,
 }
 
 /// A header line split into its keyword's values, each with its column.
@@ -127,6 +135,7 @@ struct RawHeader<'a> {
     height: Option<KeyLine<'a>>,
     points: Option<KeyLine<'a>>,
     data: Option<(PcdData, usize, usize)>,
+    viewpoint: Option<Point3<f64>>,
 }
 
 /// Splits the header into its keyword lines, checking shapes that need no other line.
@@ -170,7 +179,7 @@ fn split_header<'a>(bytes: &'a [u8], file: &str) -> Result<RawHeader<'a>, CloudE
                 if key == "VERSION" {
                     key_line.single(file, "VERSION 0.7")?;
                 } else {
-                    check_viewpoint(file, &key_line)?;
+                    raw.viewpoint = Some(parse_viewpoint(file, &key_line)?);
                 }
                 continue;
             }
@@ -221,23 +230,28 @@ fn duplicate(file: &str, line: &KeyLine<'_>, key: &str, first_line: usize) -> Cl
     }
 }
 
-/// `VIEWPOINT` takes seven numbers (translation, then a quaternion); they are not applied.
-fn check_viewpoint(file: &str, line: &KeyLine<'_>) -> Result<(), CloudError> {
+/// `VIEWPOINT` takes seven finite numbers (translation, then a quaternion); the translation is
+/// kept (the sensor's position), nothing is applied to the points.
+fn parse_viewpoint(file: &str, line: &KeyLine<'_>) -> Result<Point3<f64>, CloudError> {
     if line.values.len() != 7 {
         return Err(line.malformed(file, "VIEWPOINT tx ty tz qw qx qy qz"));
     }
-    for &(column, token) in &line.values {
-        if token.parse::<f64>().is_err() {
-            return Err(CloudError::BadHeaderValue {
+    let mut numbers = [0.0; 7];
+    for (number, &(column, token)) in numbers.iter_mut().zip(&line.values) {
+        // `parse` takes `nan` and `inf`; a viewpoint must be a place.
+        *number = token
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| CloudError::BadHeaderValue {
                 file: file.to_owned(),
                 at: line.at(column),
                 key: "VIEWPOINT".to_owned(),
                 value: token.to_owned(),
-                expected: "a number",
-            });
-        }
+                expected: "a finite number",
+            })?;
     }
-    Ok(())
+    Ok(Point3::new(numbers[0], numbers[1], numbers[2]))
 }
 
 /// Parses and cross-checks the header.
@@ -385,6 +399,7 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
         data,
         data_start,
         data_line,
+        viewpoint: raw.viewpoint,
     })
 }
 
@@ -403,12 +418,14 @@ enum Role {
 struct Roles {
     of_field: Vec<Role>,
     xyz: [usize; 3],
-    label: usize,
+    /// `None` when the file has no label field and `ReadOptions` lets it go without.
+    label: Option<usize>,
     rgb: Option<usize>,
 }
 
-/// Finds the fields secc reads, checking that x, y, z and the label exist and are single values.
-fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudError> {
+/// Finds the fields secc reads, checking that x, y, z and the label (unless `options` let it
+/// go without) exist and are single values.
+fn roles(header: &Header, file: &str, options: &ReadOptions) -> Result<Roles, CloudError> {
     let names = || list_fields(header.fields.iter().map(|f| f.name.as_str()));
     let find = |name: &str| header.fields.iter().position(|f| f.name == name);
     let mut roles = vec![Role::Skip; header.fields.len()];
@@ -424,13 +441,18 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudE
         roles[i] = role;
         *index = i;
     }
-    let label = find(label_field).ok_or_else(|| CloudError::MissingLabelField {
-        file: file.to_owned(),
-        at: header.fields_at,
-        field: label_field.to_owned(),
-        available: names(),
-    })?;
-    roles[label] = Role::Label;
+    let label = find(options.field());
+    if label.is_none() && options.missing_label_is_error() {
+        return Err(CloudError::MissingLabelField {
+            file: file.to_owned(),
+            at: header.fields_at,
+            field: options.field().to_owned(),
+            available: names(),
+        });
+    }
+    if let Some(label) = label {
+        roles[label] = Role::Label;
+    }
     let rgb = find("rgb")
         .or_else(|| find("rgba"))
         .filter(|&i| roles[i] == Role::Skip);
@@ -467,23 +489,42 @@ fn roles(header: &Header, file: &str, label_field: &str) -> Result<Roles, CloudE
 
 /// Reads a PCD file held in `bytes`; `file` names it in errors.
 ///
-/// The cloud needs `x`, `y`, `z` and a label field: `label_field`, or [`DEFAULT_LABEL_FIELD`]
-/// when `None` (PCL's `PointXYZL`, as LCCP writes it). A 4-byte `rgb` or `rgba` field (a packed
-/// 0xRRGGBB, as PCL stores colours) gives colours. Other fields, padding `_` and `COUNT` > 1
-/// fields are skipped. Points with a NaN or infinite coordinate are skipped and counted.
+/// The cloud needs `x`, `y`, `z` and a label field: `label_field`, or
+/// [`DEFAULT_LABEL_FIELD`](super::DEFAULT_LABEL_FIELD) when `None` (PCL's `PointXYZL`, as LCCP
+/// writes it). A 4-byte `rgb` or `rgba` field (a packed 0xRRGGBB, as PCL stores colours) gives
+/// colours. Other fields, padding `_` and `COUNT` > 1 fields are skipped. Points with a NaN or
+/// infinite coordinate are skipped and counted. [`read_pcd_with`] can do without labels.
 pub fn read_pcd(
     bytes: &[u8],
     file: &str,
     label_field: Option<&str>,
 ) -> Result<LabelledCloud, CloudError> {
+    let options = ReadOptions {
+        label_field,
+        ..ReadOptions::default()
+    };
+    read_pcd_with(bytes, file, &options)
+}
+
+/// Reads a PCD file held in `bytes` as [`read_pcd`] does, the label field as `options` say.
+///
+/// The `VIEWPOINT` translation becomes [`LabelledCloud::viewpoint`]; data after the declared
+/// points becomes a [`CloudWarning`].
+pub fn read_pcd_with(
+    bytes: &[u8],
+    file: &str,
+    options: &ReadOptions,
+) -> Result<LabelledCloud, CloudError> {
     let header = parse_header(bytes, file)?;
-    let roles = roles(&header, file, label_field.unwrap_or(DEFAULT_LABEL_FIELD))?;
+    let roles = roles(&header, file, options)?;
     let body = bytes.get(header.data_start..).unwrap_or_default();
-    match header.data {
+    let mut cloud = match header.data {
         PcdData::Ascii => read_ascii(&header, &roles, body, file),
         PcdData::Binary => read_binary(&header, &roles, body, file),
         PcdData::BinaryCompressed => read_compressed(&header, &roles, body, file),
-    }
+    }?;
+    cloud.viewpoint = header.viewpoint;
+    Ok(cloud)
 }
 
 /// Where point `i`'s value of one field is: `base + i * stride` in the decoded data.
@@ -515,7 +556,7 @@ impl Column {
 /// The columns secc reads, from the byte offset of each field's first value and its stride.
 struct Columns {
     xyz: [Column; 3],
-    label: Column,
+    label: Option<Column>,
     rgb: Option<Column>,
 }
 
@@ -532,22 +573,22 @@ impl Columns {
         };
         Self {
             xyz: roles.xyz.map(column),
-            label: column(roles.label),
+            label: roles.label.map(column),
             rgb: roles.rgb.map(column),
         }
     }
 }
 
-/// Reads `points` points from decoded binary data (records or field-major blocks); `at` says
-/// where point `i`'s label is, for errors.
+/// Reads `points` points from decoded binary data (records or field-major blocks) into `cloud`;
+/// `at` says where point `i`'s value of a column is, for errors.
 fn read_columns(
+    cloud: &mut CloudBuilder,
     data: &[u8],
     points: usize,
     columns: &Columns,
     file: &str,
     at: impl Fn(usize, Column) -> Location,
-) -> Result<LabelledCloud, CloudError> {
-    let mut cloud = CloudBuilder::new(points, columns.rgb.is_some());
+) -> Result<(), CloudError> {
     // The callers check that `data` holds every point, so `None` means a bug, reported safely.
     let short = |i: usize, column: Column| CloudError::Truncated {
         file: file.to_owned(),
@@ -556,22 +597,24 @@ fn read_columns(
         expected: column.offset(i) + column.scalar.size(),
         actual: data.len(),
     };
+    // Without a label field every label is 0, which is always valid: the column is never used.
+    let label_column = columns.label.unwrap_or(columns.xyz[0]);
     for i in 0..points {
         let mut xyz = [0.0; 3];
         for (value, column) in xyz.iter_mut().zip(columns.xyz) {
             *value = column.value(data, i).ok_or_else(|| short(i, column))?;
         }
-        let label = columns
-            .label
-            .value(data, i)
-            .ok_or_else(|| short(i, columns.label))?;
+        let label = match columns.label {
+            Some(column) => column.value(data, i).ok_or_else(|| short(i, column))?,
+            None => 0.0,
+        };
         let color = match columns.rgb {
             Some(rgb) => Some(unpack_rgb(rgb.bits(data, i).ok_or_else(|| short(i, rgb))?)),
             None => None,
         };
-        cloud.push(xyz, label, color, file, || at(i, columns.label))?;
+        cloud.push(xyz, label, color, file, || at(i, label_column))?;
     }
-    Ok(cloud.finish())
+    Ok(())
 }
 
 /// PCL's packed colour 0x(AA)RRGGBB as `[r, g, b]`.
@@ -589,14 +632,15 @@ fn record_size(header: &Header) -> usize {
     header.fields.iter().map(Field::bytes).sum()
 }
 
-/// Checks that `body` holds exactly `expected` bytes of `what`.
+/// Checks that `body` (at byte `start` of the file) holds at least `expected` bytes of `what`;
+/// more is what PCL ignores too, so it is a warning.
 fn check_length(
     body: &[u8],
     expected: usize,
     start: usize,
     file: &str,
     what: &'static str,
-) -> Result<(), CloudError> {
+) -> Result<Option<CloudWarning>, CloudError> {
     if body.len() < expected {
         return Err(CloudError::Truncated {
             file: file.to_owned(),
@@ -606,15 +650,22 @@ fn check_length(
             actual: body.len(),
         });
     }
-    if body.len() > expected {
-        return Err(CloudError::TrailingData {
+    Ok(
+        (body.len() > expected).then(|| CloudWarning::TrailingBytes {
             file: file.to_owned(),
             at: Location::Byte(start + expected),
-            what: "point",
-            extra: count(body.len() - expected, "byte"),
-        });
+            bytes: body.len() - expected,
+        }),
+    )
+}
+
+/// A builder for the fields of `roles`, carrying `warning` if there is one.
+fn builder(roles: &Roles, capacity: usize, warning: Option<CloudWarning>) -> CloudBuilder {
+    let mut cloud = CloudBuilder::new(capacity, roles.rgb.is_some(), roles.label.is_some());
+    if let Some(warning) = warning {
+        cloud.warn(warning);
     }
-    Ok(())
+    cloud
 }
 
 fn read_binary(
@@ -624,7 +675,7 @@ fn read_binary(
     file: &str,
 ) -> Result<LabelledCloud, CloudError> {
     let record = record_size(header);
-    check_length(
+    let trailing = check_length(
         body,
         header.points.saturating_mul(record),
         header.data_start,
@@ -641,9 +692,16 @@ fn read_binary(
         })
         .collect();
     let columns = Columns::new(header, roles, |i| (offsets[i], record));
-    read_columns(body, header.points, &columns, file, |i, column| {
-        Location::Byte(header.data_start + column.offset(i))
-    })
+    let mut cloud = builder(roles, header.points, trailing);
+    read_columns(
+        &mut cloud,
+        body,
+        header.points,
+        &columns,
+        file,
+        |i, column| Location::Byte(header.data_start + column.offset(i)),
+    )?;
+    Ok(cloud.finish())
 }
 
 fn read_compressed(
@@ -679,7 +737,9 @@ fn read_compressed(
         });
     }
     let stream = &body[8..];
-    check_length(stream, compressed_size, start + 8, file, "compressed block")?;
+    // PCL pads the file after the stream, so the size word may be less than what follows.
+    let trailing = check_length(stream, compressed_size, start + 8, file, "compressed block")?;
+    let stream = &stream[..compressed_size];
     let data = lzf::decompress(stream, decoded_size).map_err(|e| CloudError::BadLzf {
         file: file.to_owned(),
         at: Location::Byte(start + 8 + e.offset),
@@ -695,9 +755,11 @@ fn read_compressed(
         })
         .collect();
     let columns = Columns::new(header, roles, |i| (blocks[i], header.fields[i].bytes()));
-    read_columns(&data, header.points, &columns, file, |i, _| {
+    let mut cloud = builder(roles, header.points, trailing);
+    read_columns(&mut cloud, &data, header.points, &columns, file, |i, _| {
         Location::Point(i)
-    })
+    })?;
+    Ok(cloud.finish())
 }
 
 fn read_ascii(
@@ -716,9 +778,8 @@ fn read_ascii(
         .map(|(f, &r)| (f.scalar, r, f.count))
         .collect();
     let per_line: usize = slots.iter().map(|s| s.2).sum();
-    let has_rgb = roles.rgb.is_some();
     // A point takes at least two bytes ("0\n"), so this caps a forged `POINTS`.
-    let mut cloud = CloudBuilder::new(header.points.min(body.len() / 2), has_rgb);
+    let mut cloud = builder(roles, header.points.min(body.len() / 2), None);
     let mut lines = Lines::new(body, 0, header.data_line + 1);
     let mut rows = 0;
     while let Some(line) = lines.next() {
@@ -726,13 +787,14 @@ fn read_ascii(
             continue;
         }
         if rows == header.points {
-            let extra = 1 + lines.by_ref().filter(|l| !is_blank(l.bytes)).count();
-            return Err(CloudError::TrailingData {
+            // PCL stops at the declared count; the rest is counted, not read.
+            let surplus = 1 + lines.by_ref().filter(|l| !is_blank(l.bytes)).count();
+            cloud.warn(CloudWarning::SurplusLines {
                 file: file.to_owned(),
                 at: line.at(1),
-                what: "point",
-                extra: count(extra, "more line"),
+                lines: surplus,
             });
+            break;
         }
         rows += 1;
         let text = line.text(file)?;
@@ -822,9 +884,14 @@ fn ascii_rgb(scalar: Scalar, token: &str) -> Option<[u8; 3]> {
 /// `F4` (written in ascii as the packed integer, as PCL does).
 ///
 /// Positions are rounded to `f32`. `labels` and `colors` are expected to be as long as `points`;
-/// missing entries are written as 0 (black).
+/// missing entries are written as 0 (black). `VIEWPOINT` is [`LabelledCloud::viewpoint`] with
+/// no rotation (the origin when it is `None` or not finite).
 pub fn write_pcd(cloud: &LabelledCloud, data: PcdData) -> Vec<u8> {
     let n = cloud.points.len();
+    let viewpoint = cloud
+        .viewpoint
+        .filter(|p| p.iter().all(|c| c.is_finite()))
+        .unwrap_or_else(Point3::origin);
     let with_rgb = cloud.colors.is_some();
     let (fields, size, kind, count) = if with_rgb {
         ("x y z rgb label", "4 4 4 4 4", "F F F F U", "1 1 1 1 1")
@@ -833,8 +900,11 @@ pub fn write_pcd(cloud: &LabelledCloud, data: PcdData) -> Vec<u8> {
     };
     let mut out = format!(
         "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS {fields}\nSIZE {size}\n\
-         TYPE {kind}\nCOUNT {count}\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\n\
-         DATA {}\n",
+         TYPE {kind}\nCOUNT {count}\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT {} {} {} 1 0 0 0\n\
+         POINTS {n}\nDATA {}\n",
+        viewpoint.x,
+        viewpoint.y,
+        viewpoint.z,
         data.keyword()
     )
     .into_bytes();
