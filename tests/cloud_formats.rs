@@ -73,6 +73,7 @@ fn sample_cloud(n: usize, with_colors: bool) -> LabelledCloud {
         viewpoint: Some(Point3::new(0.5, -0.25, 1.0)),
         labelled: true,
         warnings: Vec::new(),
+        image_size: None,
     }
 }
 

@@ -118,7 +118,7 @@ fn up_is_estimated_from_the_table_towards_the_camera() {
         let camera = camera(tilt, 0.003);
         let cloud = view(&scene, &camera);
         let truth = camera.pose.rotation.inverse() * Vector3::z();
-        let estimate = estimate_up(&cloud, &Point3::origin(), &PlaneOptions::default());
+        let estimate = estimate_up(&cloud, &PlaneOptions::default());
         assert!(matches!(estimate.source, UpSource::Plane(_)), "tilt {tilt}");
         let error = angle_deg(&estimate.up, &truth);
         assert!(error < 1.0, "tilt {tilt}°: up off by {error:.2}°");

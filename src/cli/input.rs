@@ -25,8 +25,8 @@ fn theme() -> miette::GraphicalTheme {
     }
 }
 
-/// Reads a scene: a scene file, or a labelled point cloud (`.pcd`, `.ply`) whose touch graph is
-/// derived from its segments. Says why not and gives exit 2.
+/// Reads a scene: a scene file, or a point cloud (`.pcd`, `.ply`; labelled, or raw with
+/// `--segment`) whose touch graph is derived from its segments. Says why not and gives exit 2.
 pub fn scene(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
     scene_with(path, cloud, false)
 }
@@ -34,59 +34,274 @@ pub fn scene(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
 /// [`scene`], giving the objects of a cloud their convex hulls as shapes when `shapes` (the
 /// planner needs them; the touch graph does not).
 pub fn scene_with(path: &Path, cloud: &CloudArgs, shapes: bool) -> Result<Scene, Exit> {
-    let fail = |e: &dyn miette::Diagnostic| {
-        report(e);
-        Exit::Usage
-    };
     if !is_cloud(path) {
-        return Scene::from_path(path).map_err(|e| fail(&e));
+        return scene_file(path, cloud);
     }
-    let (points, names) = read_cloud(path, cloud)?;
+    let loaded = load_cloud(path, cloud)?;
+    cloud_scene(path, &loaded, shapes)
+}
+
+/// The scene of a cloud turned so that its up is +z, and the turn (cloud frame to level frame),
+/// for the planner, whose lifts, drops and approaches are along +z. A scene file is returned as
+/// it is, with the identity.
+pub fn level_scene(
+    path: &Path,
+    cloud: &CloudArgs,
+) -> Result<(Scene, nalgebra::UnitQuaternion<f64>), Exit> {
+    if !is_cloud(path) {
+        return Ok((
+            scene_file(path, cloud)?,
+            nalgebra::UnitQuaternion::identity(),
+        ));
+    }
+    let mut loaded = load_cloud(path, cloud)?;
+    let turn = nalgebra::UnitQuaternion::rotation_between(&loaded.up, &nalgebra::Vector3::z())
+        // up = -z: any half turn about a horizontal axis.
+        .unwrap_or_else(|| {
+            nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), PI)
+        });
+    if turn.angle() > 0.0 {
+        for p in &mut loaded.cloud.points {
+            *p = turn * *p;
+        }
+        loaded.up = nalgebra::Vector3::z_axis();
+    }
+    Ok((cloud_scene(path, &loaded, true)?, turn))
+}
+
+const PI: f64 = std::f64::consts::PI;
+
+fn scene_file(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
+    cloud.refuse_for_scene_file(path)?;
+    Scene::from_path(path).map_err(|e| {
+        report(&e);
+        Exit::Usage
+    })
+}
+
+fn cloud_scene(path: &Path, loaded: &LoadedCloud, shapes: bool) -> Result<Scene, Exit> {
     let options = secc::scene::CloudOptions {
         name: path
             .file_stem()
             .and_then(|s| s.to_str())
             .unwrap_or("cloud")
             .to_string(),
-        up: cloud.up_vector()?,
+        up: loaded.up.into_inner(),
         shapes,
         ..secc::scene::CloudOptions::default()
     };
-    Scene::from_cloud(&points, &names, &options).map_err(|e| fail(&e))
-}
-
-fn read_cloud(
-    path: &Path,
-    args: &CloudArgs,
-) -> Result<(secc::cloud::LabelledCloud, secc::cloud::LabelNames), Exit> {
-    let cloud = secc::cloud::read_path(path, args.label_field.as_deref()).map_err(|e| {
+    let scene = Scene::from_cloud(&loaded.cloud, &loaded.names, &options).map_err(|e| {
         report(&e);
         Exit::Usage
     })?;
-    let names = match &args.labels {
-        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| {
-            report(&e);
-            Exit::Usage
-        })?,
-        None => secc::cloud::LabelNames::default(),
+    // With the wrong up nothing rests on anything, and every verdict says "rests on nothing".
+    if scene.len() > 1 && scene.indices().all(|o| scene.support_of(o).is_none()) {
+        eprintln!(
+            "warning: `{}`: no object rests on another along up {}: is that the cloud's up? \
+             (give it with `--up`)",
+            path.display(),
+            text_direction(&loaded.up)
+        );
+    }
+    Ok(scene)
+}
+
+/// A cloud read for a scene command: its points, the names of its segments (from `--labels`,
+/// or the segmenter's with `--segment`), and the up direction in use.
+pub struct LoadedCloud {
+    /// The points and their labels.
+    pub cloud: secc::cloud::LabelledCloud,
+    /// The segments' names.
+    pub names: secc::cloud::LabelNames,
+    /// The up direction: `--up`, the segmentation plane's normal, or the dominant plane's.
+    pub up: nalgebra::Unit<nalgebra::Vector3<f64>>,
+}
+
+/// Reads a cloud, segments it with `--segment`, and finds its up; every warning and the up in
+/// use are said on stderr.
+pub fn load_cloud(path: &Path, args: &CloudArgs) -> Result<LoadedCloud, Exit> {
+    let file = path.display().to_string();
+    let fail = |e: &dyn miette::Diagnostic| {
+        report(e);
+        Exit::Usage
     };
-    names
-        .check_segments(&cloud, &path.display().to_string())
-        .map_err(|e| {
-            report(&e);
-            Exit::Usage
-        })?;
+    args.check_segment_options()?;
+    let read = secc::cloud::ReadOptions {
+        label_field: args.label_field.as_deref(),
+        require_labels: !args.segment,
+    };
+    let cloud = secc::cloud::read_path_with(path, &read).map_err(|e| fail(&e))?;
     for warning in &cloud.warnings {
         eprintln!("warning: {warning}");
     }
     if cloud.skipped_non_finite > 0 {
         eprintln!(
-            "warning: `{}`: skipped {} point(s) with NaN or infinite coordinates",
-            path.display(),
+            "note: `{file}`: skipped {} point(s) with NaN or infinite coordinates (no depth)",
             cloud.skipped_non_finite
         );
     }
-    Ok((cloud, names))
+    let given_up = args.given_up()?;
+    if args.segment {
+        if cloud.labelled {
+            eprintln!("note: `{file}`: its labels are ignored: `--segment` segments it anew");
+        }
+        let segmentation = secc::segment::segment(&cloud, &args.segmentation.options(), &file)
+            .map_err(|e| fail(&e))?;
+        eprintln!("note: `{file}`: {}", segmentation_summary(&segmentation));
+        for warning in &segmentation.warnings {
+            eprintln!("warning: `{file}`: {warning}");
+        }
+        let up = match given_up {
+            Some(up) => {
+                eprintln!("note: up is {} (given by `--up`)", text_direction(&up));
+                up
+            }
+            None => {
+                let up = snap_to_axis(segmentation.up());
+                eprintln!(
+                    "note: up is {}, the normal of the table plane {} (`--up` overrides it)",
+                    text_direction(&up),
+                    facing(&segmentation.plane.facing)
+                );
+                up
+            }
+        };
+        return Ok(LoadedCloud {
+            cloud: segmentation.cloud,
+            names: segmentation.names,
+            up,
+        });
+    }
+    let names = match &args.labels {
+        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| fail(&e))?,
+        None => secc::cloud::LabelNames::default(),
+    };
+    names.check_segments(&cloud, &file).map_err(|e| fail(&e))?;
+    let up = match given_up {
+        Some(up) => {
+            eprintln!("note: up is {} (given by `--up`)", text_direction(&up));
+            up
+        }
+        None => estimated_up(&cloud, &file),
+    };
+    Ok(LoadedCloud { cloud, names, up })
+}
+
+/// The dominant plane's normal as the cloud's up, said on stderr; +z with a warning without one.
+fn estimated_up(
+    cloud: &secc::cloud::LabelledCloud,
+    file: &str,
+) -> nalgebra::Unit<nalgebra::Vector3<f64>> {
+    use secc::segment::{NoPlane, UpSource};
+    let estimate = secc::segment::estimate_up(cloud, &secc::segment::PlaneOptions::default());
+    match estimate.source {
+        UpSource::Plane(fit) => {
+            let up = snap_to_axis(estimate.up);
+            eprintln!(
+                "note: up is {}, the normal of the dominant plane ({} of {} points within 1 cm) \
+                 {} (`--up` overrides it)",
+                text_direction(&up),
+                fit.inlier_points,
+                fit.points,
+                facing(&fit.facing)
+            );
+            up
+        }
+        UpSource::Fallback(why) => {
+            let detail = match why {
+                NoPlane::TooFewPoints { points } => format!("it has {points} finite point(s)"),
+                NoPlane::TooSmall {
+                    best,
+                    points,
+                    needed,
+                    ..
+                } => format!(
+                    "the best plane holds {best} of {points} points, a support plane needs {needed}"
+                ),
+            };
+            eprintln!(
+                "warning: `{file}`: no plane to take up from ({detail}): up is +z; give the \
+                 cloud's up with `--up` if that is wrong"
+            );
+            nalgebra::Vector3::z_axis()
+        }
+        UpSource::Given => estimate.up,
+    }
+}
+
+/// Which side of the plane was taken as up, in words.
+fn facing(facing: &secc::segment::Facing) -> String {
+    use secc::segment::Facing;
+    match facing {
+        Facing::Sensor => "towards the sensor".to_owned(),
+        Facing::Objects { above, below } => format!(
+            "towards the objects on it (the cloud names no sensor; they rise {:.0} mm on that \
+             side, {:.0} mm on the other)",
+            above * 1000.0,
+            below * 1000.0
+        ),
+        Facing::Convention => {
+            "with z >= 0 (nothing stands on either side and the cloud names no sensor)".to_owned()
+        }
+    }
+}
+
+/// An estimated up within 2° of a coordinate axis is that axis: clouds in a robot's or the
+/// world's frame have an axis up, and the fit's noise (a few tenths of a degree) should not
+/// tilt everything that is reported in that frame.
+fn snap_to_axis(
+    up: nalgebra::Unit<nalgebra::Vector3<f64>>,
+) -> nalgebra::Unit<nalgebra::Vector3<f64>> {
+    let cos = 2.0_f64.to_radians().cos();
+    for axis in [
+        nalgebra::Vector3::x(),
+        nalgebra::Vector3::y(),
+        nalgebra::Vector3::z(),
+    ] {
+        for signed in [axis, -axis] {
+            if up.dot(&signed) >= cos {
+                return nalgebra::Unit::new_unchecked(signed);
+            }
+        }
+    }
+    up
+}
+
+/// `(0.016, -0.838, -0.546)`, or `+z` for an axis.
+pub fn text_direction(v: &nalgebra::Vector3<f64>) -> String {
+    let names = ["x", "y", "z"];
+    for (i, name) in names.iter().enumerate() {
+        for sign in [1.0, -1.0] {
+            let mut axis = nalgebra::Vector3::zeros();
+            axis[i] = sign;
+            if *v == axis {
+                return format!("{}{name}", if sign > 0.0 { '+' } else { '-' });
+            }
+        }
+    }
+    format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z)
+}
+
+fn segmentation_summary(s: &secc::segment::Segmentation) -> String {
+    let objects: Vec<String> = s
+        .objects
+        .iter()
+        .map(|o| format!("`{}` ({} points)", o.name, o.points))
+        .collect();
+    let mut text = format!("segmented into {}", objects.join(", "));
+    if s.below_plane > 0 {
+        text.push_str(&format!(
+            "; {} point(s) below the table dropped",
+            s.below_plane
+        ));
+    }
+    if s.small_clusters.0 > 0 {
+        text.push_str(&format!(
+            "; {} cluster(s) of fewer than the minimum points dropped ({} points)",
+            s.small_clusters.0, s.small_clusters.1
+        ));
+    }
+    text
 }
 
 /// The shipped ontology, or a user's file compiled now; one that fails `secc check` is exit 2.
@@ -118,21 +333,123 @@ pub struct CloudArgs {
     /// The vertex property (PLY) or field (PCD) that holds the segment label.
     #[arg(long)]
     pub label_field: Option<String>,
-    /// The cloud's up direction, `x,y,z` or an axis such as `-y` (default `+z`): a support lies
-    /// below what it holds.
+    /// The cloud's up direction, `x,y,z` or an axis such as `-y`: a support lies below what it
+    /// holds. Default: the normal of the cloud's dominant plane, towards the sensor.
     #[arg(long, allow_hyphen_values = true)]
     pub up: Option<String>,
+    /// Segment the cloud here instead of reading labels (for raw clouds): the dominant plane
+    /// becomes `table`, the clusters above it `object_1`, `object_2`, ... (as `secc segment`).
+    #[arg(long, conflicts_with_all = ["labels", "label_field"])]
+    pub segment: bool,
+    /// Segmentation tolerances (with `--segment`).
+    #[command(flatten)]
+    pub segmentation: SegmentArgs,
+}
+
+/// The tolerances of the plane + Euclidean-cluster segmentation (`secc segment`, `--segment`).
+#[derive(clap::Args, Debug, Default, Clone)]
+pub struct SegmentArgs {
+    /// Points within this distance of the dominant plane are the table, in metres [default:
+    /// 0.01].
+    #[arg(long)]
+    pub plane_distance: Option<f64>,
+    /// Points closer than this join one object, in metres [default: 0.02].
+    #[arg(long)]
+    pub cluster_tolerance: Option<f64>,
+    /// Clusters with fewer points are noise [default: 100].
+    #[arg(long)]
+    pub min_cluster_points: Option<usize>,
+}
+
+impl SegmentArgs {
+    /// The segmenter's options with these tolerances.
+    pub fn options(&self) -> secc::segment::SegmentOptions {
+        let mut options = secc::segment::SegmentOptions::default();
+        if let Some(d) = self.plane_distance {
+            options.plane.distance = d;
+        }
+        if let Some(t) = self.cluster_tolerance {
+            options.cluster_tolerance = t;
+        }
+        if let Some(n) = self.min_cluster_points {
+            options.min_cluster_points = n;
+        }
+        options
+    }
+
+    fn given(&self) -> Option<&'static str> {
+        if self.plane_distance.is_some() {
+            Some("--plane-distance")
+        } else if self.cluster_tolerance.is_some() {
+            Some("--cluster-tolerance")
+        } else if self.min_cluster_points.is_some() {
+            Some("--min-cluster-points")
+        } else {
+            None
+        }
+    }
 }
 
 impl CloudArgs {
-    /// `--up` as a vector (`0,0,1`, `-y`, ...), or exit 2 with the reason.
-    pub fn up_vector(&self) -> Result<nalgebra::Vector3<f64>, Exit> {
-        match &self.up {
-            None => Ok(nalgebra::Vector3::z()),
-            Some(text) => secc::scene::CloudOptions::parse_up(text).map_err(|e| {
-                report(&e);
-                Exit::Usage
-            }),
+    /// `--up` as a unit vector, if given; exit 2 with the reason when it is no direction.
+    pub fn given_up(&self) -> Result<Option<nalgebra::Unit<nalgebra::Vector3<f64>>>, Exit> {
+        let Some(text) = &self.up else {
+            return Ok(None);
+        };
+        let bad = |e: &dyn miette::Diagnostic| {
+            report(e);
+            Exit::Usage
+        };
+        let v = secc::scene::CloudOptions::parse_up(text).map_err(|e| bad(&e))?;
+        match nalgebra::Unit::try_new(v, 1e-12) {
+            // `-y` is (-0, -1, -0): without the signed zeros it prints as (0, -1, 0).
+            Some(up) if up.iter().all(|c| c.is_finite()) => Ok(Some(
+                nalgebra::Unit::new_unchecked(up.map(|c| if c == 0.0 { 0.0 } else { c })),
+            )),
+            _ => Err(bad(&secc::scene::SceneError::BadCloudOption {
+                option: "up",
+                value: text.clone(),
+                expected: "a direction [x, y, z] of length > 0",
+            })),
+        }
+    }
+
+    /// Segmentation tolerances only mean something with `--segment`.
+    fn check_segment_options(&self) -> Result<(), Exit> {
+        match self.segmentation.given() {
+            Some(flag) if !self.segment => {
+                eprintln!("error: `{flag}` is a segmentation tolerance: it needs `--segment`");
+                eprintln!("  help: add `--segment` to segment the cloud, or drop `{flag}`");
+                Err(Exit::Usage)
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// A scene file has no points, labels or up to estimate: cloud options are a mistake there.
+    fn refuse_for_scene_file(&self, path: &Path) -> Result<(), Exit> {
+        let given = [
+            (self.labels.is_some(), "--labels"),
+            (self.label_field.is_some(), "--label-field"),
+            (self.up.is_some(), "--up"),
+            (self.segment, "--segment"),
+            (
+                self.segmentation.given().is_some(),
+                "a segmentation tolerance",
+            ),
+        ];
+        match given.iter().find(|(g, _)| *g) {
+            Some((_, flag)) => {
+                eprintln!(
+                    "error: {flag} applies to point clouds, but `{}` is a scene file",
+                    path.display()
+                );
+                eprintln!(
+                    "  help: drop {flag}; a scene file says which way is up with its `up` field"
+                );
+                Err(Exit::Usage)
+            }
+            None => Ok(()),
         }
     }
 }
@@ -162,16 +479,22 @@ pub fn is_cloud(path: &Path) -> bool {
 /// Every object's id with its points.
 pub type ObjectPoints = Vec<(String, Vec<nalgebra::Point3<f64>>)>;
 
-/// The points of every object: the segments of a labelled cloud (named by `--labels`, in label
-/// order), or points sampled from the shapes of a scene file (in file order).
-pub fn object_points(path: &Path, args: &CloudArgs) -> Result<ObjectPoints, Exit> {
+/// The points of every object: the segments of a cloud (named by `--labels` or by the
+/// segmenter, in label order), or points sampled from the shapes of a scene file (in file
+/// order); and the up direction (the cloud's in use, or the scene file's).
+pub fn object_points(
+    path: &Path,
+    args: &CloudArgs,
+) -> Result<(ObjectPoints, nalgebra::Unit<nalgebra::Vector3<f64>>), Exit> {
     if is_cloud(path) {
-        let (cloud, names) = read_cloud(path, args)?;
-        return Ok(cloud
+        let loaded = load_cloud(path, args)?;
+        let points = loaded
+            .cloud
             .segments()
             .into_iter()
-            .map(|(label, points)| (names.name(label), points))
-            .collect());
+            .map(|(label, points)| (loaded.names.name(label), points))
+            .collect();
+        return Ok((points, loaded.up));
     }
     let scene = scene(path, args)?;
     if !scene.has_geometry() {
@@ -191,11 +514,12 @@ pub fn object_points(path: &Path, args: &CloudArgs) -> Result<ObjectPoints, Exit
         Exit::Usage
     })?;
     let mut segments = cloud.segments();
-    Ok(scene
+    let points = scene
         .indices()
         .map(|o| {
             let points = segments.remove(&(o.0 + 1)).unwrap_or_default();
             (scene.id(o).to_string(), points)
         })
-        .collect())
+        .collect();
+    Ok((points, scene.up()))
 }

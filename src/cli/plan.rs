@@ -101,7 +101,9 @@ pub fn run(args: &Args) -> Exit {
         Ok(o) => o,
         Err(exit) => return exit,
     };
-    let scene = match input::scene_with(&args.scene, &args.cloud, true) {
+    // The planner lifts, drops and approaches along +z: a cloud is planned in a frame turned so
+    // that its up is +z, and `turn` takes the cloud's frame to that one.
+    let (scene, turn) = match input::level_scene(&args.scene, &args.cloud) {
         Ok(s) => s,
         Err(exit) => return exit,
     };
@@ -143,8 +145,9 @@ pub fn run(args: &Args) -> Exit {
         eprintln!("{}", verdict.reason());
         return Exit::Failure;
     }
+    // `--base` takes the cloud's frame to the robot's; the plan's poses are in the level frame.
     let mut options = PlanOptions {
-        base,
+        base: base * Isometry3::from_parts(Translation3::identity(), turn.inverse()),
         ..PlanOptions::default()
     };
     if input::is_cloud(&args.scene) {

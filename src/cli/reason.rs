@@ -52,8 +52,8 @@ pub fn run(args: &Args) -> Exit {
 fn reason_and_print(args: &Args) -> Result<(), Exit> {
     // The up direction: the best free direction is the free one closest to it, and the picture
     // is drawn with it up the page.
-    let up = direction(args.cloud.up_vector()?)?;
-    let objects = input::object_points(&args.input, &args.cloud)?;
+    let (objects, up) = input::object_points(&args.input, &args.cloud)?;
+    let up = up.into_inner();
     let Some(main_index) = objects.iter().position(|(id, _)| *id == args.main) else {
         let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
         eprintln!(
@@ -110,25 +110,6 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
         Format::Text => print!("{}", to_text(&args.main, &names, &reasoning, &up)),
     }
     Ok(())
-}
-
-/// `up` normalised, or exit 2 when it is no direction (`--up 0,0,0`), with the message a
-/// cloud's scene gives.
-fn direction(up: Vector3<f64>) -> Result<Vector3<f64>, Exit> {
-    match up.try_normalize(1e-12) {
-        // `-y` is (-0, -1, -0): without the signed zeros, the text shows (+0.000, -1.000, +0.000).
-        Some(unit) if unit.iter().all(|c| c.is_finite()) => {
-            Ok(unit.map(|c| if c == 0.0 { 0.0 } else { c }))
-        }
-        _ => {
-            input::report(&secc::scene::SceneError::BadCloudOption {
-                option: "up",
-                value: format!("[{}, {}, {}]", up.x, up.y, up.z),
-                expected: "a direction [x, y, z] of length > 0",
-            });
-            Err(Exit::Usage)
-        }
-    }
 }
 
 /// Rounds to 4 decimals (0.1 mm, 0.0001 of a unit vector): stable, readable output.

@@ -59,6 +59,9 @@ pub struct LabelledCloud {
     ///
     /// `None` too for a PCD file without a `VIEWPOINT` line (PCL then assumes the origin).
     pub viewpoint: Option<Point3<f64>>,
+    /// `(WIDTH, HEIGHT)` of an organized PCD (`HEIGHT` > 1): a depth image, so one sensor's
+    /// view in (unless `VIEWPOINT` says otherwise) that sensor's frame. `None` otherwise.
+    pub image_size: Option<(usize, usize)>,
     /// Whether the labels come from the file. False when the file has no label field and it was
     /// read with `ReadOptions { require_labels: false, .. }`: every label is then 0.
     pub labelled: bool,

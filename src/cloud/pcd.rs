@@ -75,6 +75,8 @@ struct Header {
     data_line: usize,
     /// The translation of `VIEWPOINT`, if the header has one.
     viewpoint: Option<Point3<f64>>,
+    /// `WIDTH` and `HEIGHT`.
+    size: (usize, usize),
 }
 
 /// A header line split into its keyword's values, each with its column.
@@ -400,6 +402,7 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
         data_start,
         data_line,
         viewpoint: raw.viewpoint,
+        size: (width, height),
     })
 }
 
@@ -524,6 +527,7 @@ pub fn read_pcd_with(
         PcdData::BinaryCompressed => read_compressed(&header, &roles, body, file),
     }?;
     cloud.viewpoint = header.viewpoint;
+    cloud.image_size = (header.size.1 > 1).then_some(header.size);
     Ok(cloud)
 }
 

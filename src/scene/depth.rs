@@ -85,7 +85,13 @@ pub(super) fn render_depth(
         })
         .collect();
     let mut rng = SplitMix64::new(camera.seed);
-    let mut cloud = LabelledCloud::default();
+    let mut cloud = LabelledCloud {
+        labelled: true,
+        // The cloud is in the camera's frame, so the sensor is at its origin.
+        viewpoint: Some(Point3::origin()),
+        image_size: Some((width, height)),
+        ..LabelledCloud::default()
+    };
     let origin = camera.pose.translation.vector;
     let (cx, cy) = (width as f64 / 2.0, height as f64 / 2.0);
     for row in 0..height {

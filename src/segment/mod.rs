@@ -21,7 +21,7 @@ use std::collections::{BTreeMap, HashMap};
 use nalgebra::{Point3, Unit, Vector3};
 
 pub use cluster::euclidean_components;
-pub use plane::{NoPlane, Plane, PlaneFit, PlaneOptions, fit_plane};
+pub use plane::{Facing, NoPlane, Plane, PlaneFit, PlaneOptions, fit_plane, plane_axes};
 
 use crate::cloud::{LabelNames, LabelledCloud};
 
@@ -264,14 +264,13 @@ fn check(options: &SegmentOptions) -> Result<(), SegmentError> {
 }
 
 /// Segments `cloud` (its labels, if any, are ignored): the dominant plane is `table`, clusters
-/// above it are `object_1`, `object_2`, ... `sensor` is where the camera was (PCD `VIEWPOINT`,
-/// else the origin): the plane's normal is turned towards it. `file` names the cloud in errors.
+/// above it are `object_1`, `object_2`, ... The plane's normal is turned up as [`fit_plane`]
+/// does, towards the cloud's [`sensor`] if it has one. `file` names the cloud in errors.
 ///
 /// Errors: an option out of range, no finite points, no plane. An empty table and a suspiciously
 /// large cluster are [`SegmentWarning`]s.
 pub fn segment(
     cloud: &LabelledCloud,
-    sensor: &Point3<f64>,
     options: &SegmentOptions,
     file: &str,
 ) -> Result<Segmentation, SegmentError> {
@@ -280,7 +279,7 @@ pub fn segment(
         .filter(|&i| cloud.points[i].coords.iter().all(|c| c.is_finite()))
         .collect();
     let finite_points: Vec<Point3<f64>> = finite.iter().map(|&i| cloud.points[i]).collect();
-    let fit = fit_plane(&finite_points, sensor, &options.plane)
+    let fit = fit_plane(&finite_points, sensor(cloud).as_ref(), &options.plane)
         .map_err(|no| SegmentError::from_no_plane(file, no))?;
     let plane = fit.plane;
     let distance = options.plane.distance;
@@ -408,19 +407,6 @@ fn order_left_to_right(clusters: &mut [Vec<usize>], points: &[Point3<f64>], plan
     });
 }
 
-/// Two unit axes in the plane perpendicular to `up`: "right" (the frame's x projected, or y when
-/// x is within about 10° of up) and "forward" = up × right.
-pub fn plane_axes(up: &Unit<Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
-    let project = |v: Vector3<f64>| v - up.into_inner() * up.dot(&v);
-    let x = project(Vector3::x());
-    let right = if x.norm() > 0.17 {
-        x.normalize()
-    } else {
-        project(Vector3::y()).normalize()
-    };
-    (right, up.cross(&right))
-}
-
 fn centroid(members: &[usize], points: &[Point3<f64>]) -> Vector3<f64> {
     if members.is_empty() {
         return Vector3::zeros();
@@ -476,6 +462,11 @@ fn labelled_subset(cloud: &LabelledCloud, labels: &[Option<u32>]) -> LabelledClo
             .as_ref()
             .map(|c| kept.iter().map(|&(i, _)| c[i]).collect()),
         skipped_non_finite: 0,
+        viewpoint: cloud.viewpoint,
+        // A subset of an image is no image.
+        image_size: None,
+        labelled: true,
+        warnings: Vec::new(),
     }
 }
 
@@ -499,14 +490,23 @@ pub struct UpEstimate {
     pub source: UpSource,
 }
 
-/// The up direction of `cloud`: the normal of its dominant plane ([`fit_plane`]), oriented
-/// towards `sensor`; +z when the cloud has no plane (the result says so).
-pub fn estimate_up(
-    cloud: &LabelledCloud,
-    sensor: &Point3<f64>,
-    options: &PlaneOptions,
-) -> UpEstimate {
-    match fit_plane(&cloud.points, sensor, options) {
+/// Where the sensor of `cloud` was, if the cloud says: an organized cloud (a depth image) is in
+/// its camera's frame, so the sensor is at `VIEWPOINT` or the origin; an unorganized one has a
+/// sensor only where `VIEWPOINT` names a place other than the origin (PCL writes the origin
+/// when it does not know, and a fused or transformed cloud's origin may lie under the table).
+pub fn sensor(cloud: &LabelledCloud) -> Option<Point3<f64>> {
+    let viewpoint = cloud.viewpoint.filter(|v| *v != Point3::origin());
+    match (cloud.image_size, viewpoint) {
+        (_, Some(v)) => Some(v),
+        (Some(_), None) => Some(Point3::origin()),
+        (None, None) => None,
+    }
+}
+
+/// The up direction of `cloud`: the normal of its dominant plane ([`fit_plane`]), turned
+/// towards its [`sensor`] or its objects; +z when the cloud has no plane (the result says so).
+pub fn estimate_up(cloud: &LabelledCloud, options: &PlaneOptions) -> UpEstimate {
+    match fit_plane(&cloud.points, sensor(cloud).as_ref(), options) {
         Ok(fit) => UpEstimate {
             up: fit.plane.normal,
             source: UpSource::Plane(fit),

@@ -105,8 +105,10 @@ impl PlaneOptions {
 /// The plane [`fit_plane`] found, with what supports it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlaneFit {
-    /// The plane, its normal towards the sensor.
+    /// The plane, its normal up (see [`Facing`]).
     pub plane: Plane,
+    /// How the normal's side was chosen.
+    pub facing: Facing,
     /// Points in voxels (of the search copy) within `distance` of the plane.
     pub inlier_points: usize,
     /// Those voxels.
@@ -115,6 +117,26 @@ pub struct PlaneFit {
     pub points: usize,
     /// Root-mean-square distance of the inlier voxels from the plane.
     pub rms: f64,
+}
+
+/// How [`fit_plane`] chose which side of the plane is up.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Facing {
+    /// Towards the sensor: a camera sees a support from above. Used for organized clouds (a
+    /// depth image, in its camera's frame) and clouds whose `VIEWPOINT` is not the origin.
+    Sensor,
+    /// Towards the side on which the points over the plane reach farther (the 95th percentile
+    /// of their distances, metres): objects stand on a support and rise higher above it than
+    /// the support's own thickness reaches below. Used when the cloud names no sensor (a fused,
+    /// transformed or sampled cloud, whose origin may well lie under the table).
+    Objects {
+        /// How far the points reach on the side taken as up.
+        above: f64,
+        /// How far they reach on the other side.
+        below: f64,
+    },
+    /// Nothing on either side and no sensor: the normal with a non-negative z.
+    Convention,
 }
 
 /// Why no plane was found.
@@ -138,8 +160,9 @@ pub enum NoPlane {
     },
 }
 
-/// Finds the plane holding the most of `points` and orients its normal towards `sensor` (the
-/// side the camera saw it from).
+/// Finds the plane holding the most of `points` and orients its normal up: towards `sensor`
+/// when the cloud has one (the side the camera saw it from), else towards the objects on it
+/// ([`Facing`]).
 ///
 /// The search runs on voxels of `options.voxel`, each weighted by its points, so "most" counts
 /// points as PCL's and Open3D's RANSAC do (a near table beats a larger wall far behind it)
@@ -150,7 +173,7 @@ pub enum NoPlane {
 /// stable (at most 8 times). Deterministic for a given seed.
 pub fn fit_plane(
     points: &[Point3<f64>],
-    sensor: &Point3<f64>,
+    sensor: Option<&Point3<f64>>,
     options: &PlaneOptions,
 ) -> Result<PlaneFit, NoPlane> {
     let voxels = Voxels::new(points, options.voxel);
@@ -193,9 +216,7 @@ pub fn fit_plane(
     if inlier_points < needed_points.max(3) || inlier_voxels < options.min_voxels {
         return Err(too_small(inlier_points));
     }
-    if plane.signed_distance(sensor) < 0.0 {
-        plane = plane.flipped();
-    }
+    let (plane, facing) = orient(plane, &voxels, &inliers, sensor, options);
     let sum_sq: f64 = voxels
         .centres
         .iter()
@@ -205,11 +226,91 @@ pub fn fit_plane(
         .sum();
     Ok(PlaneFit {
         plane,
+        facing,
         inlier_points,
         inlier_voxels,
         points: voxels.total,
         rms: (sum_sq / inlier_voxels as f64).sqrt(),
     })
+}
+
+/// Turns the plane's normal up: towards the sensor, or towards the side of the plane where the
+/// voxels over its footprint reach farther (see [`Facing`]).
+fn orient(
+    plane: Plane,
+    voxels: &Voxels,
+    inliers: &[bool],
+    sensor: Option<&Point3<f64>>,
+    options: &PlaneOptions,
+) -> (Plane, Facing) {
+    let up_if = |keep: bool| if keep { plane } else { plane.flipped() };
+    if let Some(sensor) = sensor {
+        return (up_if(plane.signed_distance(sensor) >= 0.0), Facing::Sensor);
+    }
+    // The footprint: the inliers' cells in the plane, 2 cm across.
+    let (right, forward) = plane_axes(&plane.normal);
+    let cell = 0.02;
+    let key = |p: &Point3<f64>| {
+        [
+            (p.coords.dot(&right) / cell).floor() as i64,
+            (p.coords.dot(&forward) / cell).floor() as i64,
+        ]
+    };
+    let footprint: std::collections::HashSet<[i64; 2]> = voxels
+        .centres
+        .iter()
+        .zip(inliers)
+        .filter(|(_, i)| **i)
+        .map(|(p, _)| key(p))
+        .collect();
+    let (mut above, mut below): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    for (p, _) in voxels.centres.iter().zip(inliers).filter(|(_, i)| !**i) {
+        let s = plane.signed_distance(p);
+        if s.abs() > 0.5 || !footprint.contains(&key(p)) {
+            continue;
+        }
+        if s > options.distance {
+            above.push(s);
+        } else if s < -options.distance {
+            below.push(-s);
+        }
+    }
+    let reach = |mut side: Vec<f64>| {
+        // A few stray voxels say nothing.
+        if side.len() < 5 {
+            return 0.0;
+        }
+        side.sort_by(f64::total_cmp);
+        side[(side.len() - 1) * 95 / 100]
+    };
+    let (above, below) = (reach(above), reach(below));
+    if above == 0.0 && below == 0.0 {
+        return (up_if(plane.normal.z >= 0.0), Facing::Convention);
+    }
+    if above >= below {
+        (plane, Facing::Objects { above, below })
+    } else {
+        (
+            plane.flipped(),
+            Facing::Objects {
+                above: below,
+                below: above,
+            },
+        )
+    }
+}
+
+/// Two unit axes in the plane perpendicular to `up`: "right" (the frame's x projected, or y when
+/// x is within about 10° of up) and "forward" = up × right.
+pub fn plane_axes(up: &Unit<Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
+    let project = |v: Vector3<f64>| v - up.into_inner() * up.dot(&v);
+    let x = project(Vector3::x());
+    let right = if x.norm() > 0.17 {
+        x.normalize()
+    } else {
+        project(Vector3::y()).normalize()
+    };
+    (right, up.cross(&right))
 }
 
 /// The search copy of a cloud: one centroid per occupied voxel, weighted by its points.
@@ -380,18 +481,23 @@ mod tests {
             }
         }
         let sensor = Point3::new(0.3, 0.3, 2.0);
-        let fit = fit_plane(&points, &sensor, &PlaneOptions::default()).unwrap();
+        let fit = fit_plane(&points, Some(&sensor), &PlaneOptions::default()).unwrap();
         let truth = Vector3::new(0.0, -tilt, 1.0).normalize();
         assert!(fit.plane.normal.dot(&truth) > 0.9999, "{:?}", fit.plane);
         assert!(fit.plane.signed_distance(&sensor) > 0.0);
         assert!(fit.inlier_voxels >= 3000, "{fit:?}");
-        // Seen from below, the normal turns round.
-        let below = fit_plane(
-            &points,
-            &Point3::new(0.3, 0.3, -2.0),
-            &PlaneOptions::default(),
+        // Without a sensor the clutter's side is up.
+        let unseen = fit_plane(&points, None, &PlaneOptions::default()).unwrap();
+        assert!(unseen.plane.normal.dot(&truth) > 0.9999);
+        assert!(
+            matches!(unseen.facing, Facing::Objects { .. }),
+            "{unseen:?}"
         );
-        assert!(below.unwrap().plane.normal.dot(&truth) < -0.9999);
+        // Seen from below, the normal turns round.
+        let sensor_below = Point3::new(0.3, 0.3, -2.0);
+        let below = fit_plane(&points, Some(&sensor_below), &PlaneOptions::default()).unwrap();
+        assert_eq!(below.facing, Facing::Sensor);
+        assert!(below.plane.normal.dot(&truth) < -0.9999);
     }
 
     #[test]
@@ -399,7 +505,10 @@ mod tests {
         let points = grid_plane(40, 0.012, |x, _| 0.1 * x + 0.002 * (x * 997.0).sin());
         let o = PlaneOptions::default();
         let s = Point3::new(0.0, 0.0, 1.0);
-        assert_eq!(fit_plane(&points, &s, &o), fit_plane(&points, &s, &o));
+        assert_eq!(
+            fit_plane(&points, Some(&s), &o),
+            fit_plane(&points, Some(&s), &o)
+        );
     }
 
     #[test]
@@ -408,10 +517,10 @@ mod tests {
         let points: Vec<Point3<f64>> = (0..20_000)
             .map(|_| Point3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()))
             .collect();
-        let err = fit_plane(&points, &Point3::origin(), &PlaneOptions::default()).unwrap_err();
+        let err = fit_plane(&points, None, &PlaneOptions::default()).unwrap_err();
         assert!(matches!(err, NoPlane::TooSmall { .. }), "{err:?}");
         assert_eq!(
-            fit_plane(&points[..2], &Point3::origin(), &PlaneOptions::default()),
+            fit_plane(&points[..2], None, &PlaneOptions::default()),
             Err(NoPlane::TooFewPoints { points: 2 })
         );
     }
