@@ -729,3 +729,218 @@ fn the_robot_actions_plan_and_verify_on_the_example_cloud() {
         assert!(err.contains(": passed"), "{action:?}: {err}");
     }
 }
+
+/// A temporary folder for one test, removed by the test at its end.
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("secc-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+#[test]
+fn a_raw_real_cloud_is_segmented_and_afforded_end_to_end() {
+    let raw = "tests/data/real/mug_raw.pcd";
+    // Without --segment the missing labels are an error that says what to do.
+    let unlabelled = secc(&["graph", raw]);
+    assert_eq!(code(&unlabelled), 2);
+    let stderr = String::from_utf8_lossy(&unlabelled.stderr);
+    assert!(
+        stderr.contains("--segment") && stderr.contains("secc segment"),
+        "{stderr}"
+    );
+    // In memory.
+    let graph = secc(&["graph", raw, "--segment", "--format", "json"]);
+    let stderr = String::from_utf8_lossy(&graph.stderr);
+    assert_eq!(code(&graph), 0, "{stderr}");
+    assert!(
+        stderr.contains("note: up is (0.016, -0.838, -0.546)"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("towards the sensor"), "{stderr}");
+    let scene: serde_json::Value = serde_json::from_slice(&graph.stdout).expect("JSON");
+    let up = json_vector(&scene["up"]);
+    assert!((up[1] + 0.838).abs() < 0.01, "{up:?}");
+    let objects = scene["objects"].as_array().expect("objects");
+    assert!(
+        objects
+            .iter()
+            .any(|o| o["id"] == "object_1" && o["on"] == "table"),
+        "{scene}"
+    );
+    // And as files, ready for renaming.
+    let dir = temp_dir("segment");
+    let out = dir.join("mug_seg.pcd");
+    let o = secc(&["segment", raw, "-o", &out.display().to_string()]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("object_1") && stdout.contains("table"),
+        "{stdout}"
+    );
+    let labels = dir.join("mug_seg.labels.json");
+    let names = std::fs::read_to_string(&labels).expect("the names file");
+    assert_eq!(names, "{\n  \"1\": \"table\",\n  \"2\": \"object_1\"\n}\n");
+    std::fs::write(&labels, names.replace("object_1", "mug")).expect("rename");
+    let afford = secc(&[
+        "afford",
+        &out.display().to_string(),
+        "--labels",
+        &labels.display().to_string(),
+        "--main",
+        "mug",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        code(&afford),
+        0,
+        "{}",
+        String::from_utf8_lossy(&afford.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&afford.stdout).expect("JSON");
+    assert!(report["up"].is_array(), "{report}");
+    let push = verdicts(&afford)
+        .into_iter()
+        .find(|(action, _)| action == "push")
+        .expect("push");
+    assert_eq!(push.1, "permitted");
+    // The segmented cloud is never written over its input.
+    let over = secc(&[
+        "segment",
+        &out.display().to_string(),
+        "-o",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(code(&over), 2);
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+#[test]
+fn reason_on_the_real_mug_blocks_down_and_frees_up() {
+    let doc = reason_json(&[
+        "tests/data/real/mug.pcd",
+        "--labels",
+        "tests/data/real/mug.labels.json",
+        "--main",
+        "mug",
+    ]);
+    let up = json_vector(&doc["up"]);
+    let best = json_vector(&doc["best_free"]);
+    let dot: f64 = up.iter().zip(&best).map(|(a, b)| a * b).sum();
+    assert!(dot > 0.99, "best free {best:?}, up {up:?}");
+    let blocked = &doc["neighbours"][0]["clusters"][0]["direction"];
+    let blocked = json_vector(blocked);
+    let into: f64 = up.iter().zip(&blocked).map(|(a, b)| -a * b).sum();
+    assert!(
+        into > 15f64.to_radians().cos(),
+        "blocked {blocked:?}, up {up:?}"
+    );
+}
+
+/// Writes `points` (no labels needed: they are segmented) as a PCD in `dir`.
+fn write_cloud(dir: &std::path::Path, name: &str, points: Vec<nalgebra::Point3<f64>>) -> String {
+    let cloud = secc::cloud::LabelledCloud {
+        labels: vec![0; points.len()],
+        points,
+        labelled: true,
+        ..Default::default()
+    };
+    let path = dir.join(name);
+    std::fs::write(
+        &path,
+        secc::cloud::write_pcd(&cloud, secc::cloud::PcdData::Binary),
+    )
+    .expect("write");
+    path.display().to_string()
+}
+
+fn plane(n: usize, spacing: f64) -> Vec<nalgebra::Point3<f64>> {
+    (0..n * n)
+        .map(|k| nalgebra::Point3::new((k % n) as f64 * spacing, (k / n) as f64 * spacing, 0.0))
+        .collect()
+}
+
+#[test]
+fn clouds_that_cannot_be_segmented_say_why() {
+    let dir = temp_dir("bad-segment");
+    let out = dir.join("out.pcd").display().to_string();
+    // No plane: points scattered through a volume.
+    let mut rng = secc::geometry::rng::SplitMix64::new(1);
+    let volume = (0..20_000)
+        .map(|_| nalgebra::Point3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()))
+        .collect();
+    let volume = write_cloud(&dir, "volume.pcd", volume);
+    let o = secc(&["segment", &volume, "-o", &out]);
+    assert_eq!(code(&o), 2);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("secc::segment::no_plane") && stderr.contains("no support plane found"),
+        "{stderr}"
+    );
+    // Elsewhere no plane is a warning and +z.
+    let o = secc(&["graph", &volume]);
+    assert_eq!(code(&o), 0);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no plane to take up from"));
+    // All NaN.
+    let nan = dir.join("nan.pcd");
+    std::fs::write(
+        &nan,
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan nan nan\nnan nan nan\n",
+    )
+    .expect("write");
+    let o = secc(&["segment", &nan.display().to_string(), "-o", &out]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has 0 finite point(s)"));
+    let o = secc(&["graph", &nan.display().to_string(), "--segment"]);
+    assert_eq!(code(&o), 2);
+    let nan_labelled = dir.join("nan_labelled.pcd");
+    std::fs::write(
+        &nan_labelled,
+        "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\nnan nan nan 1\n",
+    )
+    .expect("write");
+    let o = secc(&["graph", &nan_labelled.display().to_string()]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has 0 finite point(s)"));
+    // A plane with nothing on it: the table alone, with a warning.
+    let empty = write_cloud(&dir, "empty.pcd", plane(100, 0.005));
+    let o = secc(&["segment", &empty, "-o", &out]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nothing stands on the plane"));
+    // One huge cluster: a 1.5 m wall of points standing on the plane.
+    let mut walled = plane(300, 0.01);
+    walled.extend((0..150 * 60).map(|k| {
+        nalgebra::Point3::new((k % 150) as f64 * 0.01, 1.0, 0.02 + (k / 150) as f64 * 0.01)
+    }));
+    let walled = write_cloud(&dir, "walled.pcd", walled);
+    let o = secc(&["segment", &walled, "-o", &out]);
+    assert_eq!(code(&o), 0);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("`object_1` spans 1.6") && stderr.contains("--cluster-tolerance"),
+        "{stderr}"
+    );
+    // Tolerances need --segment; cloud options on a scene file are a mistake.
+    let o = secc(&[
+        "graph",
+        "examples/clouds/scene2.pcd",
+        "--cluster-tolerance",
+        "0.01",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("needs `--segment`"));
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--up",
+        "-y",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("applies to point clouds"));
+    let o = secc(&["segment", &empty, "-o", &out, "--cluster-tolerance=-1"]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cluster_tolerance"));
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

@@ -87,12 +87,19 @@ pub fn run(args: &Args) -> Exit {
     };
     match args.format {
         Format::Json => {
-            let text = if args.all {
-                serde_json::to_string_pretty(&reports)
+            let mut value = if args.all {
+                serde_json::to_value(&reports)
             } else {
-                serde_json::to_string_pretty(&reports[0])
-            };
-            println!("{}", text.unwrap_or_default());
+                serde_json::to_value(&reports[0])
+            }
+            .unwrap_or_default();
+            if input::is_cloud(&args.scene) {
+                input::with_up(&mut value, &scene.up());
+            }
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&value).unwrap_or_default()
+            );
         }
         Format::Table => {
             print!("{}", table(&reports));

@@ -131,26 +131,16 @@ pub fn load_cloud(path: &Path, args: &CloudArgs) -> Result<LoadedCloud, Exit> {
         require_labels: !args.segment,
     };
     let cloud = secc::cloud::read_path_with(path, &read).map_err(|e| fail(&e))?;
-    for warning in &cloud.warnings {
-        eprintln!("warning: {warning}");
-    }
-    if cloud.skipped_non_finite > 0 {
-        eprintln!(
-            "note: `{file}`: skipped {} point(s) with NaN or infinite coordinates (no depth)",
-            cloud.skipped_non_finite
-        );
+    say_read_warnings(&cloud, &file);
+    if cloud.points.is_empty() {
+        return Err(fail(&secc::segment::SegmentError::NoPoints {
+            file: file.clone(),
+            points: 0,
+        }));
     }
     let given_up = args.given_up()?;
     if args.segment {
-        if cloud.labelled {
-            eprintln!("note: `{file}`: its labels are ignored: `--segment` segments it anew");
-        }
-        let segmentation = secc::segment::segment(&cloud, &args.segmentation.options(), &file)
-            .map_err(|e| fail(&e))?;
-        eprintln!("note: `{file}`: {}", segmentation_summary(&segmentation));
-        for warning in &segmentation.warnings {
-            eprintln!("warning: `{file}`: {warning}");
-        }
+        let segmentation = segment_read(&cloud, args, &file)?;
         let up = match given_up {
             Some(up) => {
                 eprintln!("note: up is {} (given by `--up`)", text_direction(&up));
@@ -185,6 +175,57 @@ pub fn load_cloud(path: &Path, args: &CloudArgs) -> Result<LoadedCloud, Exit> {
         None => estimated_up(&cloud, &file),
     };
     Ok(LoadedCloud { cloud, names, up })
+}
+
+/// Reads and segments a cloud (`secc segment`), saying what was found on stderr; the
+/// segmentation and the file's name.
+pub fn segment_cloud(
+    path: &Path,
+    args: &CloudArgs,
+) -> Result<(secc::segment::Segmentation, String), Exit> {
+    let file = path.display().to_string();
+    let read = secc::cloud::ReadOptions {
+        label_field: None,
+        require_labels: false,
+    };
+    let cloud = secc::cloud::read_path_with(path, &read).map_err(|e| {
+        report(&e);
+        Exit::Usage
+    })?;
+    say_read_warnings(&cloud, &file);
+    Ok((segment_read(&cloud, args, &file)?, file))
+}
+
+fn say_read_warnings(cloud: &secc::cloud::LabelledCloud, file: &str) {
+    for warning in &cloud.warnings {
+        eprintln!("warning: {warning}");
+    }
+    if cloud.skipped_non_finite > 0 {
+        eprintln!(
+            "note: `{file}`: skipped {} point(s) with NaN or infinite coordinates (no depth)",
+            cloud.skipped_non_finite
+        );
+    }
+}
+
+fn segment_read(
+    cloud: &secc::cloud::LabelledCloud,
+    args: &CloudArgs,
+    file: &str,
+) -> Result<secc::segment::Segmentation, Exit> {
+    if cloud.labelled {
+        eprintln!("note: `{file}`: its labels are ignored: it is segmented anew");
+    }
+    let segmentation =
+        secc::segment::segment(cloud, &args.segmentation.options(), file).map_err(|e| {
+            report(&e);
+            Exit::Usage
+        })?;
+    eprintln!("note: `{file}`: {}", segmentation_summary(&segmentation));
+    for warning in &segmentation.warnings {
+        eprintln!("warning: `{file}`: {warning}");
+    }
+    Ok(segmentation)
 }
 
 /// The dominant plane's normal as the cloud's up, said on stderr; +z with a warning without one.
@@ -265,6 +306,29 @@ fn snap_to_axis(
         }
     }
     up
+}
+
+/// `value` (a JSON object, or an array of them) with `"up": [x, y, z]` added to each object:
+/// every JSON document made from a cloud says which up was used.
+pub fn with_up(value: &mut serde_json::Value, up: &nalgebra::Vector3<f64>) {
+    let round = |x: f64| {
+        let r = (x * 1e6).round() / 1e6;
+        if r == 0.0 { 0.0 } else { r }
+    };
+    let up = serde_json::json!([round(up.x), round(up.y), round(up.z)]);
+    match value {
+        serde_json::Value::Object(map) => {
+            map.insert("up".to_owned(), up);
+        }
+        serde_json::Value::Array(items) => {
+            for item in items.iter_mut().filter(|i| i.is_object()) {
+                if let serde_json::Value::Object(map) = item {
+                    map.insert("up".to_owned(), up.clone());
+                }
+            }
+        }
+        _ => {}
+    }
 }
 
 /// `(0.016, -0.838, -0.546)`, or `+z` for an axis.

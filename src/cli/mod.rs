@@ -8,6 +8,7 @@ pub mod graph;
 mod input;
 pub mod plan;
 pub mod reason;
+pub mod segment;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -53,6 +54,8 @@ pub enum Command {
     Reason(reason::Args),
     /// A permitted action as a robot program (lwr script, KUKA KRL, JSON), optionally verified.
     Plan(plan::Args),
+    /// Segment a raw cloud: the dominant plane is `table`, clusters above it `object_1`, ...
+    Segment(segment::Args),
 }
 
 /// Runs a parsed command line.
@@ -64,5 +67,6 @@ pub fn run(cli: Cli) -> Exit {
         Command::Graph(args) => graph::run(&args),
         Command::Reason(args) => reason::run(&args),
         Command::Plan(args) => plan::run(&args),
+        Command::Segment(args) => segment::run(&args),
     }
 }

@@ -183,13 +183,23 @@ pub fn run(args: &Args) -> Exit {
         Format::Krl => PlanFormat::Krl,
         Format::Json => PlanFormat::Json,
     };
-    let rendered = match plan.render(format, &krl) {
+    let mut rendered = match plan.render(format, &krl) {
         Ok(r) => r,
         Err(e) => {
             input::report(&e);
             return Exit::Failure;
         }
     };
+    if format == PlanFormat::Json && input::is_cloud(&args.scene) {
+        // The up of the cloud's own frame (the plan was made in a frame turned to make it +z).
+        let up = turn.inverse() * nalgebra::Vector3::z();
+        for (_, text) in &mut rendered.files {
+            if let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) {
+                input::with_up(&mut value, &up);
+                *text = serde_json::to_string_pretty(&value).unwrap_or_default() + "\n";
+            }
+        }
+    }
     match &args.output {
         None => {
             for (_, text) in &rendered.files {
