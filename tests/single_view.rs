@@ -168,3 +168,30 @@ fn boxes_on_a_noisy_thin_plane_rest_on_it() {
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(relations(&from_cloud), relations(&scene));
 }
+
+#[test]
+fn a_table_seen_only_as_a_strip_beside_a_long_box_still_blocks_down() {
+    // A 50 cm box seen from its long side by a camera tilted 30°: near the box the table is a
+    // strip a few centimetres wide, which must still count as a surface.
+    let json = r#"{"name": "long box", "objects": [
+      {"id": "table", "shape": {"box": [0.45, 0.45, 0.0005]}, "pose": {"position": [0, 0, -0.0005]}},
+      {"id": "box", "shape": {"box": [0.25, 0.075, 0.12]}, "pose": {"position": [0, 0, 0.12]}}
+    ]}"#;
+    let scene = Scene::from_json_str(json, "long_box.json").unwrap_or_else(|e| panic!("{e}"));
+    let camera = camera(30.0, 0.002);
+    let cloud = view(&scene, &camera);
+    let up = camera.pose.rotation.inverse() * Vector3::z();
+    let segments = cloud.segments();
+    let reasoning = secc::geometry::reason(
+        &segments[&2],
+        &[segments[&1].as_slice()],
+        &secc::geometry::ReasonerConfig::default(),
+    )
+    .expect("reasons");
+    let table = &reasoning.neighbours[0];
+    let surface = table.surface.as_ref().expect("the table is a surface");
+    assert!(angle_deg(&surface.normal, &up) < 5.0);
+    assert!(!reasoning.is_free(&-up));
+    let best = reasoning.best_free(&up).expect("up is free");
+    assert!(angle_deg(&best, &up) < 1.0);
+}

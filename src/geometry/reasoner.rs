@@ -483,7 +483,7 @@ pub struct Surface {
 /// `reference_radius` of A's close voxels (a ring around an object standing on a table, when
 /// that is all the camera saw of the table near it). The patch must hold at least 8 voxels,
 /// `min_plane_share` of them within `plane_tolerance` of its least-squares plane, and be no
-/// line; A's centroid must lie on the plane's side and at least a third of A's close voxels
+/// line (more than a voxel wide); A's centroid must lie on the plane's side and at least a third of A's close voxels
 /// within twice `contact_band` of it (a segmenter that cuts the table 1 cm thick leaves the
 /// object's lowest voxels about that high). A support blocks the directions into itself even where
 /// neither side of the contact shows a facing normal (one-sided views, a table 1–3 mm under
@@ -517,8 +517,10 @@ fn surface_under(
     let eigen = nalgebra::SymmetricEigen::new(covariance / patch.len() as f64);
     let mut order = [0usize, 1, 2];
     order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-    // A line of voxels (the edge of a table seen edge-on) has no normal.
-    if eigen.eigenvalues[order[1]] < 0.01 * eigen.eigenvalues[order[2]] {
+    // A line of voxels (the edge of a table seen edge-on) has no normal: the patch must be
+    // more than a voxel wide (a standard deviation of half a voxel across it). A strip three
+    // voxels wide along a long box is wide enough, whatever its length.
+    if eigen.eigenvalues[order[1]].sqrt() < 0.5 * config.voxel {
         return None;
     }
     let mut normal = Unit::try_new(eigen.eigenvectors.column(order[0]).into_owned(), 1e-12)?;
