@@ -944,3 +944,39 @@ fn clouds_that_cannot_be_segmented_say_why() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("cluster_tolerance"));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn segmenting_is_deterministic_across_runs_and_threads() {
+    let dir = temp_dir("segment-determinism");
+    let mut outputs = Vec::new();
+    for (run, threads) in [(0, "1"), (1, "2"), (2, "2")] {
+        let out = dir.join(format!("run{run}.pcd"));
+        let o = Command::new(env!("CARGO_BIN_EXE_secc"))
+            .args(["segment", "tests/data/real/mug_raw.pcd", "-o"])
+            .arg(&out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("secc runs");
+        assert_eq!(code(&o), 0);
+        let graph = Command::new(env!("CARGO_BIN_EXE_secc"))
+            .args([
+                "graph",
+                "tests/data/real/mug_raw.pcd",
+                "--segment",
+                "--format",
+                "json",
+            ])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("secc runs");
+        outputs.push((
+            std::fs::read(&out).expect("written"),
+            o.stdout,
+            graph.stdout,
+        ));
+    }
+    assert!(outputs.windows(2).all(|w| w[0] == w[1]));
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

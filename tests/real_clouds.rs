@@ -185,3 +185,40 @@ fn the_table_blocks_down_and_up_is_free() {
     let best = reasoning.best_free(&up).expect("something is free");
     assert!(angle_deg(&best, &up) < 30.0);
 }
+
+#[test]
+fn hostile_clouds_never_panic_the_segmenter() {
+    let cloud = |points: Vec<Point3<f64>>| LabelledCloud {
+        labels: vec![0; points.len()],
+        points,
+        ..LabelledCloud::default()
+    };
+    let line: Vec<Point3<f64>> = (0..5000)
+        .map(|i| Point3::new(i as f64 * 1e-3, 0.0, 0.0))
+        .collect();
+    let huge: Vec<Point3<f64>> = (0..5000)
+        .map(|i| Point3::new(i as f64 * 1e200, (i % 7) as f64 * 1e200, 1e300))
+        .collect();
+    let tiny: Vec<Point3<f64>> = (0..5000)
+        .map(|i| Point3::new(i as f64 * 1e-300, (i % 13) as f64 * 1e-300, 0.0))
+        .collect();
+    let mut mixed = line.clone();
+    mixed.extend(huge.iter().take(10));
+    let cases = [
+        vec![],
+        vec![Point3::origin()],
+        vec![Point3::new(1.0, 2.0, 3.0); 10_000],
+        line,
+        huge,
+        tiny,
+        mixed,
+    ];
+    for (i, points) in cases.into_iter().enumerate() {
+        let c = cloud(points);
+        let _ = estimate_up(&c, &PlaneOptions::default());
+        if let Ok(s) = segment(&c, &SegmentOptions::default(), "hostile.pcd") {
+            assert!(s.up().iter().all(|x| x.is_finite()), "case {i}");
+            let _ = Scene::from_cloud(&s.cloud, &s.names, &CloudOptions::default());
+        }
+    }
+}
