@@ -980,3 +980,31 @@ fn segmenting_is_deterministic_across_runs_and_threads() {
     assert!(outputs.windows(2).all(|w| w[0] == w[1]));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn a_tilted_real_cloud_plans_and_verifies_in_its_own_frame() {
+    // The mug scene is in the camera's frame, up about 57° from +z: the plan is made in a frame
+    // turned to make up +z, and its poses come back in the camera's.
+    let o = secc(&[
+        "plan",
+        "tests/data/real/mug.pcd",
+        "--labels",
+        "tests/data/real/mug.labels.json",
+        "--main",
+        "mug",
+        "--action",
+        "push",
+        "--format",
+        "json",
+        "--verify",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(code(&o), 0, "{stderr}");
+    assert!(
+        stderr.contains("verification of `push`: passed"),
+        "{stderr}"
+    );
+    let plan: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let up = json_vector(&plan["up"]);
+    assert!((up[1] + 0.836).abs() < 0.01, "{up:?}");
+}
