@@ -1007,4 +1007,33 @@ fn a_tilted_real_cloud_plans_and_verifies_in_its_own_frame() {
     let plan: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     let up = json_vector(&plan["up"]);
     assert!((up[1] + 0.836).abs() < 0.01, "{up:?}");
+    // The same scene saved as a scene file (hulls, and its tilted `up`) plans the same way.
+    let dir = temp_dir("tilted");
+    let saved = dir.join("mug.json");
+    let graph = secc(&[
+        "graph",
+        "tests/data/real/mug.pcd",
+        "--labels",
+        "tests/data/real/mug.labels.json",
+        "--format",
+        "json",
+        "--shapes",
+    ]);
+    std::fs::write(&saved, &graph.stdout).expect("write");
+    let o = secc(&[
+        "plan",
+        &saved.display().to_string(),
+        "--main",
+        "mug",
+        "--action",
+        "push",
+        "--verify",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(code(&o), 0, "{stderr}");
+    assert!(
+        stderr.contains("verification of `push`: passed"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).expect("clean up");
 }

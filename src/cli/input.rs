@@ -41,35 +41,14 @@ pub fn scene_with(path: &Path, cloud: &CloudArgs, shapes: bool) -> Result<Scene,
     cloud_scene(path, &loaded, shapes)
 }
 
-/// The scene of a cloud turned so that its up is +z, and the turn (cloud frame to level frame),
-/// for the planner, whose lifts, drops and approaches are along +z. A scene file is returned as
-/// it is, with the identity.
+/// The scene (with shapes) turned so that its up is +z, and the turn (scene frame to level
+/// frame), for the planner, whose lifts, drops and approaches are along +z.
 pub fn level_scene(
     path: &Path,
     cloud: &CloudArgs,
 ) -> Result<(Scene, nalgebra::UnitQuaternion<f64>), Exit> {
-    if !is_cloud(path) {
-        return Ok((
-            scene_file(path, cloud)?,
-            nalgebra::UnitQuaternion::identity(),
-        ));
-    }
-    let mut loaded = load_cloud(path, cloud)?;
-    let turn = nalgebra::UnitQuaternion::rotation_between(&loaded.up, &nalgebra::Vector3::z())
-        // up = -z: any half turn about a horizontal axis.
-        .unwrap_or_else(|| {
-            nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), PI)
-        });
-    if turn.angle() > 0.0 {
-        for p in &mut loaded.cloud.points {
-            *p = turn * *p;
-        }
-        loaded.up = nalgebra::Vector3::z_axis();
-    }
-    Ok((cloud_scene(path, &loaded, true)?, turn))
+    Ok(scene_with(path, cloud, true)?.leveled())
 }
-
-const PI: f64 = std::f64::consts::PI;
 
 fn scene_file(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
     cloud.refuse_for_scene_file(path)?;

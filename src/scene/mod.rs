@@ -261,6 +261,33 @@ impl Scene {
         Unit::new_unchecked(self.up)
     }
 
+    /// This scene turned about the origin so that its up is +z, and the turn (from this scene's
+    /// frame to the new one). Poses turn with it; the touch graph, ids and tolerance stay. For
+    /// consumers that work along z, such as the planner; an up of +z gives the scene unchanged
+    /// and the identity.
+    pub fn leveled(&self) -> (Scene, nalgebra::UnitQuaternion<f64>) {
+        use nalgebra::UnitQuaternion;
+        let turn = UnitQuaternion::rotation_between(&self.up, &Vector3::z())
+            // Up is -z: half a turn about x.
+            .unwrap_or_else(|| {
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+            });
+        let mut scene = self.clone();
+        if turn.angle() == 0.0 {
+            return (scene, UnitQuaternion::identity());
+        }
+        for object in &mut scene.objects {
+            if let Some(pose) = &mut object.pose {
+                *pose = Isometry3::from_parts(
+                    (turn * pose.translation.vector).into(),
+                    turn * pose.rotation,
+                );
+            }
+        }
+        scene.up = Vector3::z();
+        (scene, turn)
+    }
+
     /// Surface points of every shaped object, labelled with the object's index + 1 (label 0 is
     /// left for "unsegmented"): one random point per surface cell of about `spacing` × `spacing`
     /// metres (stratified sampling), drawn from `seed`. Same scene, spacing and seed: the same
