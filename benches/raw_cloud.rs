@@ -8,8 +8,8 @@
 //! 2. `segment`: `segment::segment` with the default options (plane, then clusters);
 //! 3. `touch_graph`: `Scene::from_cloud` on the segmented cloud, up = the plane's normal, no
 //!    convex hulls;
-//! 4. `reason_all`: `geometry::reason` with every segment (the table too) as the main and all the
-//!    others as its neighbours;
+//! 4. `reason_all`: `geometry::reason_each`, every segment (the table too) as the main and all
+//!    the others as its neighbours (each segment voxelised once, the mains in parallel);
 //! 5. `total`: 1 to 4 in a row.
 //!
 //! Two inputs:
@@ -38,7 +38,7 @@ use std::time::{Duration, Instant};
 use criterion::Criterion;
 use nalgebra::{Point3, Vector3};
 use secc::cloud::{LabelledCloud, PcdData, ReadOptions, read_pcd_with, write_pcd};
-use secc::geometry::{ReasonerConfig, Reasoning, reason};
+use secc::geometry::{ReasonerConfig, Reasoning, reason, reason_each};
 use secc::scene::{CloudOptions, DepthCamera, Scene};
 use secc::segment::{SegmentOptions, Segmentation, segment};
 
@@ -191,12 +191,12 @@ fn touch_graph(seg: &Segmentation) -> Scene {
     Scene::from_cloud(&seg.cloud, &seg.names, &options).expect("a scene")
 }
 
-/// Every segment reasoned about as the main, all the others as its neighbours.
+/// Every segment reasoned about as the main, all the others as its neighbours
+/// (`geometry::reason_each`: each segment voxelised once, the mains in parallel).
 fn reason_all(seg: &Segmentation) -> Vec<Reasoning> {
     let segments: Vec<Vec<Point3<f64>>> = seg.cloud.segments().into_values().collect();
-    (0..segments.len())
-        .map(|m| reason_main(&segments, m))
-        .collect()
+    let objects: Vec<&[Point3<f64>]> = segments.iter().map(|s| s.as_slice()).collect();
+    reason_each(&objects, &ReasonerConfig::default()).expect("finite points")
 }
 
 /// Segment `m` reasoned about as the main, all the others as its neighbours.

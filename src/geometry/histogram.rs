@@ -19,8 +19,12 @@ pub struct Histogram {
     pub min: f64,
     /// Largest A–B distance (metres); the upper edge of the last bin (inclusive).
     pub max: f64,
-    /// Number of distances per bin; they sum to N×M.
+    /// Number of distances per bin; they sum to N×M (for [`histogram_below`], the bins from
+    /// `counted_bins` on are 0: not counted).
     pub counts: Vec<u64>,
+    /// How many bins, from the first, were counted: all of them, except for
+    /// [`histogram_below`].
+    pub counted_bins: usize,
 }
 
 impl Histogram {
@@ -270,7 +274,89 @@ pub fn histogram(
                 x
             },
         );
-    Some(Histogram { min, max, counts })
+    Some(Histogram {
+        min,
+        max,
+        counted_bins: counts.len(),
+        counts,
+    })
+}
+
+/// [`histogram`] counted only up to the first bin whose lower edge reaches `min + band` (that
+/// bin included; `min` is the smallest distance); later bins are 0 and
+/// [`Histogram::counted_bins`] says where counting stopped.
+/// `min` and `max`, and so every bin's edges, are exact as in [`histogram`], and so are the
+/// counted bins.
+///
+/// The reasoner needs no more: its close threshold is capped at `min + contact_band`, and the
+/// first maximum at or beyond the bin that reaches it cannot lower that threshold. Skipping the
+/// groups of B whose nearest possible distance lies beyond the counted bins leaves out most
+/// pairs of two objects that are not pressed together everywhere.
+pub fn histogram_below(
+    a_points: &[Point3<f64>],
+    b_points: &[Point3<f64>],
+    bins: usize,
+    band: f64,
+) -> Option<Histogram> {
+    if !can_bin(a_points, b_points, bins) {
+        return None;
+    }
+    let boxes = Boxes::new(b_points);
+    let (min2, max2) = a_points
+        .par_chunks(BLOCK)
+        .map(|block| boxes.range2(block))
+        .reduce(
+            || (f64::INFINITY, f64::NEG_INFINITY),
+            |x, y| (x.0.min(y.0), x.1.max(y.1)),
+        );
+    let (min, max) = (min2.sqrt(), max2.sqrt());
+    let binner = Binner::new(min, max, bins);
+    // The last bin counted: the first whose lower edge reaches `min + band` (all of them when
+    // the bins have no width, or `min + band` lies beyond `max`).
+    let width = (max - min) / bins as f64;
+    let last = (0..bins)
+        .find(|&i| min + i as f64 * width >= min + band)
+        .unwrap_or(bins - 1);
+    let counts = a_points
+        .par_chunks(BLOCK)
+        .map(|block| {
+            let mut sub = vec![0u64; bins];
+            for a in block {
+                for (lo, hi, start, end) in &boxes.groups {
+                    let (near2, far2) = box_bounds2(a, lo, hi);
+                    // Distances are at least `near`: a group wholly beyond the counted bins is
+                    // skipped, one wholly inside one bin is counted at once.
+                    let first = binner.bin(near2.sqrt());
+                    if first > last {
+                        continue;
+                    }
+                    if binner.bin(far2.sqrt()) == first {
+                        sub[first] += (end - start) as u64;
+                        continue;
+                    }
+                    for b in &boxes.points[*start..*end] {
+                        let bin = binner.bin(dist2(a.x, a.y, a.z, b.x, b.y, b.z).sqrt());
+                        if bin <= last {
+                            sub[bin] += 1;
+                        }
+                    }
+                }
+            }
+            sub
+        })
+        .reduce(
+            || vec![0u64; bins],
+            |mut x, y| {
+                x.iter_mut().zip(&y).for_each(|(s, n)| *s += n);
+                x
+            },
+        );
+    Some(Histogram {
+        min,
+        max,
+        counts,
+        counted_bins: last + 1,
+    })
 }
 
 /// The same histogram as [`histogram`], computed by materialising all N×M distances first
@@ -298,7 +384,12 @@ pub fn histogram_naive(
     for d in distances {
         counts[binner.bin(d)] += 1;
     }
-    Some(Histogram { min, max, counts })
+    Some(Histogram {
+        min,
+        max,
+        counted_bins: counts.len(),
+        counts,
+    })
 }
 
 #[cfg(test)]
@@ -310,6 +401,7 @@ mod tests {
             min: 0.0,
             max: counts.len() as f64,
             counts: counts.to_vec(),
+            counted_bins: counts.len(),
         }
     }
 

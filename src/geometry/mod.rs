@@ -31,9 +31,10 @@ mod voxel;
 pub use directions::{Cones, fibonacci_lattice};
 pub use error::GeometryError;
 pub use grid::PointGrid;
-pub use histogram::{Histogram, histogram, histogram_naive};
+pub use histogram::{Histogram, histogram, histogram_below, histogram_naive};
 pub use reasoner::{
     Cluster, NeighbourReasoning, NormalStats, ReasonerConfig, Reasoning, Surface, reason,
+    reason_each,
 };
 pub use svg::render_svg;
 pub use voxel::voxel_downsample;

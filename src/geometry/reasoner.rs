@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use super::Cones;
 use super::grid::PointGrid;
-use super::histogram::{Histogram, histogram};
+use super::histogram::{Histogram, histogram, histogram_below};
 use super::kmeans::spherical_kmeans;
 use super::normals::{NormalRejection, PlaneFit, pca_normal};
 use super::{GeometryError, voxel_downsample};
@@ -182,7 +182,9 @@ pub struct NeighbourReasoning {
     pub index: usize,
     /// Smallest A–B voxel distance (metres).
     pub distance: f64,
-    /// Histogram of all A–B voxel distances.
+    /// Histogram of the A–B voxel distances (of the parts within the radius of each other),
+    /// counted up to the contact band: all that decides the close voxels
+    /// ([`super::histogram_below`]).
     pub histogram: Histogram,
     /// Close voxels are those nearer to B than this (metres).
     pub close_threshold: f64,
@@ -321,37 +323,99 @@ pub fn reason(
         return Ok(reasoning);
     }
     let a_box = bounds(&a);
-    let a_grid = PointGrid::new(&a, config.normal_radius);
+    // The raw points' box bounds the voxels' box, so far objects cost one pass.
+    let near: Vec<(usize, &[Point3<f64>])> = others
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| !p.is_empty() && box_gap(&a_box, &bounds(p)) <= config.radius)
+        .map(|(i, p)| (i, *p))
+        .collect();
+    let voxelised: Vec<(usize, Vec<Point3<f64>>)> = near
+        .par_iter()
+        .map(|&(i, p)| Ok((i, voxel_downsample(p, config.voxel)?)))
+        .collect::<Result<_, GeometryError>>()?;
+    let others: Vec<(usize, &[Point3<f64>])> =
+        voxelised.iter().map(|(i, v)| (*i, v.as_slice())).collect();
+    reasoning.neighbours = reason_voxelised(&a, &others, config);
+    Ok(reasoning)
+}
+
+/// [`reason`] for every object of `objects` as the main, all the others as its neighbours:
+/// entry `i` is the reasoning about `objects[i]`, and its neighbours' `index` is their index in
+/// `objects` (not in the others without `i`). Every object is voxelised once, and the mains are
+/// reasoned about in parallel; each entry equals what [`reason`] gives for that main.
+pub fn reason_each(
+    objects: &[&[Point3<f64>]],
+    config: &ReasonerConfig,
+) -> Result<Vec<Reasoning>, GeometryError> {
+    config.validate()?;
+    for (i, o) in objects.iter().enumerate() {
+        check_finite(o, || format!("objects[{i}]"))?;
+    }
+    let voxels: Vec<Vec<Point3<f64>>> = objects
+        .par_iter()
+        .map(|p| voxel_downsample(p, config.voxel))
+        .collect::<Result<_, GeometryError>>()?;
+    let boxes: Vec<Option<(Vector3<f64>, Vector3<f64>)>> = voxels
+        .iter()
+        .map(|v| (!v.is_empty()).then(|| bounds(v)))
+        .collect();
+    Ok((0..objects.len())
+        .into_par_iter()
+        .map(|m| {
+            let neighbours = match &boxes[m] {
+                None => Vec::new(),
+                Some(a_box) => {
+                    let others: Vec<(usize, &[Point3<f64>])> = (0..objects.len())
+                        .filter(|&j| j != m)
+                        .filter(|&j| boxes[j].is_some_and(|b| box_gap(a_box, &b) <= config.radius))
+                        .map(|j| (j, voxels[j].as_slice()))
+                        .collect();
+                    reason_voxelised(&voxels[m], &others, config)
+                }
+            };
+            Reasoning {
+                neighbours,
+                blocked_half_angle_deg: config.blocked_half_angle_deg,
+            }
+        })
+        .collect())
+}
+
+/// The reasoning about main voxels `a` (non-empty) against voxelised neighbours, each with the
+/// index it is reported under; in the order given, neighbours out of range left out.
+fn reason_voxelised(
+    a: &[Point3<f64>],
+    others: &[(usize, &[Point3<f64>])],
+    config: &ReasonerConfig,
+) -> Vec<NeighbourReasoning> {
+    let a_box = bounds(a);
+    let a_grid = PointGrid::new(a, config.normal_radius);
     let a_centroid = a.iter().map(|p| p.coords).sum::<Vector3<f64>>() / a.len() as f64;
     let context = MainContext {
-        voxels: &a,
+        voxels: a,
         grid: &a_grid,
         centroid: a_centroid,
     };
     let results: Vec<Option<NeighbourReasoning>> = others
         .par_iter()
-        .enumerate()
-        .map(|(index, points)| {
-            // The raw points' box bounds the voxels' box, so far objects cost one pass.
-            if points.is_empty() || box_gap(&a_box, &bounds(points)) > config.radius {
-                return Ok(None);
-            }
+        .map(|&(index, b)| {
             // Only the part of B within the radius of A enters the reasoning: the radius is
             // the room the hand needs (the paper's hardware-dependent radius), and what lies
             // beyond it, most of a table, cannot block the hand. It also keeps the exact
             // all-pairs histogram small when B is large.
-            let b: Vec<Point3<f64>> = voxel_downsample(points, config.voxel)?
-                .into_iter()
+            let b: Vec<Point3<f64>> = b
+                .iter()
                 .filter(|q| box_gap(&a_box, &(q.coords, q.coords)) <= config.radius)
+                .copied()
                 .collect();
             if b.is_empty() {
-                return Ok(None);
+                return None;
             }
-            Ok(reason_one(&context, &b, index, config))
+            reason_one(&context, &b, index, config)
         })
-        .collect::<Result<_, GeometryError>>()?;
-    reasoning.neighbours = results.into_iter().flatten().collect();
-    Ok(reasoning)
+        .collect();
+    results.into_iter().flatten().collect()
 }
 
 /// A's voxels and what is derived from them once for all neighbours.
@@ -367,11 +431,28 @@ fn reason_one(
     index: usize,
     config: &ReasonerConfig,
 ) -> Option<NeighbourReasoning> {
-    let hist = histogram(main.voxels, b, config.bins)?;
+    // Likewise only the part of A within the radius of B (and the contact band, so that every
+    // close voxel is in it): for a table as the main, most of it is far from any one neighbour,
+    // and would cost most of the all-pairs histogram.
+    let b_box = bounds(b);
+    let reach = config.radius + config.contact_band;
+    let a_near: Vec<Point3<f64>> = main
+        .voxels
+        .iter()
+        .filter(|a| box_gap(&(a.coords, a.coords), &b_box) <= reach)
+        .copied()
+        .collect();
+    let hist = histogram_below(&a_near, b, config.bins, config.contact_band)?;
     if hist.min > config.radius {
         return None;
     }
-    let threshold = hist.close_threshold()?.min(hist.min + config.contact_band);
+    let threshold = match capped_threshold(&hist, config.contact_band) {
+        Some(t) => t,
+        // The counted bins end in a plateau that may go on: count them all.
+        None => histogram(&a_near, b, config.bins)?
+            .close_threshold()?
+            .min(hist.min + config.contact_band),
+    };
     let b_grid = PointGrid::new(b, config.normal_radius);
     let mut stats = NormalStats::default();
     let mut close_voxels = Vec::new();
@@ -390,8 +471,7 @@ fn reason_one(
         voxel: config.voxel,
         cos_facing: config.facing_angle_deg.to_radians().cos(),
     };
-    let b_box = bounds(b);
-    for a in main.voxels {
+    for a in &a_near {
         // Most of A is far from B: one box test spares the grid search.
         if box_gap(&(a.coords, a.coords), &b_box) > threshold {
             continue;
@@ -553,6 +633,32 @@ fn surface_under(
         share,
         blocks: true,
     })
+}
+
+/// The close threshold, `close_threshold()` capped at `min + band`, from a histogram counted
+/// only up to the bin that reaches `min + band` ([`histogram_below`]) — exactly what the whole
+/// histogram would give — or `None` when the counted bins end in a plateau that the uncounted
+/// ones might continue (then the first maximum's plateau could start earlier: count them all).
+fn capped_threshold(hist: &Histogram, band: f64) -> Option<f64> {
+    let cap = hist.min + band;
+    let c = &hist.counts;
+    let n = hist.counted_bins;
+    if n >= c.len() {
+        return Some(hist.close_threshold()?.min(cap));
+    }
+    // A strict fall within the counted bins is the first maximum, as in the whole histogram.
+    if let Some(mut top) = (0..n - 1).find(|&i| c[i + 1] < c[i]) {
+        while top > 0 && c[top - 1] == c[top] {
+            top -= 1;
+        }
+        return Some(hist.lower_edge(top.max(1)).min(cap));
+    }
+    // The counts rise to the last counted bin, whose lower edge reaches the cap: the first
+    // maximum is there or later, unless a plateau through that bin started earlier.
+    if n >= 2 && c[n - 1] == c[n - 2] {
+        return None;
+    }
+    Some(cap)
 }
 
 /// What the facing test needs to know about B and the configuration.
@@ -718,4 +824,54 @@ fn closest_pair(groups: &[(Vector3<f64>, usize)], cos_merge: f64) -> Option<(usi
         }
     }
     best.map(|(i, j, _)| (i, j))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::rng::SplitMix64;
+
+    fn blob(n: usize, centre: [f64; 3], spread: f64, rng: &mut SplitMix64) -> Vec<Point3<f64>> {
+        (0..n)
+            .map(|_| {
+                let mut c = |k: usize| centre[k] + spread * (rng.next_f64() - 0.5);
+                Point3::new(c(0), c(1), c(2))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_capped_threshold_of_a_partly_counted_histogram_is_the_whole_ones() {
+        let mut rng = SplitMix64::new(17);
+        let mut fallbacks = 0;
+        for case in 0..300 {
+            let gap = 0.002 + 0.004 * (case % 7) as f64;
+            let a = blob(40 + case % 50, [0.0, 0.0, 0.0], 0.05, &mut rng);
+            let b = blob(
+                30 + case % 70,
+                [0.05 + gap, 0.01, 0.0],
+                0.04 + 0.01 * (case % 3) as f64,
+                &mut rng,
+            );
+            // A few cases with every distance alike, so plateaus happen.
+            let bins = [3, 5, 20][case % 3];
+            for band in [0.001, 0.01, 0.03, 0.2] {
+                let full = histogram(&a, &b, bins).expect("points");
+                let part = histogram_below(&a, &b, bins, band).expect("points");
+                assert_eq!((full.min, full.max), (part.min, part.max));
+                assert_eq!(
+                    full.counts[..part.counted_bins],
+                    part.counts[..part.counted_bins]
+                );
+                assert!(part.counts[part.counted_bins..].iter().all(|&n| n == 0));
+                let expected = full.close_threshold().map(|t| t.min(full.min + band));
+                match capped_threshold(&part, band) {
+                    Some(t) => assert_eq!(Some(t), expected, "case {case}, band {band}"),
+                    None => fallbacks += 1,
+                }
+            }
+        }
+        // The fallback is for rare plateaus, not the rule.
+        assert!(fallbacks < 60, "{fallbacks} fallbacks");
+    }
 }
