@@ -649,3 +649,26 @@ fn one_sided_views_hide_the_contacts_but_the_neighbours_surfaces_still_block() {
     assert!(!n.is_free(&-Vector3::z()) && n.is_free(&Vector3::z()));
     assert!(n.normals.from_neighbour > 0);
 }
+
+#[test]
+fn reasoning_about_each_object_is_reasoning_about_it_alone() {
+    // The boxed-in scene: every object (the cube, four walls, the support) as the main.
+    let (a, walls) = boxed_in_clouds(0.002);
+    let mut objects: Vec<&[Point3<f64>]> = vec![a.as_slice()];
+    objects.extend(walls.iter().map(|w| w.as_slice()));
+    let config = ReasonerConfig::default();
+    let each = secc::geometry::reason_each(&objects, &config).expect("reasons");
+    assert_eq!(each.len(), objects.len());
+    for (m, got) in each.iter().enumerate() {
+        let others: Vec<&[Point3<f64>]> = (0..objects.len())
+            .filter(|&j| j != m)
+            .map(|j| objects[j])
+            .collect();
+        let mut alone = reason(objects[m], &others, &config).expect("reasons");
+        // `reason` numbers the neighbours among the others, `reason_each` among all objects.
+        for n in &mut alone.neighbours {
+            n.index += usize::from(n.index >= m);
+        }
+        assert_eq!(got, &alone, "main {m}");
+    }
+}

@@ -11,15 +11,20 @@ use secc::scene::{CloudOptions, DepthCamera, Scene};
 use secc::segment::{PlaneOptions, UpSource, estimate_up};
 use support::relations;
 
-/// A table (`TABLE` replaced by its box's half extents and its pose), two boxes touching side by side, a
-/// cup, and a box standing on a wider box.
+/// A table (`TABLE` replaced by its box's half extents and its pose), two boxes touching side by
+/// side, a cup, a box standing on a wider box, a ball (whose lowest visible points, seen from
+/// above, are 1–3 cm over the visible table), and an apple on a 2 cm plate (the table, within
+/// reach under the apple's visible base too, must not win).
 const TABLE_TOP: &str = r#"{"name": "table top", "objects": [
   {"id": "table", "shape": {"box": TABLE}},
   {"id": "box_a", "shape": {"box": [0.04, 0.03, 0.05]}, "pose": {"position": [-0.10, 0.02, 0.05]}},
   {"id": "box_b", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [-0.03, 0.02, 0.03]}},
   {"id": "cup", "shape": {"cylinder": {"radius": 0.04, "half_height": 0.05}}, "pose": {"position": [0.22, 0.06, 0.05]}},
   {"id": "base", "shape": {"box": [0.06, 0.05, 0.02]}, "pose": {"position": [0.08, -0.14, 0.02]}},
-  {"id": "block", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [0.08, -0.14, 0.07]}}
+  {"id": "block", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [0.08, -0.14, 0.07]}},
+  {"id": "ball", "shape": {"sphere": 0.04}, "pose": {"position": [-0.22, -0.15, 0.04]}},
+  {"id": "plate", "shape": {"cylinder": {"radius": 0.07, "half_height": 0.01}}, "pose": {"position": [-0.25, 0.12, 0.01]}},
+  {"id": "apple", "shape": {"sphere": 0.035}, "pose": {"position": [-0.25, 0.12, 0.055]}}
 ]}"#;
 
 /// A 1 mm sheet, and a 5 cm slab.

@@ -8,19 +8,21 @@
 //! 3. Two segments touch when their closest voxel pair is within
 //!    [`CloudOptions::contact_distance`] (2 voxels). Their contact direction is the mean of the
 //!    differences over every voxel pair within that distance.
-//! 4. B supports A when they touch and B lies *under A's base* (heights along
-//!    [`CloudOptions::up`]): A's base is its voxels within one voxel of its lowest; a base voxel
-//!    rests on B when B has voxels within [`CloudOptions::contact_distance`] of it across (in
-//!    the plane perpendicular to up) whose heights lie between `contact_distance` below it and
-//!    half a voxel above it, and more of those than voxels higher up (up to 1.5 ×
-//!    `contact_distance` above it), which a neighbour standing *beside* A has. B supports A when
-//!    at least [`CloudOptions::support_share`] of A's base rests on it and A's centroid is
-//!    higher than B's. Of several candidates A takes the one its base rests on most, then the
-//!    lower label. An object with no support is a root.
+//! 4. B supports A when B lies *under A's base* (heights along [`CloudOptions::up`]): A's base
+//!    is its voxels within one voxel of its lowest; a base voxel rests on B when B has voxels
+//!    within [`CloudOptions::contact_distance`] of it across (in the plane perpendicular to up)
+//!    whose heights lie between [`CloudOptions::support_drop`] below it and half a voxel above
+//!    it, and more of those than voxels higher up (up to 1.5 × `contact_distance` above it),
+//!    which a neighbour standing *beside* A has. B supports A when at least
+//!    [`CloudOptions::support_share`] of A's base rests on it and A's centroid is higher than
+//!    B's. Of several candidates A takes the one closest under its base (the highest, by more
+//!    than a millimetre), then the one its base rests on most, then the lower label. An object
+//!    with no support is a root.
 //!
 //!    This holds where a rule on mean contact directions does not: in a single view the table
-//!    is seen only in front of an object (the mean leans towards the camera) and a thin, noisy
-//!    plane puts an object's lowest points below the plane's middle.
+//!    is seen only in front of an object (the mean leans towards the camera), a thin, noisy
+//!    plane puts an object's lowest points below the plane's middle, and a ball's visible
+//!    points end a few centimetres above the table it stands on.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -45,6 +47,11 @@ pub struct CloudOptions {
     /// The share of an object's base that must rest on a segment for it to be the object's
     /// support (default 0.25: in a single view the table is seen around part of the base only).
     pub support_share: f64,
+    /// How far below an object's lowest voxels its support may lie (default 0.04): a single
+    /// view hides the underside of a round object — a ball of radius R seen θ below the
+    /// horizontal shows nothing lower than R(1 − cos θ), 2–3 cm for a 4 cm ball seen 60–70° down.
+    /// The price: an object held that close over a surface reads as resting on it.
+    pub support_drop: f64,
     /// Labels that are not objects (e.g. 0 for "unsegmented" in some pipelines). Default none.
     pub ignore_labels: BTreeSet<u32>,
     /// Give every object the convex hull of its voxels as its shape (identity pose), which
@@ -60,6 +67,7 @@ impl Default for CloudOptions {
             contact_distance: 0.015,
             up: Vector3::z(),
             support_share: 0.25,
+            support_drop: 0.04,
             ignore_labels: BTreeSet::new(),
             shapes: true,
         }
@@ -171,7 +179,7 @@ pub(super) fn from_cloud(
     let segments = segments(cloud, names, options, &up)?;
     let objects = objects(&segments, names, &up, options.voxel, options.shapes)?;
     let closeness = closeness(&segments, options.contact_distance);
-    let supports = supports(&segments, &closeness, &up, options);
+    let supports = supports(&segments, &up, options);
     let contacts: Vec<(ObjectIndex, ObjectIndex)> = closeness
         .keys()
         .map(|&(s, t)| (ObjectIndex(s as u32), ObjectIndex(t as u32)))
@@ -190,10 +198,9 @@ pub(super) fn from_cloud(
     ))
 }
 
-/// Each segment's support (see step 4 of the module docs), from the touching pairs.
+/// Each segment's support (see step 4 of the module docs).
 fn supports(
     segments: &[Segment],
-    closeness: &BTreeMap<(usize, usize), Closeness>,
     up: &Vector3<f64>,
     options: &CloudOptions,
 ) -> Vec<Option<ObjectIndex>> {
@@ -207,38 +214,66 @@ fn supports(
     let grid = PointGrid::new(&all, options.contact_distance);
     let window = BaseWindow {
         across: options.contact_distance,
-        below: options.contact_distance,
+        below: options.support_drop,
         level: options.voxel / 2.0,
         beside: 1.5 * options.contact_distance,
     };
-    let pairs: Vec<(usize, usize)> = closeness
-        .keys()
-        .flat_map(|&(s, t)| [(s, t), (t, s)])
-        .filter(|&(upper, lower)| segments[upper].centroid_height > segments[lower].centroid_height)
+    // A support need not be touching by the contact distance: the underside of a round object
+    // is hidden in a single view. Candidates are pairs whose boxes come within the window.
+    let reach = window.across.hypot(window.below.max(window.beside));
+    let boxes: Vec<(Vector3<f64>, Vector3<f64>)> =
+        segments.iter().map(|s| bounds(&s.voxels)).collect();
+    let pairs: Vec<(usize, usize)> = (0..segments.len())
+        .flat_map(|upper| (0..segments.len()).map(move |lower| (upper, lower)))
+        .filter(|&(upper, lower)| {
+            upper != lower
+                && segments[upper].centroid_height > segments[lower].centroid_height
+                && boxes_gap(&boxes[upper], &boxes[lower]) <= reach
+        })
         .collect();
-    // (upper, lower, base voxels resting on lower, base voxels of upper)
-    let evidence: Vec<(usize, usize, usize, usize)> = pairs
+    let evidence: Vec<(usize, usize, Rest)> = pairs
         .par_iter()
         .map(|&(upper, lower)| {
-            let (rests, base) =
-                window.rests_on(&segments[upper], lower, &grid, &owner, up, options);
-            (upper, lower, rests, base)
+            let rest = window.rests_on(&segments[upper], lower, &grid, &owner, up, options);
+            (upper, lower, rest)
         })
         .collect();
     let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
-    let mut best: Vec<usize> = vec![0; segments.len()];
-    for (upper, lower, rests, base) in evidence {
-        let enough = rests as f64 >= options.support_share * base as f64 && rests > 0;
-        // Strictly more wins, so of equals the lower label (met first) stays.
-        let better = rests > best[upper]
-            || (rests == best[upper]
-                && supports[upper].is_some_and(|s: ObjectIndex| lower < s.get()));
-        if enough && better {
-            best[upper] = rests;
+    let mut best: Vec<Option<Rest>> = vec![None; segments.len()];
+    // Pairs are in (upper, lower) order, so of equals the lower label, met first, stays.
+    for (upper, lower, rest) in evidence {
+        let enough =
+            rest.rests > 0 && rest.rests as f64 >= options.support_share * rest.base as f64;
+        if enough && best[upper].as_ref().is_none_or(|b| rest.beats(b)) {
+            best[upper] = Some(rest);
             supports[upper] = Some(ObjectIndex(lower as u32));
         }
     }
     supports
+}
+
+/// How an object's base rests on one segment.
+#[derive(Clone, Copy, Debug)]
+struct Rest {
+    /// Base voxels resting on the segment.
+    rests: usize,
+    /// All base voxels.
+    base: usize,
+    /// Mean height (along up) of the segment's voxels under those base voxels, relative to
+    /// them: the closest support under the base is the one it stands on (a plate on a table
+    /// holds the apple, not the table a centimetre lower).
+    rise: f64,
+}
+
+impl Rest {
+    /// Whether this support is a better one than `other`: higher under the base (by more than
+    /// a millimetre), then more of the base on it.
+    fn beats(&self, other: &Rest) -> bool {
+        if (self.rise - other.rise).abs() > 1e-3 {
+            return self.rise > other.rise;
+        }
+        self.rests > other.rests
+    }
 }
 
 /// Where a support's voxels must lie relative to a base voxel: within `across` of it in the
@@ -252,7 +287,7 @@ struct BaseWindow {
 }
 
 impl BaseWindow {
-    /// How many of `upper`'s base voxels rest on segment `lower`, and how many base voxels it has.
+    /// How `upper`'s base rests on segment `lower`.
     fn rests_on(
         &self,
         upper: &Segment,
@@ -261,13 +296,13 @@ impl BaseWindow {
         owner: &[usize],
         up: &Vector3<f64>,
         options: &CloudOptions,
-    ) -> (usize, usize) {
+    ) -> Rest {
         let base_top = upper.height.0 + options.voxel;
         let reach = self.across.hypot(self.below.max(self.beside));
-        let (mut rests, mut base) = (0, 0);
+        let (mut rests, mut base, mut rise_sum) = (0, 0, 0.0);
         for v in upper.voxels.iter().filter(|v| v.coords.dot(up) <= base_top) {
             base += 1;
-            let (mut under, mut beside) = (0usize, 0usize);
+            let (mut under, mut beside, mut under_rise) = (0usize, 0usize, 0.0);
             grid.for_each_within(v, reach, |j, q| {
                 if owner[j] != lower {
                     return;
@@ -279,15 +314,25 @@ impl BaseWindow {
                 }
                 if (-self.below..=self.level).contains(&rise) {
                     under += 1;
+                    under_rise += rise;
                 } else if rise > self.level && rise <= self.beside {
                     beside += 1;
                 }
             });
             if under > beside {
                 rests += 1;
+                rise_sum += under_rise / under as f64;
             }
         }
-        (rests, base)
+        Rest {
+            rests,
+            base,
+            rise: if rests > 0 {
+                rise_sum / rests as f64
+            } else {
+                f64::NEG_INFINITY
+            },
+        }
     }
 }
 
