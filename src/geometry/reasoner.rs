@@ -840,6 +840,44 @@ mod tests {
             .collect()
     }
 
+    /// Every histogram of 5 bins with counts 0..=3 (bin 0 at least 1: it holds the minimum),
+    /// cut where `histogram_below` cuts it for each band: the capped threshold is the whole
+    /// histogram's, or `None` exactly where the cut hides what decides it.
+    #[test]
+    fn the_capped_threshold_is_exact_on_every_small_histogram() {
+        let mut decided_by_fallback = 0;
+        for code in 0..4usize.pow(5) {
+            let counts: Vec<u64> = (0..5).map(|i| (code / 4usize.pow(i) % 4) as u64).collect();
+            if counts[0] == 0 {
+                continue;
+            }
+            let full = Histogram {
+                min: 0.0,
+                max: 5.0,
+                counted_bins: 5,
+                counts: counts.clone(),
+            };
+            for band in [0.5, 1.5, 2.5, 3.5] {
+                // The first bin whose lower edge reaches the band, included.
+                let last = (0..5).find(|&i| i as f64 >= band).unwrap_or(4);
+                let mut cut = full.clone();
+                cut.counted_bins = last + 1;
+                cut.counts[last + 1..].iter_mut().for_each(|c| *c = 0);
+                let expected = full.close_threshold().map(|t| t.min(band));
+                match capped_threshold(&cut, band) {
+                    Some(t) => assert_eq!(Some(t), expected, "{counts:?}, band {band}"),
+                    None => {
+                        // Undecidable from the cut: the counted bins end in a plateau.
+                        assert_eq!(cut.counts[last], cut.counts[last - 1], "{counts:?}");
+                        decided_by_fallback += 1;
+                    }
+                }
+                assert_eq!(capped_threshold(&full, band), expected);
+            }
+        }
+        assert!(decided_by_fallback > 0);
+    }
+
     #[test]
     fn the_capped_threshold_of_a_partly_counted_histogram_is_the_whole_ones() {
         let mut rng = SplitMix64::new(17);
