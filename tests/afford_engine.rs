@@ -93,7 +93,7 @@ fn push_is_denied_for_a_tower_and_says_which_object_is_on_top() {
 }
 
 #[test]
-fn the_table_has_no_support_so_push_fails_at_binding() {
+fn the_table_stands_on_the_world_and_is_not_moved() {
     let ontology = Ontology::builtin().clone();
     let empty = scene(r#"{"name": "empty", "objects": [{"id": "table"}]}"#);
     let action = ontology.action_named("push").expect("push").id;
@@ -101,7 +101,8 @@ fn the_table_has_no_support_so_push_fails_at_binding() {
     assert_eq!(v.denial().map(Denial::stage), Some(Stage::Binding));
     assert_eq!(
         v.reason(),
-        "push: denied at layer 1: `table` (main) rests on nothing, so `support(main)` has no object"
+        "push: denied at layer 1: `table` (main) rests on nothing: it stands on the world and is \
+         taken for part of it (a table, the floor), which the robot does not move"
     );
 }
 
@@ -143,8 +144,9 @@ fn a_stack_of_three_blocks() {
     assert_eq!(kinds("b3", "push"), VerdictKind::Permitted);
     assert_eq!(kinds("b3", "scissor-cut"), VerdictKind::Permitted);
     assert_eq!(kinds("b3", "take down"), VerdictKind::Permitted);
-    // Cut also wants a secondary free of towers near b3: b1 and the table both carry one.
-    assert_eq!(kinds("b3", "cut"), VerdictKind::Denied);
+    // Cut also wants a secondary free of towers near b3: b1 carries one, but the table, a root,
+    // holds b1 on the ground, not in a tower, so the pieces can go there.
+    assert_eq!(kinds("b3", "cut"), VerdictKind::Permitted);
     // The middle and bottom blocks carry a tower.
     for main in ["b1", "b2"] {
         assert_eq!(kinds(main, "push"), VerdictKind::Denied, "{main}");
@@ -297,8 +299,7 @@ fn layer_3_binds_every_primitive_to_an_object() {
 fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
     // No primary or secondary given: the primary comes from what touches the jar (its pedestal);
     // the secondary from the jar's neighbourhood in a fixed order: the green plate carries a
-    // tower (the apple does not touch the table), the table has no support (towers), the apple
-    // is the first that passes.
+    // tower (the apple does not touch the table), then the table, a root and so single, passes.
     let ontology = Ontology::builtin().clone();
     let scene2 = example_scene("scene2");
     let action = ontology.action_named("put on top").expect("put on top").id;
@@ -306,7 +307,7 @@ fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
     assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
     assert_eq!(
         v.reason(),
-        "put on top: permitted with main `jar`, primary `yellow_pedestal`, secondary `apple`"
+        "put on top: permitted with main `jar`, primary `yellow_pedestal`, secondary `table`"
     );
 }
 
@@ -490,8 +491,8 @@ fn topologies_of_the_paper_scenes() {
     );
     assert_eq!(cases("blue_plate"), vec![Topology::Single]);
     assert_eq!(cases("jar"), vec![Topology::Single]);
-    // Table: no support, so everything on it is a tower.
-    assert!(cases("table").iter().all(|&t| t == Topology::Tower));
+    // Table: a root, on the world; what rests on it rests on the ground, so it is single.
+    assert_eq!(cases("table"), vec![Topology::Single]);
 }
 
 #[test]

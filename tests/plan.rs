@@ -515,14 +515,100 @@ fn outputs_are_deterministic() {
 fn denied_verdicts_are_not_planned() {
     let scene = example("scene1_shapes");
     let engine = Engine::new(&ONTOLOGY).expect("prepares");
-    let id = ONTOLOGY.action_named("take down").expect("shipped").id;
-    // The box rests on the table, which rests on nothing: there is nothing to take it down to.
+    let id = ONTOLOGY.action_named("push").expect("shipped").id;
+    // The table rests on nothing: it stands on the world and is not moved.
     let v = engine
-        .afford_one(&scene, &Query::main("box"), id)
+        .afford_one(&scene, &Query::main("table"), id)
         .expect("a valid query");
     assert_ne!(v.kind(), VerdictKind::Permitted);
     let err = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect_err("denied");
     assert!(matches!(err, PlanError::NotPermitted { .. }), "{err}");
+}
+
+#[test]
+fn taking_down_onto_the_world_is_refused_for_want_of_a_floor() {
+    // The box on the table may be taken down onto what the table stands on, the world, but the
+    // scene gives the world no shape: the planner says so rather than dropping it into nothing.
+    let scene = example("scene1_shapes");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    let id = ONTOLOGY.action_named("take down").expect("shipped").id;
+    let v = engine
+        .afford_one(&scene, &Query::main("box"), id)
+        .expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    let err = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect_err("no floor");
+    assert!(matches!(err, PlanError::NoSupport { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        "`table` stands on the world, which the scene gives no shape, so \
+         `move(primary, place_beside)` has nothing to set down on"
+    );
+}
+
+#[test]
+fn pick_and_place_onto_a_crowded_table_finds_a_free_spot() {
+    // The table's middle is taken by a box; the cup, lifted off its plate, goes to the free
+    // spot nearest to where it was, clear of the box and the plate.
+    let json = r#"{"name": "t", "objects": [
+      {"id": "table", "shape": {"box": [0.4, 0.3, 0.02]}, "pose": {"position": [0, 0, -0.02]}},
+      {"id": "box", "shape": {"box": [0.06, 0.06, 0.05]}, "pose": {"position": [0, 0, 0.05]}},
+      {"id": "plate", "shape": {"cylinder": {"radius": 0.06, "half_height": 0.01}}, "pose": {"position": [0.2, 0, 0.01]}},
+      {"id": "cup", "shape": {"cylinder": {"radius": 0.03, "half_height": 0.04}}, "pose": {"position": [0.2, 0, 0.06]}}
+    ]}"#;
+    let scene = secc::scene::Scene::from_json_str(json, "t.json").expect("a scene");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    let id = ONTOLOGY.action_named("pick and place").expect("shipped").id;
+    let query = Query::main("cup").with_secondary("table");
+    let v = engine
+        .afford_one(&scene, &query, id)
+        .expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("verifies");
+    assert!(verification.passed(), "{}", verification.render());
+    // The release pose: over the table, not over the box (|x|, |y| < 0.06 + cup + gap) nor the
+    // plate.
+    let release = plan
+        .poses()
+        .map(|p| p.to_isometry().translation.vector)
+        .min_by(|a, b| a.z.total_cmp(&b.z))
+        .expect("poses");
+    let clear_of = |cx: f64, reach: f64| (release.x - cx).abs() > reach || release.y.abs() > reach;
+    assert!(clear_of(0.0, 0.06 + 0.03), "over the box: {release:?}");
+    assert!(
+        (release.x - 0.2).hypot(release.y) > 0.06 + 0.03,
+        "over the plate: {release:?}"
+    );
+    assert!(
+        release.x.abs() < 0.4 && release.y.abs() < 0.3,
+        "off the table: {release:?}"
+    );
+}
+
+#[test]
+fn pick_and_place_from_the_table_checks_the_table_on_the_world() {
+    // The cup stands on the table (a root); its support(primary) is the world, which the
+    // replay observes as the floor the table stands on.
+    let json = r#"{"name": "t", "objects": [
+      {"id": "table", "shape": {"box": [0.4, 0.3, 0.02]}, "pose": {"position": [0, 0, -0.02]}},
+      {"id": "cup", "shape": {"cylinder": {"radius": 0.03, "half_height": 0.04}}, "pose": {"position": [-0.2, 0, 0.04]}},
+      {"id": "plate", "shape": {"cylinder": {"radius": 0.08, "half_height": 0.01}}, "pose": {"position": [0.15, 0, 0.01]}}
+    ]}"#;
+    let scene = secc::scene::Scene::from_json_str(json, "t.json").expect("a scene");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    let id = ONTOLOGY.action_named("pick and place").expect("shipped").id;
+    let v = engine
+        .afford_one(&scene, &Query::main("cup"), id)
+        .expect("a valid query");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("verifies");
+    assert!(verification.passed(), "{}", verification.render());
+    assert!(
+        verification.render().contains("(table world)"),
+        "{}",
+        verification.render()
+    );
 }
 
 /// A tall block on a table, `walls` walls 1.5 cm from it (as high as the block): the hand

@@ -183,7 +183,8 @@ impl<'a, 'w> Search<'a, 'w> {
                 Candidates::Slice(s) => s[i],
                 Candidates::Near => self.workspace.near[i],
             };
-            if self.taken(step.slot, c) {
+            // The world is what roots stand on, never a role's object.
+            if c.is_world() || self.taken(step.slot, c) {
                 continue;
             }
             tried = true;
@@ -205,13 +206,12 @@ impl<'a, 'w> Search<'a, 'w> {
         self.binding.set(step.slot, c);
         let mut progress = progress + 1;
         let found = 'check: {
-            if self.prepared.needs_support & (1 << step.slot) != 0 {
-                if self.scene.support_of(c).is_none() {
-                    let role = self.prepared.roles[usize::from(step.slot)];
-                    self.fail(progress, Denial::NoSupport { role, object: c });
-                    break 'check false;
-                }
-                progress += 1;
+            // Every object stands on something (a root on the world), but a root is part of the
+            // world itself (a table, the floor): it is never the object acted on.
+            if Some(c) == self.given[0] && self.scene.is_root(c) {
+                let role = self.prepared.roles[usize::from(step.slot)];
+                self.fail(progress, Denial::NoSupport { role, object: c });
+                break 'check false;
             }
             for &test in &step.tests {
                 if let Err(denial) = self.test(test) {
@@ -259,11 +259,12 @@ impl<'a, 'w> Search<'a, 'w> {
             .any(|t| t != slot && may_equal & (1 << t) == 0 && self.binding.slot(t) == Some(c))
     }
 
-    /// The object of a slot reference: the role's object or its support.
+    /// The object of a slot reference: the role's object or what it stands on (the world for a
+    /// root).
     fn object(&self, slot: Slot) -> Option<ObjectIndex> {
         let o = self.binding.slot(slot.index)?;
         if slot.support {
-            self.scene.support_of(o)
+            self.scene.ground(o)
         } else {
             Some(o)
         }
@@ -311,7 +312,7 @@ impl<'a, 'w> Search<'a, 'w> {
                 let holds = match c.relation {
                     Relation::Touching => scene.touching(oa, ob),
                     Relation::Same => oa == ob,
-                    Relation::SameSupport => match (scene.support_of(oa), scene.support_of(ob)) {
+                    Relation::SameSupport => match (scene.ground(oa), scene.ground(ob)) {
                         (Some(x), Some(y)) => x == y,
                         _ => false,
                     },

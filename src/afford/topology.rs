@@ -16,13 +16,19 @@ pub struct Subgraph {
 /// `neighbour` if that neighbour also touches the object's support, `tower` if it does not; a
 /// single `single` subgraph when the object touches nothing but its support. The graph is read
 /// as induced: a missing neighbour–support edge means they do not touch.
+///
+/// A root stands on the world, and what rests on a root rests on the ground, not in a tower on
+/// it: those objects are left out of a root's subgraphs (so a table holding cups is `single`,
+/// and can be placed on). Its side contacts still count: another root touching it is a
+/// `neighbour` (both touch the world), anything else a `tower`.
 pub fn subgraphs(scene: &Scene, object: ObjectIndex) -> impl Iterator<Item = Subgraph> + '_ {
-    let support = scene.support_of(object);
+    let support = scene.ground(object);
+    let root = scene.is_root(object);
     let mut others = scene
         .neighbours(object)
         .iter()
         .copied()
-        .filter(move |&n| Some(n) != support)
+        .filter(move |&n| Some(n) != support && !(root && scene.support_of(n) == Some(object)))
         .peekable();
     let single = others.peek().is_none().then_some(Subgraph {
         topology: Topology::Single,

@@ -63,11 +63,12 @@ impl Binding {
         self.slot(slot as u8)
     }
 
-    /// The object a role reference names: the role's object, or what it rests on.
+    /// The object a role reference names: the role's object, or what it stands on (the world,
+    /// [`ObjectIndex::WORLD`], for a root).
     pub fn resolve(&self, scene: &Scene, role: RoleRef) -> Option<ObjectIndex> {
         match role {
             RoleRef::Role(r) => self.get(r),
-            RoleRef::Support(r) => self.get(r).and_then(|o| scene.support_of(o)),
+            RoleRef::Support(r) => self.get(r).and_then(|o| scene.ground(o)),
         }
     }
 
@@ -82,7 +83,7 @@ impl Binding {
             .flat_map(move |s| {
                 let (role, object) = (self.roles[usize::from(s)], self.objects[usize::from(s)]);
                 let support = (self.supports & (1 << s) != 0)
-                    .then(|| scene.support_of(object))
+                    .then(|| scene.ground(object))
                     .flatten()
                     .map(|o| (RoleRef::Support(role), o));
                 std::iter::once((RoleRef::Role(role), object)).chain(support)
@@ -127,7 +128,8 @@ impl Stage {
 /// Why an action cannot be done, as data.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Denial {
-    /// A role's object rests on nothing, but the action uses its support.
+    /// The main rests on nothing: it stands on the world and is taken for part of it (a table,
+    /// the floor), which the robot does not act on.
     NoSupport {
         /// The role.
         role: RoleId,
@@ -417,10 +419,10 @@ impl<'a> ActionVerdict<'a> {
     fn detail(&self, denial: &Denial) -> String {
         match *denial {
             Denial::NoSupport { role, object } => format!(
-                "{} ({}) rests on nothing, so `support({})` has no object",
+                "{} ({}) rests on nothing: it stands on the world and is taken for part of it (a \
+                 table, the floor), which the robot does not move",
                 self.obj(object),
                 self.ontology.role(role).name,
-                self.ontology.role(role).name
             ),
             Denial::NoCandidate { role, near } => format!(
                 "no object near {} can be the {}",

@@ -139,13 +139,17 @@ pub enum PlanError {
         support: String,
     },
 
-    /// A role the planner needs has no support in the scene.
-    #[error("`{object}` rests on nothing, but `{primitive}` needs its support")]
+    /// A primitive needs what an object stands on, and that is the world, which has no shape.
+    #[error(
+        "`{object}` stands on the world, which the scene gives no shape, so `{primitive}` has nothing to set down on"
+    )]
     #[cfg_attr(
         feature = "compiler",
         diagnostic(
             code(secc::plan::no_support),
-            help("say what `{object}` rests on with `on` in the scene file")
+            help(
+                "add the floor (or what `{object}` stands on) to the scene as an object with a shape, and put `{object}` `on` it"
+            )
         )
     )]
     NoSupport {

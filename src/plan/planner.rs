@@ -94,7 +94,8 @@ pub fn plan_binding(
         role: "main".to_string(),
     })?;
     world.require(main, "main")?;
-    for (r, o) in binding.refs(scene) {
+    // The world (what a root stands on) has no body; primitives that need one say so.
+    for (r, o) in binding.refs(scene).filter(|(_, o)| !o.is_world()) {
         world.require(o, &ontology.ref_name(r))?;
     }
     let (mode, candidates) = candidates(world, &roles, action, main, source)?;
@@ -564,7 +565,11 @@ impl<'a> Attempt<'a> {
                 let (held, offset) = self.held_or(main, tcp);
                 let c = self.centre(target);
                 let hc = self.centre(held);
-                let above = along(Vector3::new(c.x - hc.x, c.y - hc.y, 0.0));
+                let mut above = along(Vector3::new(c.x - hc.x, c.y - hc.y, 0.0));
+                if transform == Transform::PlaceOnTop {
+                    // The middle of a plate, or the free spot of a table nearest the object.
+                    above = self.spot_on_top(held, &above, &offset, target)?;
+                }
                 let onto = if transform == Transform::PlaceOver {
                     self.support(target).ok_or_else(|| PlanError::NoSupport {
                         object: self.world.id(target).to_string(),
@@ -856,6 +861,89 @@ impl<'a> Attempt<'a> {
             name: self.world.id(held),
         };
         cast(&moving, &-Vector3::z_axis(), &t, 10.0)
+    }
+
+    /// Where on top of `target` to set `held` down: over `target`'s middle (`middle`, the TCP
+    /// there) when that spot is free, else the free spot on its top nearest to where `held` is
+    /// now, on a 2 cm grid over `target`'s footprint. A spot is free when `held`, dropped there,
+    /// lands on `target`, lies within its footprint and stays `place_gap` from every other
+    /// object (a table holding cups). `middle` is returned when `target` has no body.
+    fn spot_on_top(
+        &self,
+        held: ObjectIndex,
+        middle: &Isometry3<f64>,
+        offset: &Isometry3<f64>,
+        target: ObjectIndex,
+    ) -> Result<Isometry3<f64>, PlanError> {
+        let (Some(h), Some(_)) = (self.world.body(held), self.world.body(target)) else {
+            return Ok(*middle);
+        };
+        let (lo, hi) = self.bounds(target);
+        let free = |above: &Isometry3<f64>| -> Result<bool, PlanError> {
+            let Some(drop) = self.drop_onto(held, &(above * offset), target)? else {
+                return Ok(false);
+            };
+            let placed = Translation3::from(-Vector3::z() * drop) * above * offset;
+            let (plo, phi) = aabb(&h.shape, &placed);
+            if plo.x < lo.x || plo.y < lo.y || phi.x > hi.x || phi.y > hi.y {
+                return Ok(false);
+            }
+            let moving = Placed {
+                shape: h.shape.as_ref(),
+                pose: placed,
+                name: self.world.id(held),
+            };
+            for other in self.world.objects().filter(|&x| x != held && x != target) {
+                let Some(p) = self.placed(other) else {
+                    continue;
+                };
+                if penetration(&moving, &p)? > self.options.penetration {
+                    return Ok(false);
+                }
+                // Room is kept from what stands on the target's level, not from what lies
+                // under it (the board a plate rests on).
+                let above_top = self.bounds(other).1.z > hi.z + self.options.penetration;
+                if above_top && super::world::distance(&moving, &p)? < self.options.place_gap {
+                    return Ok(false);
+                }
+            }
+            Ok(true)
+        };
+        if free(middle)? {
+            return Ok(*middle);
+        }
+        // The grid over the footprint, nearest to the held object first (a short carry).
+        let hc = self.centre(held);
+        let step = 0.02;
+        let (nx, ny) = (
+            (((hi.x - lo.x) / step).floor() as usize).min(200),
+            (((hi.y - lo.y) / step).floor() as usize).min(200),
+        );
+        let mut spots: Vec<(f64, f64, f64)> = (0..=nx)
+            .flat_map(|i| (0..=ny).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let (x, y) = (lo.x + i as f64 * step, lo.y + j as f64 * step);
+                ((x - hc.x).hypot(y - hc.y), x, y)
+            })
+            .collect();
+        spots.sort_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.total_cmp(&b.2))
+        });
+        // `middle` holds the held object's centre over the target's: shift it to (x, y).
+        let c = self.centre(target);
+        for (_, x, y) in spots {
+            let above = Translation3::new(x - c.x, y - c.y, 0.0) * middle;
+            if free(&above)? {
+                return Ok(above);
+            }
+        }
+        Err(PlanError::NoPlaceSpot {
+            object: self.world.id(held).to_string(),
+            beside: self.world.id(target).to_string(),
+            support: self.world.id(target).to_string(),
+        })
     }
 
     /// The spot beside `beside` on `onto` with the most room: one of 16 compass directions, at

@@ -8,7 +8,7 @@ use nalgebra::Isometry3;
 
 use super::PlanError;
 use super::model::{Plan, Step};
-use super::world::{Hand, Placed, World, distance, interpolate, settle};
+use super::world::{Hand, Placed, World, aabb, distance, interpolate, settle};
 use crate::ontology::{Action, Cell, Ontology, RoleRef, Transform};
 use crate::scene::{ObjectIndex, Scene};
 
@@ -154,6 +154,8 @@ impl Verification {
 enum End {
     Hand,
     Object(ObjectIndex),
+    /// What roots stand on: touched by whatever lies at the floor, the lowest point of the scene.
+    World,
 }
 
 /// Replays `plan` on `world` and compares the SEC it makes with `action`'s.
@@ -165,10 +167,11 @@ pub fn verify_in(
     plan: &Plan,
     options: &VerifyOptions,
 ) -> Result<Verification, PlanError> {
+    let world_id = scene.id(ObjectIndex::WORLD);
     if let Some(b) = plan
         .binding
         .iter()
-        .find(|b| scene.index(&b.object).is_none())
+        .find(|b| scene.index(&b.object).is_none() && b.object != world_id)
     {
         return Err(PlanError::UnknownObject {
             role: b.role.clone(),
@@ -189,12 +192,15 @@ pub fn verify_in(
         if let Some(o) = object_of(&name) {
             return Ok(End::Object(o));
         }
+        if plan.object(&name) == Some(world_id) {
+            return Ok(End::World);
+        }
         let base = object_of(&ontology.ref_name(RoleRef::Role(r.base())));
         match (r, base) {
-            (RoleRef::Support(_), Some(o)) => scene
-                .support_of(o)
-                .map(End::Object)
-                .ok_or_else(|| format!("`{}` rests on nothing", scene.id(o))),
+            (RoleRef::Support(_), Some(o)) => Ok(match scene.ground(o) {
+                Some(g) if !g.is_world() => End::Object(g),
+                _ => End::World,
+            }),
             _ => Err(format!("`{name}` is not bound")),
         }
     };
@@ -209,6 +215,7 @@ pub fn verify_in(
                 let name = |e: End| match e {
                     End::Hand => "hand".to_string(),
                     End::Object(o) => scene.id(o).to_string(),
+                    End::World => world_id.to_string(),
                 };
                 for e in [a, b] {
                     if let End::Object(o) = e {
@@ -378,10 +385,25 @@ impl<'a> Sim<'a> {
                 pose: b.pose,
                 name: self.world.id(o),
             }),
+            End::World => None,
         }
     }
 
     fn touching(&self, a: End, b: End) -> Result<bool, PlanError> {
+        // The world is the floor: an end touches it when its lowest point is there.
+        let on_floor = |e: End| {
+            let lowest = match e {
+                End::Object(o) => self.world.body(o).map(|b| aabb(&b.shape, &b.pose).0.z),
+                End::Hand => Some(aabb(&self.hand.shape, &self.hand.pose(&self.tcp)).0.z),
+                End::World => None,
+            };
+            lowest.is_some_and(|z| z <= self.floor + self.options.tolerance)
+        };
+        match (a, b) {
+            (End::World, End::World) => return Ok(false),
+            (End::World, e) | (e, End::World) => return Ok(on_floor(e)),
+            _ => {}
+        }
         match (self.placed(a), self.placed(b)) {
             (Some(a), Some(b)) => Ok(distance(&a, &b)? <= self.options.tolerance),
             _ => Ok(false),

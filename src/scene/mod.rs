@@ -44,9 +44,19 @@ pub const DEFAULT_TOLERANCE: f64 = 0.005;
 pub struct ObjectIndex(pub u32);
 
 impl ObjectIndex {
+    /// The world: what every root (an object resting on nothing, such as a table) stands on.
+    /// It is no object of the scene, but [`Scene::ground`] gives it as a root's support and the
+    /// graph queries accept it: it touches exactly the roots, and its id is `world`.
+    pub const WORLD: ObjectIndex = ObjectIndex(u32::MAX);
+
     /// The index as a `usize`, for slices.
     pub fn get(self) -> usize {
         self.0 as usize
+    }
+
+    /// Whether this is [`ObjectIndex::WORLD`].
+    pub fn is_world(self) -> bool {
+        self == Self::WORLD
     }
 }
 
@@ -106,6 +116,10 @@ pub struct Scene {
     /// Object indices sorted by id, for binary search.
     by_id: Vec<ObjectIndex>,
     graph: TouchGraph,
+    /// The objects resting on nothing, in index order: what the world holds.
+    roots: Vec<ObjectIndex>,
+    /// What [`ObjectIndex::WORLD`] is, for `object` and `id`.
+    world: Object,
     /// Distance (metres) under which shapes touch.
     tolerance: f64,
     /// The up direction of the scene's frame, unit length.
@@ -155,8 +169,22 @@ impl Scene {
         let mut by_id: Vec<ObjectIndex> =
             (0..parts.objects.len() as u32).map(ObjectIndex).collect();
         by_id.sort_unstable_by(|&a, &b| parts.objects[a.get()].id.cmp(&parts.objects[b.get()].id));
+        let roots = (0..parts.objects.len() as u32)
+            .map(ObjectIndex)
+            .filter(|o| parts.supports[o.get()].is_none())
+            .collect();
         Scene {
             by_id,
+            roots,
+            world: Object {
+                id: "world".into(),
+                name: Some("the world".into()),
+                // Fully described: the world is no container, no liquid, nothing.
+                attributes: Some(Vec::new()),
+                shape: None,
+                pose: None,
+                at: Location { line: 0, column: 0 },
+            },
             graph: TouchGraph::new(parts.objects.len(), &parts.supports, &parts.contacts),
             name: parts.name,
             tolerance: parts.tolerance,
@@ -197,14 +225,18 @@ impl Scene {
         (0..self.objects.len() as u32).map(ObjectIndex)
     }
 
-    /// An object by index.
+    /// An object by index ([`ObjectIndex::WORLD`] is an object `world` with no attributes and
+    /// no geometry).
     pub fn object(&self, object: ObjectIndex) -> &Object {
+        if object.is_world() {
+            return &self.world;
+        }
         &self.objects[object.get()]
     }
 
-    /// An object's id.
+    /// An object's id (`world` for [`ObjectIndex::WORLD`]).
     pub fn id(&self, object: ObjectIndex) -> &str {
-        &self.objects[object.get()].id
+        &self.object(object).id
     }
 
     /// An object by id (logarithmic).
@@ -215,30 +247,58 @@ impl Scene {
             .map(|i| self.by_id[i])
     }
 
-    /// The object `object` rests on, if any.
+    /// The object `object` rests on, if any (a root rests on nothing; see [`Scene::ground`]).
     pub fn support_of(&self, object: ObjectIndex) -> Option<ObjectIndex> {
+        if object.is_world() {
+            return None;
+        }
         self.graph.support_of(object)
     }
 
-    /// The objects resting on `object`, in index order.
+    /// What `object` stands on: its support, or [`ObjectIndex::WORLD`] for a root; `None` only
+    /// for the world itself.
+    pub fn ground(&self, object: ObjectIndex) -> Option<ObjectIndex> {
+        if object.is_world() {
+            return None;
+        }
+        Some(self.graph.support_of(object).unwrap_or(ObjectIndex::WORLD))
+    }
+
+    /// Whether `object` rests on nothing (so on the world).
+    pub fn is_root(&self, object: ObjectIndex) -> bool {
+        !object.is_world() && self.graph.support_of(object).is_none()
+    }
+
+    /// The objects resting on `object`, in index order (the roots for the world).
     pub fn resting_on(&self, object: ObjectIndex) -> &[ObjectIndex] {
+        if object.is_world() {
+            return &self.roots;
+        }
         self.graph.resting_on(object)
     }
 
-    /// Whether two objects touch (a support or a side contact).
+    /// Whether two objects touch (a support or a side contact); the world touches the roots.
     pub fn touching(&self, a: ObjectIndex, b: ObjectIndex) -> bool {
-        self.graph.touching(a, b)
+        match (a.is_world(), b.is_world()) {
+            (true, true) => false,
+            (true, false) => self.is_root(b),
+            (false, true) => self.is_root(a),
+            (false, false) => self.graph.touching(a, b),
+        }
     }
 
     /// The objects touching `object` (supports, objects resting on it, side contacts), in index
-    /// order.
+    /// order; the roots for the world. A root's list does not name the world.
     pub fn neighbours(&self, object: ObjectIndex) -> &[ObjectIndex] {
+        if object.is_world() {
+            return &self.roots;
+        }
         self.graph.neighbours(object)
     }
 
-    /// An object's shape and pose, if the scene gives geometry.
+    /// An object's shape and pose, if the scene gives geometry (the world has none).
     pub fn geometry(&self, object: ObjectIndex) -> Option<(&Shape, &Isometry3<f64>)> {
-        let o = &self.objects[object.get()];
+        let o = self.object(object);
         o.shape.as_ref().zip(o.pose.as_ref())
     }
 
