@@ -821,22 +821,23 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(18),
         ident: B("rip_off"),
         name: B("rip off"),
-        doc: B("Rip the main off the primary it rests on (tape off a box)."),
+        doc: B("Rip the main off the primary it rests on (tape off a box) and set it down on the secondary.\nThe thesis's SEC ends with the main touching nothing, so the robot would drop it in mid-air;\nits category (`separate_supports`) has a secondary, so secc binds one and places the main on\nit, as uncover by pick&place does."),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
-        roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
+        roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 364 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 365 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 367 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 368 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 369 },
             ]),
-            keyframes: 4,
+            keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 367 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 371 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 368 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 372 },
         ]),
         needs: B(&[
         ]),
@@ -844,43 +845,48 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
+            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
+            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 360,
+        line: 363,
     },
     // break_off
     Action {
         id: ActionId(19),
         ident: B("break_off"),
         name: B("break off"),
-        doc: B("Break the main off the primary it is part of. Needs to know the main is breakable."),
+        doc: B("Break the main off the primary it is part of and set it down on the secondary (as rip off:\nthe thesis's SEC would drop it). Needs to know the main is breakable."),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
-        roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
+        roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 377 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 378 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 383 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 384 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 385 },
             ]),
-            keyframes: 4,
+            keyframes: 5,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 380 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 387 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 381 },
+            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 388 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
+            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
+            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 373,
+        line: 379,
     },
     // uncover_pick_place
     Action {
@@ -893,20 +899,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 391 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 392 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 393 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 399 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 400 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 401 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 395 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 403 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 396 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 404 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 397 },
+            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 405 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -917,7 +923,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 387,
+        line: 395,
     },
     // uncover_push
     Action {
@@ -930,20 +936,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 408 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 409 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 410 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 416 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 417 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 418 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 412 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 420 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 413 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 421 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 414 },
+            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 422 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -951,7 +957,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 404,
+        line: 412,
     },
     // put_on_top
     Action {
@@ -964,19 +970,19 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 423 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 424 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 425 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 431 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 432 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 433 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 427 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 427 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 435 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 435 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 428 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 429 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 436 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 437 },
         ]),
         needs: B(&[
         ]),
@@ -989,7 +995,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 419,
+        line: 427,
     },
     // push_on_top
     Action {
@@ -1002,18 +1008,18 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 439 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 440 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 447 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 448 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 442 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 442 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 450 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 450 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 443 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 444 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 451 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 452 },
         ]),
         needs: B(&[
         ]),
@@ -1023,7 +1029,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 435,
+        line: 443,
     },
     // put_over
     Action {
@@ -1036,22 +1042,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 454 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 455 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 456 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 462 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 463 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 464 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 458 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 458 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 466 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 466 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 459 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 460 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 467 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 468 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 461 },
+            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 469 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1062,7 +1068,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 450,
+        line: 458,
     },
     // push_over
     Action {
@@ -1075,21 +1081,21 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 471 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 472 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 479 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 480 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 474 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 474 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 482 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 482 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 475 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 476 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 483 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 484 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 477 },
+            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 485 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1097,7 +1103,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 467,
+        line: 475,
     },
     // grasp
     Action {
@@ -1110,15 +1116,15 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 486 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 487 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 494 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 495 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 489 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 497 },
         ]),
         needs: B(&[
         ]),
@@ -1129,7 +1135,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 482,
+        line: 490,
     },
     // push_apart
     Action {
@@ -1142,19 +1148,19 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 498 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 499 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 500 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 506 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 507 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 508 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 502 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 502 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 510 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 510 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 503 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 504 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 511 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 512 },
         ]),
         needs: B(&[
         ]),
@@ -1164,7 +1170,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 494,
+        line: 502,
     },
     // push_together
     Action {
@@ -1177,18 +1183,18 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 514 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 515 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 516 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 522 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 523 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 524 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 518 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 526 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 519 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 520 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 527 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 528 },
         ]),
         needs: B(&[
         ]),
@@ -1198,7 +1204,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 510,
+        line: 518,
     },
     // pick_and_place
     Action {
@@ -1211,19 +1217,19 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 534 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 535 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 536 },
-                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 537 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 542 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 543 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 544 },
+                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 545 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 539 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 547 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 540 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 541 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 548 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 549 },
         ]),
         needs: B(&[
         ]),
@@ -1236,7 +1242,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 530,
+        line: 538,
     },
     // push_from_a_to_b
     Action {
@@ -1249,18 +1255,18 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 554 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 555 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 556 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 557 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 562 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 563 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 564 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 565 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 559 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 567 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 560 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 568 },
         ]),
         needs: B(&[
         ]),
@@ -1270,7 +1276,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 550,
+        line: 558,
     },
     // pour
     Action {
@@ -1283,23 +1289,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_LOAD, ROLE_CONTAINER, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 571 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 572 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 573 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 574 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 575 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 579 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 580 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 581 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 582 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 583 },
             ]),
             keyframes: 7,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 577 },
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 577 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 585 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 585 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 579 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 587 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 580 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 588 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1312,7 +1318,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 567,
+        line: 575,
     },
     // drop
     Action {
@@ -1325,20 +1331,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 592 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 593 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 594 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 600 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 601 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 602 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 596 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 604 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 598 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 606 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 599 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 607 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1350,7 +1356,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 588,
+        line: 596,
     },
     // pipetting
     Action {
@@ -1363,20 +1369,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 610 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 611 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 612 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 618 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 619 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 620 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 614 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 622 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 615 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 623 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 616 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 624 },
         ]),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
@@ -1388,7 +1394,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 606,
+        line: 614,
     },
 ];
 
