@@ -719,3 +719,26 @@ fn a_wrong_sec_fails_verification_readably() {
         .expect("the main–secondary row");
     assert!(row.contains("N  N  N* T  T"), "{row}");
 }
+
+#[test]
+fn a_knife_standing_flush_on_its_holder_is_seen_touching_it() {
+    // Two boxes exactly flush (0 mm gap): the scene derives the support with parry's contact
+    // query, and the replay must see the same contact (its distance query read 5 cm here).
+    let json = r#"{"name": "flush", "objects": [
+      {"id": "table", "shape": {"box": [0.3, 0.3, 0.02]}, "pose": {"position": [0.45, -0.2, 0.73]}},
+      {"id": "holder", "shape": {"box": [0.05, 0.04, 0.08]}, "pose": {"position": [0.45, -0.2, 0.83]}},
+      {"id": "knife", "shape": {"box": [0.015, 0.003, 0.1]}, "pose": {"position": [0.45, -0.2, 1.01]}}
+    ]}"#;
+    let scene = secc::scene::Scene::from_json_str(json, "flush.json").expect("a scene");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    for action in ["grasp", "punch", "push"] {
+        let id = ONTOLOGY.action_named(action).expect("shipped").id;
+        let v = engine
+            .afford_one(&scene, &Query::main("knife"), id)
+            .expect("a valid query");
+        assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+        let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+        let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("runs");
+        assert!(verification.passed(), "{action}: {}", verification.render());
+    }
+}

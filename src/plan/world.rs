@@ -215,11 +215,25 @@ pub fn penetration(a: &Placed, b: &Placed) -> Result<f64, PlanError> {
     Ok(contact.map_or(0.0, |c| f64::from(-c.dist).max(0.0)))
 }
 
+/// Within this distance (metres) [`distance`] asks parry's contact query, not its distance
+/// query.
+const CONTACT_REACH: f32 = 0.05;
+
 /// The distance between two shapes (0 when they overlap).
+///
+/// Near ones are measured with parry's contact query, as scenes derive their contacts: its
+/// distance query (GJK) is wrong for flush faces — a knife box standing exactly on its holder
+/// box reads as 5 cm apart in f32, where the contact query gives 0. Shapes farther apart than
+/// [`CONTACT_REACH`] get the distance query, never less than that reach.
 pub fn distance(a: &Placed, b: &Placed) -> Result<f64, PlanError> {
-    query::distance(&f32_iso(&a.pose), a.shape, &f32_iso(&b.pose), b.shape)
-        .map(f64::from)
-        .map_err(|_| unsupported(a, b))
+    let (pa, pb) = (f32_iso(&a.pose), f32_iso(&b.pose));
+    match query::contact(&pa, a.shape, &pb, b.shape, CONTACT_REACH) {
+        Ok(Some(c)) => Ok(f64::from(c.dist.max(0.0))),
+        Ok(None) => query::distance(&pa, a.shape, &pb, b.shape)
+            .map(|d| f64::from(d.max(CONTACT_REACH)))
+            .map_err(|_| unsupported(a, b)),
+        Err(_) => Err(unsupported(a, b)),
+    }
 }
 
 /// How far `a` can move along the unit `dir` (at most `max`) before it touches `b`; `None` if it
