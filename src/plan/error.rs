@@ -139,6 +139,25 @@ pub enum PlanError {
         support: String,
     },
 
+    /// Nowhere on top of an object can the held object be set down: its top is too small,
+    /// round, or taken.
+    #[error("no free spot for `{object}` on top of `{target}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_spot_on_top),
+            help(
+                "`{object}` must land on `{target}` within its outline, clear of what stands there; clear some room, or choose another secondary"
+            )
+        )
+    )]
+    NoSpotOnTop {
+        /// The held object.
+        object: String,
+        /// What it was to be set on.
+        target: String,
+    },
+
     /// A primitive needs what an object stands on, and that is the world, which has no shape.
     #[error(
         "`{object}` stands on the world, which the scene gives no shape, so `{primitive}` has nothing to set down on"

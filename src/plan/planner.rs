@@ -109,7 +109,8 @@ pub fn plan_binding(
             Err(
                 e @ (PlanError::Collision { .. }
                 | PlanError::NoContact { .. }
-                | PlanError::NoPlaceSpot { .. }),
+                | PlanError::NoPlaceSpot { .. }
+                | PlanError::NoSpotOnTop { .. }),
             ) => {
                 first_error.get_or_insert(e);
             }
@@ -939,10 +940,9 @@ impl<'a> Attempt<'a> {
                 return Ok(above);
             }
         }
-        Err(PlanError::NoPlaceSpot {
+        Err(PlanError::NoSpotOnTop {
             object: self.world.id(held).to_string(),
-            beside: self.world.id(target).to_string(),
-            support: self.world.id(target).to_string(),
+            target: self.world.id(target).to_string(),
         })
     }
 
