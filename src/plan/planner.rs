@@ -326,6 +326,10 @@ struct Attempt<'a> {
     hand: Hand,
     tcp: Option<Isometry3<f64>>,
     held: Option<Carried>,
+    /// What rests on the held object (a load in a jug), carried with it until it is tilted.
+    riders: Vec<Carried>,
+    /// The TCP orientation at the grasp: tilting away from it spills the riders.
+    grasped: Option<UnitQuaternion<f64>>,
     /// The orientation before `tilt`, for `untilt`.
     upright: Option<UnitQuaternion<f64>>,
     floor: f64,
@@ -361,8 +365,73 @@ impl<'a> Attempt<'a> {
             hand: Hand::new(&options.hand),
             tcp: None,
             held: None,
+            riders: Vec::new(),
+            grasped: None,
             upright: None,
             floor,
+        }
+    }
+
+    /// The held object and what rides on it.
+    fn carried(&self) -> Vec<Carried> {
+        self.held
+            .into_iter()
+            .chain(self.riders.iter().copied())
+            .collect()
+    }
+
+    /// Once the held object is tilted past 45° from how it was grasped, what rode on it falls
+    /// (a poured load), straight down onto what is below.
+    fn spill_if_tilted(&mut self, grasped: UnitQuaternion<f64>) -> Result<(), PlanError> {
+        let Some(tcp) = self.tcp else {
+            return Ok(());
+        };
+        if self.riders.is_empty() || tcp.rotation.angle_to(&grasped) <= 45f64.to_radians() {
+            return Ok(());
+        }
+        for (o, _) in std::mem::take(&mut self.riders) {
+            let settled = settle(&self.world, o, self.floor, self.options.penetration)?;
+            self.world.set_pose(o, settled);
+        }
+        Ok(())
+    }
+
+    /// Whether the action pours `rider` into `target` (the SEC has it leave the main only after
+    /// it touches the target: a stream) rather than drop it (it leaves the main as it lands).
+    fn pours(&self, rider: ObjectIndex, target: ObjectIndex) -> bool {
+        let Some(main_role) = self.roles.ontology.role_named("main").map(|r| r.id) else {
+            return false;
+        };
+        let role_of = |o: ObjectIndex| {
+            self.roles
+                .binding
+                .iter()
+                .find(|&(_, b)| b == o)
+                .map(|(r, _)| RoleRef::Role(r))
+        };
+        let (Some(rider_role), Some(target_role)) = (role_of(rider), role_of(target)) else {
+            return false;
+        };
+        let row = |a: RoleRef, b: RoleRef| {
+            self.action
+                .sec
+                .rows
+                .iter()
+                .find(|r| (r.a == a && r.b == b) || (r.a == b && r.b == a))
+        };
+        let (Some(leaves), Some(joins)) = (
+            row(RoleRef::Role(main_role), rider_role),
+            row(rider_role, target_role),
+        ) else {
+            return false;
+        };
+        let first = |cells: &[crate::ontology::Cell], cell| cells.iter().position(|&c| c == cell);
+        match (
+            first(&leaves.cells, crate::ontology::Cell::N),
+            first(&joins.cells, crate::ontology::Cell::T),
+        ) {
+            (Some(leave), Some(join)) => leave > join,
+            _ => false,
         }
     }
 
@@ -428,7 +497,7 @@ impl<'a> Attempt<'a> {
                 let (poses, ignore, carry_main) =
                     self.waypoints(index, &describe, transform, target, next, mode, dir)?;
                 let carried: Vec<Carried> = match (self.held, carry_main, self.tcp) {
-                    (Some(h), _, _) => vec![h],
+                    (Some(_), _, _) => self.carried(),
                     (None, true, Some(tcp)) => {
                         let pose = self.world.body(self.main).map_or(tcp, |b| b.pose);
                         vec![(self.main, tcp.inverse() * pose)]
@@ -448,6 +517,9 @@ impl<'a> Attempt<'a> {
                         settle(&self.world, self.main, self.floor, self.options.penetration)?;
                     self.world.set_pose(self.main, settled);
                 }
+                if let Some(grasped) = self.grasped {
+                    self.spill_if_tilted(grasped)?;
+                }
                 Ok(SceneStep::Move {
                     role: self.roles.ontology.ref_name(object),
                     transform,
@@ -460,7 +532,7 @@ impl<'a> Attempt<'a> {
                     hand: vec![self.main],
                     carried: Vec::new(),
                 };
-                let carried: Vec<Carried> = self.held.into_iter().collect();
+                let carried: Vec<Carried> = self.carried();
                 let mut poses = Vec::new();
                 if let Some(tcp) = self.tcp {
                     // Up first, so that the straight line home passes over everything.
@@ -480,13 +552,38 @@ impl<'a> Attempt<'a> {
                 let tcp = self.tcp.unwrap_or_else(Isometry3::identity);
                 let pose = self.world.body(o).map_or(tcp, |b| b.pose);
                 self.held = Some((o, tcp.inverse() * pose));
+                self.grasped = Some(tcp.rotation);
+                // What rests on it (and on that) is carried along.
+                let mut riders = Vec::new();
+                let mut stack = vec![o];
+                while let Some(x) = stack.pop() {
+                    for &y in self.roles.scene.resting_on(x) {
+                        if let Some(b) = self.world.body(y) {
+                            riders.push((y, tcp.inverse() * b.pose));
+                            stack.push(y);
+                        }
+                    }
+                }
+                self.riders = riders;
                 Ok(SceneStep::Grasp(self.roles.ontology.ref_name(r)))
             }
             Primitive::Release(r) => {
                 let o = self.roles.object(r, self.action, &describe)?;
                 self.held = None;
+                self.grasped = None;
+                let before = self.world.body(o).map(|b| b.pose);
                 let settled = settle(&self.world, o, self.floor, self.options.penetration)?;
                 self.world.set_pose(o, settled);
+                // What still rides on it comes to rest with it.
+                if let Some(before) = before {
+                    let shift = settled * before.inverse();
+                    for (y, _) in std::mem::take(&mut self.riders) {
+                        if let Some(b) = self.world.body(y) {
+                            let pose = shift * b.pose;
+                            self.world.set_pose(y, pose);
+                        }
+                    }
+                }
                 Ok(SceneStep::Release(self.roles.ontology.ref_name(r)))
             }
         }
@@ -697,16 +794,33 @@ impl<'a> Attempt<'a> {
                 let axis = horizontal(tcp.rotation * Vector3::y()).unwrap_or_else(Vector3::x_axis);
                 let turn = UnitQuaternion::from_axis_angle(&axis, o.tilt_deg.to_radians());
                 self.upright = Some(above.rotation);
-                let tilted = Isometry3::from_parts(above.translation, turn * above.rotation);
+                let mut tilted = Isometry3::from_parts(above.translation, turn * above.rotation);
+                // With a load riding on the held object, aim the load instead: over the target,
+                // just touching it when it is poured (a stream), a little above it when it is
+                // dropped, so that it falls as the tilt spills it.
+                if let Some(&(rider, offset)) = self.riders.first() {
+                    if let Some(b) = self.world.body(rider) {
+                        let (lo, hi) = aabb(&b.shape, &(tilted * offset));
+                        let rc = nalgebra::center(&lo, &hi);
+
+                        let top = self.bounds(target).1.z;
+                        let gap = if self.pours(rider, target) {
+                            self.options.penetration.min(0.001)
+                        } else {
+                            0.02
+                        };
+                        let shift = Vector3::new(c.x - rc.x, c.y - rc.y, top + gap - lo.z);
+                        tilted = Translation3::from(shift) * tilted;
+                    }
+                }
                 Ok((vec![above, tilted], hand_main(&[]), false))
             }
             Transform::Untilt => {
                 let upright = self.upright.take().unwrap_or(tcp.rotation);
-                Ok((
-                    vec![Isometry3::from_parts(tcp.translation, upright)],
-                    hand_main(&[]),
-                    false,
-                ))
+                // Turning back up, the hand rises clear of what was poured out.
+                let back = Isometry3::from_parts(tcp.translation, upright);
+                let up = Translation3::new(0.0, 0.0, o.clearance) * back;
+                Ok((vec![back, up], hand_main(&[]), false))
             }
             Transform::Retreat => Ok((
                 vec![along(-a.into_inner() * o.approach_distance)],
