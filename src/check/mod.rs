@@ -221,19 +221,80 @@ impl Context {
         });
         for (file, decl) in decls {
             let id = RoleId(u32::try_from(roles.len()).unwrap_or(u32::MAX));
+            self.role_modifiers(file, decl);
             let rules = self.lower_rules(file, names, decl, id);
             std::sync::Arc::make_mut(&mut self.role_files).push(file.name.clone());
             roles.push(Role {
                 id,
                 name: decl.name.name.clone().into(),
                 doc: doc_text(&decl.doc),
-                robot: decl.robot,
+                robot: decl.modifier("robot").is_some(),
+                moved: decl.modifier("moved").is_some(),
                 derived: decl.param.is_some(),
                 rules: rules.into(),
                 line: line_of(file, decl.name.span),
             });
         }
         roles
+    }
+
+    /// Reports the modifiers that cannot work: a repeated one, `robot` with `moved`, and either
+    /// on a derived role.
+    fn role_modifiers(&mut self, file: &SourceFile, decl: &ast::RoleDecl) {
+        for (i, m) in decl.modifiers.iter().enumerate() {
+            if decl.modifiers[..i].iter().any(|first| first.name == m.name) {
+                self.report(
+                    file,
+                    CheckError::BadRole {
+                        message: format!("`{}` is written twice", m.name),
+                        span: span(m.span),
+                        help: format!("write `{}` once", m.name),
+                    },
+                );
+            }
+        }
+        if decl.param.is_some() {
+            for (word, help) in [
+                (
+                    "robot",
+                    "remove `robot`: a derived role is found in the scene",
+                ),
+                (
+                    "moved",
+                    "remove `moved`: a derived role is found in the scene, never bound",
+                ),
+            ] {
+                if let Some(m) = decl.modifier(word) {
+                    self.report(
+                        file,
+                        CheckError::BadRole {
+                            message: format!(
+                                "derived role `{}` cannot be a {word} role",
+                                decl.name.name
+                            ),
+                            span: span(m.span),
+                            help: help.into(),
+                        },
+                    );
+                }
+            }
+            return;
+        }
+        if let (Some(_), Some(moved)) = (decl.modifier("robot"), decl.modifier("moved")) {
+            self.report(
+                file,
+                CheckError::BadRole {
+                    message: format!(
+                        "role `{}` cannot be both a robot role and a moved role",
+                        decl.name.name
+                    ),
+                    span: span(moved.span),
+                    help: "a robot role is never bound to a scene object, so `moved` says nothing \
+                           about it: remove `moved`, or `robot`"
+                        .into(),
+                },
+            );
+        }
     }
 
     fn lower_rules(
@@ -243,32 +304,17 @@ impl Context {
         decl: &ast::RoleDecl,
         id: RoleId,
     ) -> Vec<RowRule> {
-        if let Some(param) = &decl.param {
-            if decl.name.name != "support" {
-                self.report(
-                    file,
-                    CheckError::BadRole {
-                        message: format!("unknown derived role `{}`", decl.name.name),
-                        span: span(decl.name.span),
-                        help: "the only derived role secc can find in a scene is `support(of)`, \
-                               the object a role rests on"
-                            .into(),
-                    },
-                );
-            }
-            if decl.robot {
-                self.report(
-                    file,
-                    CheckError::BadRole {
-                        message: format!(
-                            "derived role `{}` cannot be a robot role",
-                            decl.name.name
-                        ),
-                        span: span(param.span),
-                        help: "remove `robot`: a derived role is found in the scene".into(),
-                    },
-                );
-            }
+        if decl.param.is_some() && decl.name.name != "support" {
+            self.report(
+                file,
+                CheckError::BadRole {
+                    message: format!("unknown derived role `{}`", decl.name.name),
+                    span: span(decl.name.span),
+                    help: "the only derived role secc can find in a scene is `support(of)`, \
+                           the object a role rests on"
+                        .into(),
+                },
+            );
         }
         let mut rules = Vec::new();
         for rule in &decl.rules {

@@ -98,6 +98,7 @@ pub static ROLES: &[Role] = &[
         name: B("hand"),
         doc: B("The object that performs the action: free at the first and the last keyframe."),
         robot: true,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Any, patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N)]), line: 15 },
@@ -109,6 +110,7 @@ pub static ROLES: &[Role] = &[
         name: B("tool"),
         doc: B("Used by the hand to enhance an action (knife, spoon, pencil, drill): held throughout."),
         robot: true,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_TOOL)), patterns: B(&[Pattern::Always(Cell::T)]), line: 20 },
@@ -120,6 +122,7 @@ pub static ROLES: &[Role] = &[
         name: B("main"),
         doc: B("The object directly in contact with the hand (or its tool): free at the start and the end,\ntouched at least once."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_MAIN)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N), Pattern::Once(Cell::T)]), line: 26 },
@@ -132,6 +135,7 @@ pub static ROLES: &[Role] = &[
         name: B("primary"),
         doc: B("The object the main separates from: touching at the start, then not."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_PRIMARY)), patterns: B(&[Pattern::Starts(Cell::T), Pattern::Becomes(Cell::N)]), line: 32 },
@@ -143,6 +147,7 @@ pub static ROLES: &[Role] = &[
         name: B("secondary"),
         doc: B("The object the main joins: not touching at the start, then touching."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_SECONDARY)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Becomes(Cell::T)]), line: 37 },
@@ -154,6 +159,7 @@ pub static ROLES: &[Role] = &[
         name: B("load"),
         doc: B("The object manipulated indirectly: never touches the hand; it leaves or joins the main."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Never(Cell::T)]), line: 42 },
@@ -166,6 +172,7 @@ pub static ROLES: &[Role] = &[
         name: B("container"),
         doc: B("The object whose relation with the load changes (and which is not the main)."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_LOAD)), b: Term::Ref(RoleRef::Role(ROLE_CONTAINER)), patterns: B(&[Pattern::Changes]), line: 48 },
@@ -177,6 +184,7 @@ pub static ROLES: &[Role] = &[
         name: B("support"),
         doc: B("What a role rests on (`support(main)`, `support(primary)`, ...): touching it throughout."),
         robot: false,
+        moved: false,
         derived: true,
         rules: B(&[
             RowRule { a: Term::Param, b: Term::DerivedOfParam, patterns: B(&[Pattern::Always(Cell::T)]), line: 53 },

@@ -66,8 +66,8 @@ impl Ontology {
                         })
                     })
                     .collect();
-                json!({"name": r.name, "doc": r.doc, "robot": r.robot, "derived": r.derived,
-                       "rules": rules, "line": r.line})
+                json!({"name": r.name, "doc": r.doc, "robot": r.robot, "moved": r.moved,
+                       "derived": r.derived, "rules": rules, "line": r.line})
             })
             .collect();
         let properties: Vec<Value> = self
@@ -183,6 +183,7 @@ impl Ontology {
             let _ = writeln!(out, "        name: B({:?}),", r.name);
             let _ = writeln!(out, "        doc: B({:?}),", r.doc);
             let _ = writeln!(out, "        robot: {},", r.robot);
+            let _ = writeln!(out, "        moved: {},", r.moved);
             let _ = writeln!(out, "        derived: {},", r.derived);
             let _ = writeln!(out, "        rules: B(&[");
             for rule in r.rules.iter() {

@@ -174,6 +174,10 @@ pub struct Role {
     pub doc: Text,
     /// Brought by the robot (the hand, a tool it holds): never bound to an object of the scene.
     pub robot: bool,
+    /// Its object is moved by the action (`role load moved`), so a root (an object that rests on
+    /// nothing and stands on the world, like a table) is never bound to it. Never set together
+    /// with `robot` or `derived`.
+    pub moved: bool,
     /// A derived role (`support(of)`): used as `support(main)`, found in the scene, never bound.
     pub derived: bool,
     /// The row rules that define it.

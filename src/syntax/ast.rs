@@ -75,7 +75,7 @@ pub enum Item {
     Action(ActionDecl),
 }
 
-/// `role name(param)? robot? { rules }`.
+/// `role name(param)? modifier* { rules }`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct RoleDecl {
     /// Its `///` lines.
@@ -84,10 +84,18 @@ pub struct RoleDecl {
     pub name: Ident,
     /// The parameter of a derived role.
     pub param: Option<Ident>,
-    /// Whether the robot brings it.
-    pub robot: bool,
+    /// Its modifiers (`robot`, `moved`) as written, in order, repeats included: the checker
+    /// refuses the combinations that cannot work.
+    pub modifiers: Vec<Ident>,
     /// Its row rules.
     pub rules: Vec<Rule>,
+}
+
+impl RoleDecl {
+    /// The first modifier written with this word (`robot`, `moved`).
+    pub fn modifier(&self, word: &str) -> Option<&Ident> {
+        self.modifiers.iter().find(|m| m.name == word)
+    }
 }
 
 /// One end of a rule's pair.

@@ -233,6 +233,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::action_decl => "`action`",
         Rule::role_param => "a parameter `(name)`",
         Rule::robot => "`robot`",
+        Rule::moved => "`moved`",
         Rule::role_body => "a rule block `{ ... }`",
         Rule::row_rule => "a row rule (`hand main : starts N`)",
         Rule::term | Rule::role_ref => "a role",
@@ -261,6 +262,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::header | Rule::gap => return None,
         Rule::item => "a declaration (`role`, `property`, `category`, `action`)",
         Rule::clause
+        | Rule::role_modifier
         | Rule::file
         | Rule::WHITESPACE
         | Rule::COMMENT
@@ -522,7 +524,10 @@ fn build_role(
         Some(p) => Some(ident(source, Children::of(source, p).expect(Rule::ident)?)),
         None => None,
     };
-    let robot = c.optional(Rule::robot).is_some();
+    let mut modifiers = Vec::new();
+    while let Some(m) = c.optional(Rule::robot).or_else(|| c.optional(Rule::moved)) {
+        modifiers.push(ident(source, m));
+    }
     let mut rules = Vec::new();
     if let Some(body) = c.optional(Rule::role_body) {
         for rule in Children::of(source, body).many(Rule::row_rule) {
@@ -533,7 +538,7 @@ fn build_role(
         doc,
         name,
         param,
-        robot,
+        modifiers,
         rules,
     })
 }

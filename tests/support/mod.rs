@@ -53,6 +53,7 @@ fn roles() -> Vec<Role> {
         name: Cow::Borrowed(name),
         doc: Cow::Borrowed(""),
         robot,
+        moved: false,
         derived,
         rules: Cow::Owned(Vec::new()),
         line: 1,
