@@ -138,7 +138,7 @@ pub enum CheckError {
     RobotRole {
         /// The role.
         role: String,
-        /// `a topology`, `a need`, ...
+        /// `a topology`, `a need`, `a veto`, ...
         place: &'static str,
         /// Where.
         #[label("a robot role")]
@@ -346,7 +346,8 @@ pub enum CheckError {
         code(unused_role),
         severity(Warning),
         help(
-            "use it in a SEC row, a constraint, a topology, a need or a primitive, or remove it from `roles`"
+            "use it in a SEC row, a constraint, a topology, a need, a veto or a primitive, or remove it \
+             from `roles`"
         )
     )]
     UnusedRole {

@@ -25,6 +25,7 @@ pub fn check(files: &[(SourceFile, ast::File)]) -> (Option<Ontology>, Vec<Diagno
     let names = cx.declare(files);
     let roles = cx.lower_roles(files, &names);
     let properties = cx.lower_properties(files, &names);
+    let tools = cx.lower_tools(files, &names);
     let categories = cx.lower_categories(files, &names);
     // Actions are checked independently of each other (in parallel: this is most of the
     // checker's time on large ontologies), each into its own diagnostics, joined in source order.
@@ -80,6 +81,7 @@ pub fn check(files: &[(SourceFile, ast::File)]) -> (Option<Ontology>, Vec<Diagno
             doc: doc.into(),
             roles: roles.into(),
             properties: properties.into(),
+            tools: tools.into(),
             categories: categories.into(),
             actions: actions.into(),
             by_name: by_name.into(),
@@ -174,6 +176,7 @@ impl Context {
                 let (kind, ident) = match item {
                     Item::Role(r) => ("role", &r.name),
                     Item::Property(p) => ("property", &p.name),
+                    Item::Tool(t) => ("tool", &t.name),
                     Item::Category(c) => ("category", &c.name),
                     Item::Action(a) => ("action", &a.ident),
                 };
@@ -557,6 +560,23 @@ impl Context {
         out
     }
 
+    fn lower_tools(&mut self, files: &[(SourceFile, ast::File)], names: &Names) -> Vec<ToolKind> {
+        let mut out = Vec::new();
+        let decls = first_declarations(files, names, "tool", |item| match item {
+            Item::Tool(t) => Some((t, &t.name)),
+            _ => None,
+        });
+        for (file, t) in decls {
+            out.push(ToolKind {
+                id: ToolId(u32::try_from(out.len()).unwrap_or(u32::MAX)),
+                name: t.name.name.clone().into(),
+                doc: doc_text(&t.doc),
+                line: line_of(file, t.name.span),
+            });
+        }
+        out
+    }
+
     fn lower_categories(
         &mut self,
         files: &[(SourceFile, ast::File)],
@@ -701,7 +721,11 @@ impl<'a> ActionCheck<'a> {
             self.sec_against_require(sec, &require);
         }
         let topologies = self.topologies();
-        let needs = self.needs();
+        let needs = self.knowledge("needs", "a need");
+        self.single("forbids", false, "forbids liquid(main)");
+        let forbids = self.knowledge("forbids", "a veto");
+        self.needs_against_forbids(&needs, &forbids, &require);
+        let tool = self.tool();
         let primitives = self.primitives();
         self.unused_roles();
         let failed = self.cx.diagnostics[before..]
@@ -734,7 +758,13 @@ impl<'a> ActionCheck<'a> {
                 .collect::<Vec<_>>()
                 .into(),
             topologies: topologies.into(),
-            needs: needs.into(),
+            needs: needs.into_iter().map(|(n, _)| n).collect::<Vec<_>>().into(),
+            forbids: forbids
+                .into_iter()
+                .map(|(n, _)| n)
+                .collect::<Vec<_>>()
+                .into(),
+            tool,
             primitives: primitives.into(),
             line: line_of(self.file, self.decl.ident.span),
         })
@@ -1235,13 +1265,17 @@ impl<'a> ActionCheck<'a> {
         out
     }
 
-    fn needs(&mut self) -> Vec<Need> {
+    /// The needs (`keyword` is `needs`) or the vetoes (`forbids`) of every such clause: declared
+    /// properties of scene objects the action binds, each with the text it lowers from.
+    fn knowledge(&mut self, keyword: &str, place: &'static str) -> Vec<(Need, &'a ast::NeedAst)> {
         let mut out = Vec::new();
         for clause in &self.decl.clauses {
-            let Clause::Needs { needs, .. } = clause else {
-                continue;
+            let written = match clause {
+                Clause::Needs { needs, .. } if keyword == "needs" => needs,
+                Clause::Forbids { forbids, .. } if keyword == "forbids" => forbids,
+                _ => continue,
             };
-            for need in needs {
+            for need in written {
                 let property = self.names.index("property", &need.property.name);
                 if property.is_none() {
                     self.cx
@@ -1253,21 +1287,83 @@ impl<'a> ActionCheck<'a> {
                 if self.is_robot(r) {
                     self.report(CheckError::RobotRole {
                         role: self.ref_text(r),
-                        place: "a need",
+                        place,
                         span: span(need.role.span),
                     });
                     continue;
                 }
                 if let Some(p) = property {
-                    out.push(Need {
+                    let lowered = Need {
                         property: PropertyId(u32::try_from(p).unwrap_or(u32::MAX)),
                         role: r,
                         line: line_of(self.file, need.span),
-                    });
+                    };
+                    out.push((lowered, need));
                 }
             }
         }
         out
+    }
+
+    /// A property the action both needs and forbids for one object, also when the `==`
+    /// constraints make two roles one object.
+    fn needs_against_forbids(
+        &mut self,
+        needs: &[(Need, &ast::NeedAst)],
+        forbids: &[(Need, &ast::NeedAst)],
+        require: &[Located],
+    ) {
+        if forbids.is_empty() {
+            return;
+        }
+        let classes = Equalities::of(require.iter().map(|l| &l.constraint));
+        for (veto, veto_ast) in forbids {
+            let Some((need, need_ast)) = needs
+                .iter()
+                .find(|(n, _)| n.property == veto.property && classes.same(n.role, veto.role))
+            else {
+                continue;
+            };
+            let property = &veto_ast.property.name;
+            let why = format!(
+                "an object that has `{property}` vetoes the action, and one that lacks it does \
+                 not meet the need: remove one of the two"
+            );
+            let help = if need.role == veto.role {
+                why
+            } else {
+                format!(
+                    "the `==` constraints make `{}` and `{}` the same object; {why}",
+                    need_ast.role.text(),
+                    veto_ast.role.text()
+                )
+            };
+            self.report(CheckError::ContradictingConstraints {
+                first_text: format!("needs {property}({})", need_ast.role.text()),
+                second_text: format!("forbids {property}({})", veto_ast.role.text()),
+                span: span(veto_ast.span),
+                first: span(need_ast.span),
+                help,
+            });
+        }
+    }
+
+    /// The kind of tool of the `uses` clause: declared, and given once.
+    fn tool(&mut self) -> Option<ToolId> {
+        self.single("uses", false, "uses knife");
+        let mut first = None;
+        for clause in &self.decl.clauses {
+            let Clause::Uses { tool, .. } = clause else {
+                continue;
+            };
+            match self.names.index("tool", &tool.name) {
+                Some(i) => {
+                    first.get_or_insert(ToolId(u32::try_from(i).unwrap_or(u32::MAX)));
+                }
+                None => self.cx.unknown_name(self.file, "tool", tool, self.names),
+            }
+        }
+        first
     }
 
     fn primitives(&mut self) -> Vec<Primitive> {

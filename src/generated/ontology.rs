@@ -203,6 +203,10 @@ pub static PROPERTIES: &[Property] = &[
     Property { id: PropertyId(5), name: B("rigid"), doc: B("Keeps its shape under a lever (box, book; not a sponge)."), line: 72 },
 ];
 
+/// The kinds of tools, in declaration order.
+pub static TOOLS: &[ToolKind] = &[
+];
+
 /// The categories of Table 1, in declaration order.
 pub static CATEGORIES: &[Category] = &[
     Category {
@@ -264,6 +268,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Strike },
@@ -295,6 +302,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Strike },
@@ -326,6 +336,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
@@ -359,6 +372,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
@@ -391,6 +407,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Pierce },
@@ -426,6 +445,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
@@ -457,6 +479,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
@@ -490,6 +515,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
@@ -521,6 +549,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
@@ -553,6 +584,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
@@ -585,6 +619,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
@@ -619,6 +656,9 @@ pub static ACTIONS: &[Action] = &[
             Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 272 },
             Need { property: PropertyId(1), role: RoleRef::Support(ROLE_MAIN), line: 272 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stir },
@@ -650,6 +690,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
@@ -681,6 +724,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
@@ -715,6 +761,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(5), role: RoleRef::Role(ROLE_MAIN), line: 313 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lever },
@@ -747,6 +796,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Scoop },
@@ -780,6 +832,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -816,6 +871,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
@@ -848,6 +906,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -881,6 +942,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 381 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -916,6 +980,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 397 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -953,6 +1020,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 414 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
@@ -988,6 +1058,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1025,6 +1098,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1061,6 +1137,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 461 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1099,6 +1178,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 477 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1130,6 +1212,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1166,6 +1251,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_PRIMARY), transform: Transform::PushAway },
@@ -1200,6 +1288,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1235,6 +1326,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1272,6 +1366,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1309,6 +1406,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 580 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1348,6 +1448,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 599 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1386,6 +1489,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 616 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1459,6 +1565,7 @@ pub static ONTOLOGY: Ontology = Ontology {
     doc: B("The default ontology of secc: the manipulation actions of Reich, Aein and Wörgötter (VISAPP 2018),\nTable 2 in the paper's order, then the further actions of its Table 1.\n\nEach action has three layers: its SEC (first column = precondition), the topologies its roles\nmay be in (Fig. 4), and its movement primitives. Where the paper's sources contradict each other\nthe choice is written next to the action."),
     roles: B(ROLES),
     properties: B(PROPERTIES),
+    tools: B(TOOLS),
     categories: B(CATEGORIES),
     actions: B(ACTIONS),
     by_name: B(BY_NAME),

@@ -75,6 +75,11 @@ impl Ontology {
             .iter()
             .map(|p| json!({"name": p.name, "doc": p.doc, "line": p.line}))
             .collect();
+        let tools: Vec<Value> = self
+            .tools
+            .iter()
+            .map(|t| json!({"name": t.name, "doc": t.doc, "line": t.line}))
+            .collect();
         let categories: Vec<Value> = self
             .categories
             .iter()
@@ -93,6 +98,7 @@ impl Ontology {
             "doc": self.doc,
             "roles": roles,
             "properties": properties,
+            "tools": tools,
             "categories": categories,
             "actions": actions,
         })
@@ -117,17 +123,17 @@ impl Ontology {
                 (self.ref_name(t.role), json!(cases))
             })
             .collect();
-        let needs: Vec<String> = a
-            .needs
-            .iter()
-            .map(|n| {
-                format!(
-                    "{}({})",
-                    self.property(n.property).name,
-                    self.ref_name(n.role)
-                )
-            })
-            .collect();
+        let knowledge = |list: &[Need]| -> Vec<String> {
+            list.iter()
+                .map(|n| {
+                    format!(
+                        "{}({})",
+                        self.property(n.property).name,
+                        self.ref_name(n.role)
+                    )
+                })
+                .collect()
+        };
         json!({
             "id": a.ident,
             "name": a.name,
@@ -138,7 +144,9 @@ impl Ontology {
             "sec": sec,
             "require": a.require.iter().map(|c| self.constraint_text(c)).collect::<Vec<_>>(),
             "topologies": topologies,
-            "needs": needs,
+            "needs": knowledge(&a.needs),
+            "forbids": knowledge(&a.forbids),
+            "tool": a.tool.map(|t| self.tool(t).name.to_string()),
             "primitives": a.primitives.iter().map(|p| self.primitive_text(p)).collect::<Vec<_>>(),
             "line": a.line,
         })
@@ -214,6 +222,18 @@ impl Ontology {
         }
         out.push_str("];\n\n");
 
+        out.push_str(
+            "/// The kinds of tools, in declaration order.\npub static TOOLS: &[ToolKind] = &[\n",
+        );
+        for t in self.tools.iter() {
+            let _ = writeln!(
+                out,
+                "    ToolKind {{ id: ToolId({}), name: B({:?}), doc: B({:?}), line: {} }},",
+                t.id.0, t.name, t.doc, t.line
+            );
+        }
+        out.push_str("];\n\n");
+
         out.push_str("/// The categories of Table 1, in declaration order.\npub static CATEGORIES: &[Category] = &[\n");
         for c in self.categories.iter() {
             let _ = writeln!(out, "    Category {{");
@@ -252,8 +272,8 @@ impl Ontology {
         let _ = writeln!(out, "    source: B({:?}),", self.source);
         let _ = writeln!(out, "    doc: B({:?}),", self.doc);
         out.push_str(
-            "    roles: B(ROLES),\n    properties: B(PROPERTIES),\n    categories: B(CATEGORIES),\n    \
-             actions: B(ACTIONS),\n    by_name: B(BY_NAME),\n};\n",
+            "    roles: B(ROLES),\n    properties: B(PROPERTIES),\n    tools: B(TOOLS),\n    \
+             categories: B(CATEGORIES),\n    actions: B(ACTIONS),\n    by_name: B(BY_NAME),\n};\n",
         );
         out
     }
@@ -318,17 +338,25 @@ impl Ontology {
             );
         }
         let _ = writeln!(out, "        ]),");
-        let _ = writeln!(out, "        needs: B(&[");
-        for n in a.needs.iter() {
-            let _ = writeln!(
-                out,
-                "            Need {{ property: PropertyId({}), role: {}, line: {} }},",
-                n.property.0,
-                rust_ref(&self.roles, n.role),
-                n.line
-            );
+        for (field, list) in [("needs", &a.needs), ("forbids", &a.forbids)] {
+            let _ = writeln!(out, "        {field}: B(&[");
+            for n in list.iter() {
+                let _ = writeln!(
+                    out,
+                    "            Need {{ property: PropertyId({}), role: {}, line: {} }},",
+                    n.property.0,
+                    rust_ref(&self.roles, n.role),
+                    n.line
+                );
+            }
+            let _ = writeln!(out, "        ]),");
         }
-        let _ = writeln!(out, "        ]),");
+        match a.tool {
+            Some(t) => {
+                let _ = writeln!(out, "        tool: Some(ToolId({})),", t.0);
+            }
+            None => out.push_str("        tool: None,\n"),
+        }
         let _ = writeln!(out, "        primitives: B(&[");
         for p in a.primitives.iter() {
             let _ = writeln!(out, "            {},", rust_primitive(&self.roles, *p));

@@ -25,6 +25,10 @@ pub struct ActionId(pub u32);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct PropertyId(pub u32);
 
+/// Index of a kind of tool in [`Ontology::tools`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct ToolId(pub u32);
+
 /// Index of a keyframe (a SEC column); keyframe 0 is the precondition.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Keyframe(pub u32);
@@ -199,6 +203,19 @@ pub struct Property {
     pub line: u32,
 }
 
+/// A kind of tool an action can need (`tool knife`, used as `uses knife`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ToolKind {
+    /// Its index.
+    pub id: ToolId,
+    /// Its name (`knife`).
+    pub name: Text,
+    /// Its `///` documentation.
+    pub doc: Text,
+    /// Line of the declaration in the source.
+    pub line: u32,
+}
+
 /// A category of Table 1 and its sub-categories.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Category {
@@ -312,7 +329,9 @@ impl TopologyRule {
     }
 }
 
-/// Object knowledge an action needs: the object bound to `role` has `property`.
+/// Object knowledge about one object: the object bound to `role` has `property`. An action's
+/// `needs` ask for it; its `forbids` (vetoes) are the same shape and deny the action when the
+/// scene states it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Need {
     /// The property.
@@ -485,6 +504,12 @@ pub struct Action {
     pub topologies: List<TopologyRule>,
     /// Object knowledge it needs.
     pub needs: List<Need>,
+    /// Vetoes: object knowledge that makes it impossible when the scene states it (the object's
+    /// `attributes` list the property). An object without an `attributes` list, or one that does
+    /// not list the property, is not vetoed.
+    pub forbids: List<Need>,
+    /// The kind of tool it needs (`uses knife`), if any.
+    pub tool: Option<ToolId>,
     /// Layer 3: its movement primitives, in order.
     pub primitives: List<Primitive>,
     /// Line of the declaration in the source.
@@ -518,6 +543,8 @@ pub struct Ontology {
     pub roles: List<Role>,
     /// Object properties, in declaration order.
     pub properties: List<Property>,
+    /// Kinds of tools, in declaration order.
+    pub tools: List<ToolKind>,
     /// Categories, in declaration order.
     pub categories: List<Category>,
     /// Actions, in declaration order.
@@ -540,6 +567,16 @@ impl Ontology {
     /// A property by id.
     pub fn property(&self, id: PropertyId) -> &Property {
         &self.properties[id.0 as usize]
+    }
+
+    /// A kind of tool by id.
+    pub fn tool(&self, id: ToolId) -> &ToolKind {
+        &self.tools[id.0 as usize]
+    }
+
+    /// A kind of tool by name.
+    pub fn tool_named(&self, name: &str) -> Option<&ToolKind> {
+        self.tools.iter().find(|t| t.name == name)
     }
 
     /// An action by id.

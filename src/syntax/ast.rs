@@ -69,6 +69,8 @@ pub enum Item {
     Role(RoleDecl),
     /// `property ...`.
     Property(PropertyDecl),
+    /// `tool ...`.
+    Tool(ToolDecl),
     /// `category ...`.
     Category(CategoryDecl),
     /// `action ...`.
@@ -171,6 +173,15 @@ pub struct PropertyDecl {
     pub name: Ident,
 }
 
+/// `tool name`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ToolDecl {
+    /// Its `///` lines.
+    pub doc: Vec<String>,
+    /// Its name.
+    pub name: Ident,
+}
+
 /// `category name { sub ... }`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CategoryDecl {
@@ -246,6 +257,20 @@ pub enum Clause {
         /// The clause.
         span: Span,
     },
+    /// `forbids p(role), ...`: each veto is written like a need.
+    Forbids {
+        /// The vetoes.
+        forbids: Vec<NeedAst>,
+        /// The clause.
+        span: Span,
+    },
+    /// `uses tool`.
+    Uses {
+        /// The kind of tool.
+        tool: Ident,
+        /// The clause.
+        span: Span,
+    },
     /// `primitives { ... }`.
     Primitives {
         /// The primitives.
@@ -265,6 +290,8 @@ impl Clause {
             Clause::Require { .. } => "require",
             Clause::Topology { .. } => "topology",
             Clause::Needs { .. } => "needs",
+            Clause::Forbids { .. } => "forbids",
+            Clause::Uses { .. } => "uses",
             Clause::Primitives { .. } => "primitives",
         }
     }
@@ -278,6 +305,8 @@ impl Clause {
             | Clause::Require { span, .. }
             | Clause::Topology { span, .. }
             | Clause::Needs { span, .. }
+            | Clause::Forbids { span, .. }
+            | Clause::Uses { span, .. }
             | Clause::Primitives { span, .. } => *span,
         }
     }
@@ -326,7 +355,7 @@ pub struct ConstraintAst {
     pub span: Span,
 }
 
-/// `property(role)`.
+/// `property(role)`: a need, or a veto of `forbids`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct NeedAst {
     /// The property.

@@ -52,8 +52,8 @@ pub fn parse(text: &str) -> Result<File, SyntaxError> {
 }
 
 /// Parses a whole file, one top-level declaration at a time: after a syntax error it resumes at
-/// the next line that starts (in column 1) with `role`, `property`, `category`, `action` or
-/// `///`, so one run reports the syntax errors of every declaration. Returns what parsed, and
+/// the next line that starts (in column 1) with `role`, `property`, `tool`, `category`, `action`
+/// or `///`, so one run reports the syntax errors of every declaration. Returns what parsed, and
 /// the errors in source order.
 ///
 /// Parsing item by item also keeps pest's token queue the size of one declaration, not of the
@@ -103,8 +103,8 @@ pub fn parse_recovering(text: &str) -> (File, Vec<SyntaxError>) {
 const PARALLEL_FROM: usize = 64 * 1024;
 
 /// Where to cut `text[from..]` into chunks: about four per thread, each cut moved to the next
-/// line that starts a declaration (`role`, `property`, `category`, `action`, or the first `///`
-/// line above one). `[from, ..., text.len()]`; just the two ends for a small file.
+/// line that starts a declaration (`role`, `property`, `tool`, `category`, `action`, or the first
+/// `///` line above one). `[from, ..., text.len()]`; just the two ends for a small file.
 fn chunk_bounds(text: &str, from: usize) -> Vec<usize> {
     let mut bounds = vec![from];
     let size = text.len().saturating_sub(from);
@@ -124,7 +124,7 @@ fn chunk_bounds(text: &str, from: usize) -> Vec<usize> {
 
 /// The first line start at or after `at` that begins a declaration, with its doc lines.
 fn declaration_start(text: &str, at: usize) -> usize {
-    const STARTS: [&str; 4] = ["role ", "property ", "category ", "action "];
+    const STARTS: [&str; 5] = ["role ", "property ", "tool ", "category ", "action "];
     let mut line = text[..at.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
     let mut previous_is_doc = line > 0
         && text[..line - 1]
@@ -206,7 +206,7 @@ fn parse_rule(rule: Rule, source: Src<'_>) -> Result<Pair<'_, Rule>, SyntaxError
 
 /// Where to resume after a syntax error at byte `at`: the next line that starts a declaration.
 fn resume_after(text: &str, at: usize) -> usize {
-    const STARTS: [&str; 5] = ["role ", "property ", "category ", "action ", "///"];
+    const STARTS: [&str; 6] = ["role ", "property ", "tool ", "category ", "action ", "///"];
     let mut line_start = text[..at.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
     loop {
         let Some(next) = text[line_start..].find('\n') else {
@@ -229,6 +229,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::include => "`include`",
         Rule::role_decl => "`role`",
         Rule::property_decl => "`property`",
+        Rule::tool_decl => "`tool`",
         Rule::category_decl => "`category`",
         Rule::action_decl => "`action`",
         Rule::role_param => "a parameter `(name)`",
@@ -246,8 +247,11 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::require_clause
         | Rule::topology_clause
         | Rule::needs_clause
+        | Rule::forbids_clause
+        | Rule::uses_clause
         | Rule::primitives_clause => {
-            "a clause (`category`, `roles`, `sec`, `require`, `topology`, `needs`, `primitives`)"
+            "a clause (`category`, `roles`, `sec`, `require`, `topology`, `needs`, `forbids`, \
+             `uses`, `primitives`)"
         }
         Rule::sec_row => "a SEC row (`main primary : T T N`)",
         Rule::cells => "the row's cells (T, N or A)",
@@ -260,7 +264,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::primitive => "a primitive (`move(main, approach)`, `grasp(main)`, ...)",
         Rule::EOI => "the end of the file",
         Rule::header | Rule::gap => return None,
-        Rule::item => "a declaration (`role`, `property`, `category`, `action`)",
+        Rule::item => "a declaration (`role`, `property`, `tool`, `category`, `action`)",
         Rule::clause
         | Rule::role_modifier
         | Rule::file
@@ -323,13 +327,15 @@ fn syntax_error(src: Src<'_>, error: &pest::error::Error<Rule>) -> SyntaxError {
     // Clause keywords come both as a rule and as literals: keep the rule's summary only.
     let clause = rule_name(Rule::sec_clause).unwrap_or_default();
     if expected.iter().any(|e| e == clause) {
-        const KEYWORDS: [&str; 7] = [
+        const KEYWORDS: [&str; 9] = [
             "`category`",
             "`roles`",
             "`sec`",
             "`require`",
             "`topology`",
             "`needs`",
+            "`forbids`",
+            "`uses`",
             "`primitives`",
         ];
         expected.retain(|e| !KEYWORDS.contains(&e.as_str()));
@@ -495,6 +501,10 @@ fn build_item(source: Src<'_>, item: Pair<'_, Rule>) -> Result<Item, SyntaxError
     Ok(match pair.as_rule() {
         Rule::role_decl => Item::Role(build_role(source, pair, doc)?),
         Rule::property_decl => Item::Property(PropertyDecl {
+            doc,
+            name: ident(source, Children::of(source, pair).expect(Rule::ident)?),
+        }),
+        Rule::tool_decl => Item::Tool(ToolDecl {
             doc,
             name: ident(source, Children::of(source, pair).expect(Rule::ident)?),
         }),
@@ -680,6 +690,7 @@ fn build_clause(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxE
             for constraint in c.many(Rule::constraint) {
                 constraints.push(build_constraint(source, constraint)?);
             }
+            let span = ending_at(span, constraints.last().map(|c| c.span));
             Clause::Require { constraints, span }
         }
         Rule::topology_clause => {
@@ -694,18 +705,23 @@ fn build_clause(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxE
         Rule::needs_clause => {
             let mut needs = Vec::new();
             for need in c.many(Rule::need) {
-                let span = span_of(source, &need);
-                let mut nc = Children::of(source, need);
-                let property = ident(source, nc.expect(Rule::ident)?);
-                let role = build_role_ref(source, nc.expect(Rule::role_ref)?)?;
-                needs.push(NeedAst {
-                    property,
-                    role,
-                    span,
-                });
+                needs.push(build_need(source, need)?);
             }
+            let span = ending_at(span, needs.last().map(|n| n.span));
             Clause::Needs { needs, span }
         }
+        Rule::forbids_clause => {
+            let mut forbids = Vec::new();
+            for need in c.many(Rule::need) {
+                forbids.push(build_need(source, need)?);
+            }
+            let span = ending_at(span, forbids.last().map(|n| n.span));
+            Clause::Forbids { forbids, span }
+        }
+        Rule::uses_clause => Clause::Uses {
+            tool: ident(source, c.expect(Rule::ident)?),
+            span,
+        },
         Rule::primitives_clause => {
             let mut primitives = Vec::new();
             for prim in c.many(Rule::primitive) {
@@ -724,6 +740,32 @@ fn build_clause(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<Clause, SyntaxE
             Clause::Primitives { primitives, span }
         }
         _ => return Err(internal(source, span.start, "clause")),
+    })
+}
+
+/// The span of a clause that ends in a comma-separated list, up to its last item: pest counts the
+/// whitespace and comments it skipped while looking for one more `,` as part of the pair, so the
+/// pair's own span runs on to the next clause.
+fn ending_at(span: Span, last: Option<Span>) -> Span {
+    match last {
+        Some(last) => Span {
+            start: span.start,
+            end: last.end,
+        },
+        None => span,
+    }
+}
+
+/// `liquid(main)`, in `needs` and in `forbids`.
+fn build_need(source: Src<'_>, pair: Pair<'_, Rule>) -> Result<NeedAst, SyntaxError> {
+    let span = span_of(source, &pair);
+    let mut c = Children::of(source, pair);
+    let property = ident(source, c.expect(Rule::ident)?);
+    let role = build_role_ref(source, c.expect(Rule::role_ref)?)?;
+    Ok(NeedAst {
+        property,
+        role,
+        span,
     })
 }
 
@@ -833,6 +875,57 @@ action put_on_top "put on top" {
                 }
             );
         }
+    }
+
+    #[test]
+    fn parses_moved_roles_vetoes_and_tools() {
+        let src = r#"
+/// Cuts.
+tool knife
+role load moved { main load : changes }
+role odd robot moved moved
+action cut "cut" {
+    forbids rigid(main),
+            liquid(support(main))
+    uses knife
+}
+"#;
+        let file = parse(src).expect("parses");
+        let [
+            Item::Tool(tool),
+            Item::Role(load),
+            Item::Role(odd),
+            Item::Action(cut),
+        ] = file.items.as_slice()
+        else {
+            panic!("not a tool, two roles and an action: {:?}", file.items)
+        };
+        assert_eq!(
+            (tool.name.name.as_str(), tool.doc.clone()),
+            ("knife", vec!["Cuts.".into()])
+        );
+        assert!(load.modifier("moved").is_some() && load.modifier("robot").is_none());
+        assert_eq!(load.rules.len(), 1);
+        let words: Vec<&str> = odd.modifiers.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(words, ["robot", "moved", "moved"]);
+        let [Clause::Forbids { forbids, span }, Clause::Uses { tool, .. }] = cut.clauses.as_slice()
+        else {
+            panic!("not forbids and uses: {:?}", cut.clauses)
+        };
+        let vetoes: Vec<String> = forbids
+            .iter()
+            .map(|f| format!("{}({})", f.property.name, f.role.text()))
+            .collect();
+        assert_eq!(vetoes, ["rigid(main)", "liquid(support(main))"]);
+        // The clause ends at its last veto, not at the next clause.
+        assert!(src[span.start..span.end].ends_with("liquid(support(main))"));
+        assert_eq!(tool.name, "knife");
+    }
+
+    #[test]
+    fn uses_takes_its_tool_on_the_same_line() {
+        let err = parse("action a \"a\" {\n    uses\n    knife\n}").unwrap_err();
+        assert_eq!(err.found, "the end of the line", "{}", err.message());
     }
 
     #[test]

@@ -223,6 +223,8 @@ pub fn ontology(specs: Vec<ActionSpec>) -> Ontology {
                         })
                         .collect(),
                 ),
+                forbids: Cow::Owned(Vec::new()),
+                tool: None,
                 primitives: Cow::Owned(s.primitives),
                 line: next_line(),
             }
@@ -257,6 +259,7 @@ pub fn ontology(specs: Vec<ActionSpec>) -> Ontology {
                 })
                 .collect(),
         ),
+        tools: Cow::Owned(Vec::new()),
         categories: Cow::Owned(Vec::new()),
         actions: Cow::Owned(actions),
         by_name: Cow::Owned(by_name),
