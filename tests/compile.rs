@@ -90,3 +90,77 @@ fn action_lookup_by_identifier_and_display_name() {
 fn compiled_ontology_snapshot() {
     insta::assert_json_snapshot!("ontology", shipped().ontology);
 }
+
+#[test]
+fn moved_roles_vetoes_and_tools_reach_the_model_and_both_emitters() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ok/vetoes_and_tools.sec");
+    let o = match secc::compile_path(&path) {
+        Ok(c) => c.ontology,
+        Err(report) => panic!("the fixture does not compile:\n{report}"),
+    };
+    let moved: Vec<&str> = o
+        .roles
+        .iter()
+        .filter(|r| r.moved)
+        .map(|r| r.name.as_ref())
+        .collect();
+    assert_eq!(moved, ["load"]);
+
+    let knife = o.tool_named("knife").expect("knife is declared");
+    assert_eq!(
+        (knife.doc.as_ref(), o.tool(knife.id).name.as_ref()),
+        ("Cuts through soft objects.", "knife")
+    );
+    assert!(o.tool_named("fork").is_none());
+    let text = |needs: &[secc::ontology::Need]| -> Vec<String> {
+        needs
+            .iter()
+            .map(|n| format!("{}({})", o.property(n.property).name, o.ref_name(n.role)))
+            .collect()
+    };
+    let cut = o.action_named("cut").expect("cut");
+    assert_eq!(cut.tool, Some(knife.id));
+    assert_eq!(text(&cut.forbids), ["rigid(main)", "liquid(main)"]);
+    assert!(cut.needs.is_empty());
+    let tip = o.action_named("tip off").expect("tip off");
+    assert_eq!(tip.tool, None);
+    assert_eq!(text(&tip.needs), ["liquid(load)"]);
+    assert_eq!(text(&tip.forbids), ["fragile(load)", "fragile(main)"]);
+
+    let json = o.to_json();
+    assert_eq!(
+        json["tools"],
+        serde_json::json!([{"name": "knife", "doc": "Cuts through soft objects.", "line": 6}])
+    );
+    let action = |id: &str| {
+        json["actions"]
+            .as_array()
+            .and_then(|a| a.iter().find(|a| a["id"] == id))
+            .cloned()
+            .unwrap_or_default()
+    };
+    assert_eq!(action("cut")["tool"], "knife");
+    assert_eq!(
+        action("cut")["forbids"],
+        serde_json::json!(["rigid(main)", "liquid(main)"])
+    );
+    assert!(action("tip_off")["tool"].is_null());
+    let load = json["roles"]
+        .as_array()
+        .and_then(|r| r.iter().find(|r| r["name"] == "load"));
+    assert_eq!(load.map(|l| &l["moved"]), Some(&serde_json::json!(true)));
+
+    let rust = o.to_rust("test");
+    for expected in [
+        "pub static TOOLS: &[ToolKind] = &[\n    ToolKind { id: ToolId(0), name: B(\"knife\"), doc: B(\"Cuts through soft objects.\"), line: 6 },\n];",
+        "    tools: B(TOOLS),\n",
+        "        tool: Some(ToolId(0)),\n",
+        "        forbids: B(&[\n            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 30 },",
+        "        robot: false,\n        moved: true,\n",
+    ] {
+        assert!(
+            rust.contains(expected),
+            "the Rust tables lack\n{expected}\n\n{rust}"
+        );
+    }
+}
