@@ -98,6 +98,7 @@ pub static ROLES: &[Role] = &[
         name: B("hand"),
         doc: B("The object that performs the action: free at the first and the last keyframe."),
         robot: true,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Any, patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N)]), line: 15 },
@@ -109,6 +110,7 @@ pub static ROLES: &[Role] = &[
         name: B("tool"),
         doc: B("Used by the hand to enhance an action (knife, spoon, pencil, drill): held throughout."),
         robot: true,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_TOOL)), patterns: B(&[Pattern::Always(Cell::T)]), line: 20 },
@@ -120,6 +122,7 @@ pub static ROLES: &[Role] = &[
         name: B("main"),
         doc: B("The object directly in contact with the hand (or its tool): free at the start and the end,\ntouched at least once."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_MAIN)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N), Pattern::Once(Cell::T)]), line: 26 },
@@ -132,6 +135,7 @@ pub static ROLES: &[Role] = &[
         name: B("primary"),
         doc: B("The object the main separates from: touching at the start, then not."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_PRIMARY)), patterns: B(&[Pattern::Starts(Cell::T), Pattern::Becomes(Cell::N)]), line: 32 },
@@ -143,6 +147,7 @@ pub static ROLES: &[Role] = &[
         name: B("secondary"),
         doc: B("The object the main joins: not touching at the start, then touching."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_SECONDARY)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Becomes(Cell::T)]), line: 37 },
@@ -154,6 +159,7 @@ pub static ROLES: &[Role] = &[
         name: B("load"),
         doc: B("The object manipulated indirectly: never touches the hand; it leaves or joins the main."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Never(Cell::T)]), line: 42 },
@@ -166,6 +172,7 @@ pub static ROLES: &[Role] = &[
         name: B("container"),
         doc: B("The object whose relation with the load changes (and which is not the main)."),
         robot: false,
+        moved: false,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_LOAD)), b: Term::Ref(RoleRef::Role(ROLE_CONTAINER)), patterns: B(&[Pattern::Changes]), line: 48 },
@@ -177,6 +184,7 @@ pub static ROLES: &[Role] = &[
         name: B("support"),
         doc: B("What a role rests on (`support(main)`, `support(primary)`, ...): touching it throughout."),
         robot: false,
+        moved: false,
         derived: true,
         rules: B(&[
             RowRule { a: Term::Param, b: Term::DerivedOfParam, patterns: B(&[Pattern::Always(Cell::T)]), line: 53 },
@@ -193,6 +201,10 @@ pub static PROPERTIES: &[Property] = &[
     Property { id: PropertyId(3), name: B("cover"), doc: B("Lies on another object to cover it (lid, cloth, towel)."), line: 68 },
     Property { id: PropertyId(4), name: B("hollow"), doc: B("Open on one side so it can be put over another object (bowl, cup upside down)."), line: 70 },
     Property { id: PropertyId(5), name: B("rigid"), doc: B("Keeps its shape under a lever (box, book; not a sponge)."), line: 72 },
+];
+
+/// The kinds of tools, in declaration order.
+pub static TOOLS: &[ToolKind] = &[
 ];
 
 /// The categories of Table 1, in declaration order.
@@ -256,6 +268,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Strike },
@@ -287,6 +302,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Strike },
@@ -318,6 +336,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
@@ -351,6 +372,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
@@ -383,6 +407,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Pierce },
@@ -418,6 +445,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
@@ -449,6 +479,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
@@ -482,6 +515,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
@@ -513,6 +549,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
@@ -545,6 +584,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
@@ -577,6 +619,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
@@ -611,6 +656,9 @@ pub static ACTIONS: &[Action] = &[
             Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 272 },
             Need { property: PropertyId(1), role: RoleRef::Support(ROLE_MAIN), line: 272 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stir },
@@ -642,6 +690,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
@@ -673,6 +724,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
@@ -707,6 +761,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(5), role: RoleRef::Role(ROLE_MAIN), line: 313 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lever },
@@ -739,6 +796,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Scoop },
@@ -772,6 +832,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -808,6 +871,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
@@ -841,6 +907,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -877,6 +946,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 388 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -914,6 +986,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 405 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -951,6 +1026,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 422 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
@@ -986,6 +1064,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1023,6 +1104,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1059,6 +1143,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 469 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1097,6 +1184,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 485 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1128,6 +1218,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1164,6 +1257,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_PRIMARY), transform: Transform::PushAway },
@@ -1198,6 +1294,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1233,6 +1332,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1270,6 +1372,9 @@ pub static ACTIONS: &[Action] = &[
         ]),
         needs: B(&[
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
@@ -1307,6 +1412,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 588 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1346,6 +1454,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 607 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1384,6 +1495,9 @@ pub static ACTIONS: &[Action] = &[
         needs: B(&[
             Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 624 },
         ]),
+        forbids: B(&[
+        ]),
+        tool: None,
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
@@ -1457,6 +1571,7 @@ pub static ONTOLOGY: Ontology = Ontology {
     doc: B("The default ontology of secc: the manipulation actions of Reich, Aein and Wörgötter (VISAPP 2018),\nTable 2 in the paper's order, then the further actions of its Table 1.\n\nEach action has three layers: its SEC (first column = precondition), the topologies its roles\nmay be in (Fig. 4), and its movement primitives. Where the paper's sources contradict each other\nthe choice is written next to the action."),
     roles: B(ROLES),
     properties: B(PROPERTIES),
+    tools: B(TOOLS),
     categories: B(CATEGORIES),
     actions: B(ACTIONS),
     by_name: B(BY_NAME),

@@ -69,13 +69,15 @@ pub enum Item {
     Role(RoleDecl),
     /// `property ...`.
     Property(PropertyDecl),
+    /// `tool ...`.
+    Tool(ToolDecl),
     /// `category ...`.
     Category(CategoryDecl),
     /// `action ...`.
     Action(ActionDecl),
 }
 
-/// `role name(param)? robot? { rules }`.
+/// `role name(param)? modifier* { rules }`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct RoleDecl {
     /// Its `///` lines.
@@ -84,10 +86,18 @@ pub struct RoleDecl {
     pub name: Ident,
     /// The parameter of a derived role.
     pub param: Option<Ident>,
-    /// Whether the robot brings it.
-    pub robot: bool,
+    /// Its modifiers (`robot`, `moved`) as written, in order, repeats included: the checker
+    /// refuses the combinations that cannot work.
+    pub modifiers: Vec<Ident>,
     /// Its row rules.
     pub rules: Vec<Rule>,
+}
+
+impl RoleDecl {
+    /// The first modifier written with this word (`robot`, `moved`).
+    pub fn modifier(&self, word: &str) -> Option<&Ident> {
+        self.modifiers.iter().find(|m| m.name == word)
+    }
 }
 
 /// One end of a rule's pair.
@@ -157,6 +167,15 @@ impl RoleRefAst {
 /// `property name`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PropertyDecl {
+    /// Its `///` lines.
+    pub doc: Vec<String>,
+    /// Its name.
+    pub name: Ident,
+}
+
+/// `tool name`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ToolDecl {
     /// Its `///` lines.
     pub doc: Vec<String>,
     /// Its name.
@@ -238,6 +257,20 @@ pub enum Clause {
         /// The clause.
         span: Span,
     },
+    /// `forbids p(role), ...`: each veto is written like a need.
+    Forbids {
+        /// The vetoes.
+        forbids: Vec<NeedAst>,
+        /// The clause.
+        span: Span,
+    },
+    /// `uses tool`.
+    Uses {
+        /// The kind of tool.
+        tool: Ident,
+        /// The clause.
+        span: Span,
+    },
     /// `primitives { ... }`.
     Primitives {
         /// The primitives.
@@ -257,6 +290,8 @@ impl Clause {
             Clause::Require { .. } => "require",
             Clause::Topology { .. } => "topology",
             Clause::Needs { .. } => "needs",
+            Clause::Forbids { .. } => "forbids",
+            Clause::Uses { .. } => "uses",
             Clause::Primitives { .. } => "primitives",
         }
     }
@@ -270,6 +305,8 @@ impl Clause {
             | Clause::Require { span, .. }
             | Clause::Topology { span, .. }
             | Clause::Needs { span, .. }
+            | Clause::Forbids { span, .. }
+            | Clause::Uses { span, .. }
             | Clause::Primitives { span, .. } => *span,
         }
     }
@@ -318,7 +355,7 @@ pub struct ConstraintAst {
     pub span: Span,
 }
 
-/// `property(role)`.
+/// `property(role)`: a need, or a veto of `forbids`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct NeedAst {
     /// The property.
