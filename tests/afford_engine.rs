@@ -210,7 +210,8 @@ fn stir_is_decided_once_the_scene_says_what_is_liquid() {
     assert_eq!(kind, VerdictKind::Permitted, "{reason}");
     assert_eq!(
         reason,
-        "stir: permitted with main `water`, support(main) `cup`"
+        "stir: permitted with main `water`, support(main) `cup`; the robot's `spoon` is assumed \
+         (the scene lists no `tools`)"
     );
     // The spoon has an attributes list without `liquid`: known false.
     let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("spoon"), "stir");
@@ -317,7 +318,7 @@ fn pour_binds_the_load_resting_in_the_main() {
     let kitchen = scene(
         r#"{"name": "pour", "objects": [{"id": "table"},
             {"id": "jug", "on": "table", "attributes": ["container"]},
-            {"id": "milk", "on": "jug", "attributes": ["liquid"]},
+            {"id": "milk", "on": "jug", "attributes": ["liquid", "pourable"]},
             {"id": "bowl", "on": "table", "attributes": ["container"]},
             {"id": "tray", "on": "table"}]}"#,
     );
@@ -632,4 +633,130 @@ fn the_binding_that_got_furthest_explains_a_denial() {
         "slide next to: denied at layer 2: `c` (secondary) touches `b`, which shares its support `table` \
          (neighbour); slide next to permits only single for secondary"
     );
+}
+
+/// The kitchen table of the semantics issue: cup on a saucer on the table, a spoon in the cup,
+/// a knife beside the saucer, soup on a plate, and an apple.
+const KITCHEN_TABLE: &str = r#"{"name": "kitchen table", TOOLS "objects": [
+    {"id": "table"},
+    {"id": "saucer", "on": "table", "attributes": []},
+    {"id": "cup", "on": "saucer", "attributes": ["container"]},
+    {"id": "spoon", "on": "cup", "attributes": []},
+    {"id": "knife", "on": "table", "attributes": []},
+    {"id": "plate", "on": "table", "attributes": ["container"]},
+    {"id": "soup", "on": "plate", "attributes": ["liquid", "pourable"]},
+    {"id": "apple", "on": "table"}],
+    "touches": [["knife", "saucer"]]}"#;
+
+fn kitchen_table(tools: Option<&str>) -> secc::scene::Scene {
+    let tools = tools.map_or(String::new(), |t| format!(r#""tools": [{t}],"#));
+    scene(&KITCHEN_TABLE.replace("TOOLS", &tools))
+}
+
+#[test]
+fn a_liquid_is_not_grasped_pushed_or_picked_up() {
+    let ontology = Ontology::builtin().clone();
+    let kitchen = kitchen_table(None);
+    for action in ["grasp", "push", "take down", "pick and place", "cut"] {
+        let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("soup"), action);
+        assert_eq!(kind, VerdictKind::Denied, "{reason}");
+        assert!(
+            reason.contains("`soup` (main) is `liquid`, which") && reason.contains("rules out"),
+            "{reason}"
+        );
+    }
+    // Touching it, or stirring it with a spoon, stays possible; an apple with no attributes is
+    // not vetoed.
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("soup"), "poke");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("apple"), "grasp");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+}
+
+#[test]
+fn pour_needs_a_pourable_load_and_a_container_to_pour_into() {
+    let ontology = Ontology::builtin().clone();
+    let kitchen = kitchen_table(None);
+    // The cup holds a spoon, which does not pour: no pour from the cup.
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("cup"), "pour");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert!(reason.contains("`pourable` on `spoon` (load)"), "{reason}");
+    // A bowl of water next to an apple with an empty attributes list: nothing to pour into.
+    let bowl = scene(
+        r#"{"name": "b", "objects": [{"id": "table"},
+            {"id": "bowl", "on": "table", "attributes": ["container"]},
+            {"id": "water", "on": "bowl", "attributes": ["liquid", "pourable"]},
+            {"id": "apple", "on": "table", "attributes": []},
+            {"id": "tray", "on": "table", "attributes": []}]}"#,
+    );
+    let (kind, reason) = verdict_of(&ontology, &bowl, &Query::main("bowl"), "pour");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert!(reason.contains("`container` on"), "{reason}");
+}
+
+#[test]
+fn tools_the_scene_lists_decide_tool_actions() {
+    let ontology = Ontology::builtin().clone();
+    // No `tools`: the paper's assumption, said in the reason.
+    let (kind, reason) = verdict_of(
+        &ontology,
+        &kitchen_table(None),
+        &Query::main("apple"),
+        "chop",
+    );
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    assert!(
+        reason.ends_with("; the robot's `knife` is assumed (the scene lists no `tools`)"),
+        "{reason}"
+    );
+    // The robot holds only a spoon: no chop, no draw; stir and scoop would need their objects.
+    let spoon = kitchen_table(Some(r#""spoon""#));
+    let (kind, reason) = verdict_of(&ontology, &spoon, &Query::main("apple"), "chop");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert_eq!(
+        reason,
+        "chop: denied at layer 1: chop needs a `knife`, and the robot has none (the scene's \
+         `tools`: `spoon`)"
+    );
+    let (kind, reason) = verdict_of(&ontology, &spoon, &Query::main("apple"), "scoop");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    assert!(reason.ends_with("; with the robot's `spoon`"), "{reason}");
+    // A tool name the ontology does not know is an error with its place.
+    let typo = kitchen_table(Some(r#""knive""#));
+    let engine = Engine::new(&ontology).expect("prepares");
+    let err = engine
+        .afford(&typo, &Query::main("apple"))
+        .expect_err("unknown tool");
+    assert_eq!(
+        err.to_string(),
+        "test.json:1:37: unknown tool `knive` at `tools[0]`"
+    );
+}
+
+#[test]
+fn no_root_plays_a_role_the_action_moves() {
+    // Pipetting from the table: the table cannot be the load (it is part of the world).
+    let ontology = Ontology::builtin().clone();
+    let kitchen = kitchen_table(None);
+    let engine = Engine::new(&ontology).expect("prepares");
+    for report in engine.afford_all_mains(&kitchen).expect("valid") {
+        for v in report
+            .verdicts
+            .iter()
+            .filter(|v| v.kind() != VerdictKind::Denied)
+        {
+            for (role, object) in v.binding().iter() {
+                let role = ontology.role(role);
+                if role.moved {
+                    assert!(
+                        !kitchen.is_root(object),
+                        "{}: {} bound to the root {}",
+                        v.reason(),
+                        role.name,
+                        kitchen.id(object)
+                    );
+                }
+            }
+        }
+    }
 }

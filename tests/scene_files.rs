@@ -255,7 +255,7 @@ fn unknown_fields_get_help() {
     );
     assert_eq!(
         help(r#"{"name": "s", "upp": [0, 0, 1], "objects": []}"#),
-        "did you mean `up`? the fields here are `name`, `objects`, `touches`, `tolerance`, `up`"
+        "did you mean `up`? the fields here are `name`, `objects`, `touches`, `tolerance`, `up`, `tools`"
     );
     assert_eq!(
         help(r#"{"name": "s", "objects": [{"id": "a", "shape": {"spere": 0.1}}]}"#),
@@ -541,4 +541,37 @@ fn scene_json_writes_names_attributes_and_contacts_exactly() {
     assert_eq!(back.objects()[1].name, scene.objects()[1].name);
     assert_eq!(back.objects()[2].has("x"), Some(false));
     assert_eq!(relations(&back), relations(&scene));
+}
+
+#[test]
+fn tools_are_listed_once_each_and_located() {
+    let scene = Scene::from_json_str(
+        r#"{"name": "s", "tools": ["knife", "spoon"], "objects": [{"id": "t"}]}"#,
+        "s.json",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<&str> = scene
+        .tools()
+        .expect("listed")
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect();
+    assert_eq!(names, ["knife", "spoon"]);
+    let none = Scene::from_json_str(r#"{"name": "s", "objects": []}"#, "s.json").expect("valid");
+    assert!(none.tools().is_none(), "no list: the tools are not said");
+    let err = Scene::from_json_str(
+        r#"{"name": "s", "tools": ["knife", "knife"], "objects": []}"#,
+        "s.json",
+    )
+    .expect_err("duplicate");
+    assert_eq!(
+        err.to_string(),
+        "s.json:1:34: duplicate tool `knife` at `tools[1]`"
+    );
+    let err = Scene::from_json_str(
+        r#"{"name": "s", "tools": "knife", "objects": []}"#,
+        "s.json",
+    )
+    .expect_err("not an array");
+    assert!(err.to_string().contains("an array of tool names"), "{err}");
 }

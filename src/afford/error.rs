@@ -144,6 +144,27 @@ pub enum AffordError {
         help: String,
     },
 
+    /// The scene's `tools` names a tool kind the ontology does not declare.
+    #[error("{file}:{line}:{column}: unknown tool `{tool}` at `{path}`")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(code(secc::afford::unknown_tool), help("{help}"))
+    )]
+    UnknownTool {
+        /// The scene file.
+        file: String,
+        /// Line of the tool.
+        line: usize,
+        /// Column of the tool.
+        column: usize,
+        /// JSON path of the tool.
+        path: String,
+        /// The tool as written.
+        tool: String,
+        /// A did-you-mean, or the tools the ontology knows.
+        help: String,
+    },
+
     /// An action id is out of range.
     #[error("the ontology has {count} actions, there is no action {index}")]
     #[cfg_attr(

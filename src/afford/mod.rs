@@ -149,6 +149,38 @@ impl<'o> Engine<'o> {
                 });
             }
         }
+        let mut tools: Vec<&str> = self
+            .ontology
+            .tools
+            .iter()
+            .map(|t| t.name.as_ref())
+            .collect();
+        tools.sort_unstable();
+        for (i, tool) in scene.tools().into_iter().flatten().enumerate() {
+            if tools.binary_search(&tool.name.as_str()).is_ok() {
+                continue;
+            }
+            let help = match crate::scene::closest(&tool.name, tools.iter().copied()) {
+                Some(near) => format!("did you mean `{near}`?"),
+                None if tools.is_empty() => "the ontology declares no tools".to_string(),
+                None => format!(
+                    "the ontology's tools are {}",
+                    tools
+                        .iter()
+                        .map(|n| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            };
+            return Err(AffordError::UnknownTool {
+                file: scene.file().to_string(),
+                line: tool.at.line,
+                column: tool.at.column,
+                path: format!("tools[{i}]"),
+                tool: tool.name.clone(),
+                help,
+            });
+        }
         Ok(())
     }
 

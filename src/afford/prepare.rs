@@ -82,6 +82,10 @@ pub(super) struct Prepared {
     pub plans: [Vec<Step>; 4],
     pub topologies: Vec<OnSlot>,
     pub needs: Vec<OnSlot>,
+    /// The action's vetoes (`forbids`), on slots; `index` into the action's `forbids`.
+    pub forbids: Vec<OnSlot>,
+    /// Slots of roles the action moves (`role ... moved`): never a root.
+    pub moved: u16,
 }
 
 /// The roles the query fills, as found in the ontology.
@@ -174,6 +178,12 @@ pub(super) fn prepare(
         action.topologies.iter().map(|t| (t.role, t.line)),
     )?;
     let needs = on_slots(&resolver, action.needs.iter().map(|n| (n.role, n.line)))?;
+    let forbids = on_slots(&resolver, action.forbids.iter().map(|n| (n.role, n.line)))?;
+    let moved = roles
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| ontology.role(**r).moved)
+        .fold(0u16, |mask, (i, _)| mask | (1 << i));
 
     let mut needs_support = implied_supports;
     let mut mark = |slot: Slot| {
@@ -191,7 +201,11 @@ pub(super) fn prepare(
             mark(b);
         }
     });
-    topologies.iter().chain(&needs).for_each(|o| mark(o.slot));
+    topologies
+        .iter()
+        .chain(&needs)
+        .chain(&forbids)
+        .for_each(|o| mark(o.slot));
     for p in action.primitives.iter() {
         if let Some(r) = primitive_ref(p) {
             if let Some(slot) = resolver.slot(r, action.line)? {
@@ -208,6 +222,8 @@ pub(super) fn prepare(
         plans,
         topologies,
         needs,
+        forbids,
+        moved,
     })
 }
 

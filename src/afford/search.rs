@@ -129,6 +129,17 @@ impl<'a, 'w> Search<'a, 'w> {
 
     /// Runs the search and returns the verdict's outcome.
     pub fn run(mut self) -> Outcome {
+        // A scene that lists the robot's tools decides whether it has the one the action uses;
+        // one that lists none leaves the paper's assumption: it does.
+        if let (Some(tool), Some(tools)) = (self.action.tool, self.scene.tools()) {
+            let name = &self.ontology.tool(tool).name;
+            if !tools.iter().any(|t| t.name == name.as_ref()) {
+                return Outcome::Denied {
+                    binding: self.binding,
+                    denial: Denial::NoTool { tool },
+                };
+            }
+        }
         self.step(0, 0);
         let Some(best) = self.best.take() else {
             // Unreachable: the main's step always records something; deny rather than panic.
@@ -207,10 +218,15 @@ impl<'a, 'w> Search<'a, 'w> {
         let mut progress = progress + 1;
         let found = 'check: {
             // Every object stands on something (a root on the world), but a root is part of the
-            // world itself (a table, the floor): it is never the object acted on.
-            if Some(c) == self.given[0] && self.scene.is_root(c) {
+            // world itself (a table, the floor): never the object acted on, nor any other role
+            // the action moves.
+            let moved = self.prepared.moved & (1 << step.slot) != 0;
+            if (moved || Some(c) == self.given[0]) && self.scene.is_root(c) {
                 let role = self.prepared.roles[usize::from(step.slot)];
-                self.fail(progress, Denial::NoSupport { role, object: c });
+                // A root cannot play the role at all: what is unknown about it is moot, so this is
+                // a denial, never an unknown.
+                let denial = Denial::NoSupport { role, object: c };
+                self.record(DENIED, progress, Some(denial));
                 break 'check false;
             }
             for &test in &step.tests {
@@ -351,6 +367,23 @@ impl<'a, 'w> Search<'a, 'w> {
         })
     }
 
+    /// The first `forbids` the scene states: the object's attributes list the property.
+    fn veto(&self) -> Option<Denial> {
+        self.prepared.forbids.iter().find_map(|f| {
+            let object = self.object(f.slot)?;
+            let property = self.action.forbids[f.index].property;
+            let stated = self
+                .scene
+                .object(object)
+                .has(&self.ontology.property(property).name);
+            (stated == Some(true)).then(|| Denial::Veto {
+                property,
+                role: self.role_ref(f.slot),
+                object,
+            })
+        })
+    }
+
     fn missing(&self) -> Vec<MissingKnowledge> {
         self.needs()
             .filter(|(_, known)| known.is_none())
@@ -411,6 +444,13 @@ impl<'a, 'w> Search<'a, 'w> {
             }
             progress += 1;
         }
+        // A veto the scene states is a definite no, whatever else is unknown.
+        if layer2.is_none() {
+            if let Some(veto) = self.veto() {
+                self.record(DENIED, progress, Some(veto));
+                return false;
+            }
+        }
         let mut knowledge = None;
         let mut unknown = false;
         if layer2.is_none() {
@@ -430,6 +470,11 @@ impl<'a, 'w> Search<'a, 'w> {
         } else {
             unknown = self.any_missing();
         }
+        // Needs are all required: one the scene states false decides, whatever else is unknown.
+        if let Some(denial) = knowledge.take() {
+            self.record(DENIED, progress, Some(denial));
+            return doomed;
+        }
         if unknown {
             let class = if layer2.is_none() {
                 UNKNOWN_LAYERS_PASS
@@ -439,7 +484,7 @@ impl<'a, 'w> Search<'a, 'w> {
             self.record(class, progress, layer2);
             return doomed;
         }
-        if let Some(denial) = layer2.or(knowledge) {
+        if let Some(denial) = layer2 {
             self.record(DENIED, progress, Some(denial));
             return doomed;
         }

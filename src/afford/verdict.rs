@@ -178,6 +178,20 @@ pub enum Denial {
         /// Index of the rule in the action's topologies.
         rule: usize,
     },
+    /// The scene says the object has a property the action forbids (`forbids liquid(main)`).
+    Veto {
+        /// The property.
+        property: PropertyId,
+        /// The role it is forbidden on.
+        role: RoleRef,
+        /// Its object.
+        object: ObjectIndex,
+    },
+    /// The scene lists the robot's tools, and the kind the action uses is not among them.
+    NoTool {
+        /// The tool kind.
+        tool: crate::ontology::ToolId,
+    },
     /// The scene lists the object's attributes, and the needed property is not among them.
     Knowledge {
         /// The property.
@@ -194,9 +208,9 @@ impl Denial {
     pub fn stage(&self) -> Stage {
         match self {
             Denial::NoSupport { .. } | Denial::NoCandidate { .. } => Stage::Binding,
-            Denial::Row { .. } | Denial::Constraint { .. } => Stage::Layer1,
+            Denial::Row { .. } | Denial::Constraint { .. } | Denial::NoTool { .. } => Stage::Layer1,
             Denial::Topology { .. } => Stage::Layer2,
-            Denial::Knowledge { .. } => Stage::Knowledge,
+            Denial::Knowledge { .. } | Denial::Veto { .. } => Stage::Knowledge,
         }
     }
 }
@@ -372,7 +386,11 @@ impl<'a> ActionVerdict<'a> {
                     .refs(self.scene)
                     .map(|(r, o)| format!("{} {}", self.ontology.ref_name(r), self.obj(o)))
                     .collect();
-                format!("{name}: permitted with {}", parts.join(", "))
+                format!(
+                    "{name}: permitted with {}{}",
+                    parts.join(", "),
+                    self.tool_note()
+                )
             }
             Outcome::Denied { denial, .. } => match denial.stage().layer() {
                 Some(layer) => format!("{name}: denied at layer {layer}: {}", self.detail(denial)),
@@ -412,6 +430,18 @@ impl<'a> ActionVerdict<'a> {
         format!("`{}`", self.scene.id(o))
     }
 
+    /// For an action that uses a tool: whether the robot's is assumed or listed by the scene.
+    fn tool_note(&self) -> String {
+        let Some(tool) = self.action.tool else {
+            return String::new();
+        };
+        let name = &self.ontology.tool(tool).name;
+        match self.scene.tools() {
+            None => format!("; the robot's `{name}` is assumed (the scene lists no `tools`)"),
+            Some(_) => format!("; with the robot's `{name}`"),
+        }
+    }
+
     fn role(&self, r: RoleRef) -> String {
         self.ontology.ref_name(r)
     }
@@ -424,6 +454,36 @@ impl<'a> ActionVerdict<'a> {
                 self.obj(object),
                 self.ontology.role(role).name,
             ),
+            Denial::Veto {
+                property,
+                role,
+                object,
+            } => format!(
+                "{} ({}) is `{}`, which {} rules out",
+                self.obj(object),
+                self.role(role),
+                self.ontology.property(property).name,
+                self.action.name
+            ),
+            Denial::NoTool { tool } => {
+                let have: Vec<String> = self
+                    .scene
+                    .tools()
+                    .unwrap_or_default()
+                    .iter()
+                    .map(|t| format!("`{}`", t.name))
+                    .collect();
+                format!(
+                    "{} needs a `{}`, and the robot has none (the scene's `tools`: {})",
+                    self.action.name,
+                    self.ontology.tool(tool).name,
+                    if have.is_empty() {
+                        "none".to_string()
+                    } else {
+                        have.join(", ")
+                    }
+                )
+            }
             Denial::NoCandidate { role, near } => format!(
                 "no object near {} can be the {}",
                 self.obj(near),
@@ -756,6 +816,20 @@ impl Serialize for DenialView<'_, '_> {
                 map.serialize_entry("property", v.ontology.property(property).name.as_ref())?;
                 map.serialize_entry("role", &v.role(role))?;
                 map.serialize_entry("object", id(object))?;
+            }
+            Denial::Veto {
+                property,
+                role,
+                object,
+            } => {
+                map.serialize_entry("kind", "veto")?;
+                map.serialize_entry("property", v.ontology.property(property).name.as_ref())?;
+                map.serialize_entry("role", &v.role(role))?;
+                map.serialize_entry("object", id(object))?;
+            }
+            Denial::NoTool { tool } => {
+                map.serialize_entry("kind", "no_tool")?;
+                map.serialize_entry("tool", v.ontology.tool(tool).name.as_ref())?;
             }
         }
         map.end()

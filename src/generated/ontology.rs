@@ -120,9 +120,9 @@ pub static ROLES: &[Role] = &[
     Role {
         id: ROLE_MAIN,
         name: B("main"),
-        doc: B("The object directly in contact with the hand (or its tool): free at the start and the end,\ntouched at least once."),
+        doc: B("The object directly in contact with the hand (or its tool): free at the start and the end,\ntouched at least once. The action moves it, so it is never a root (the table)."),
         robot: false,
-        moved: false,
+        moved: true,
         derived: false,
         rules: B(&[
             RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_MAIN)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N), Pattern::Once(Cell::T)]), line: 26 },
@@ -157,15 +157,15 @@ pub static ROLES: &[Role] = &[
     Role {
         id: ROLE_LOAD,
         name: B("load"),
-        doc: B("The object manipulated indirectly: never touches the hand; it leaves or joins the main."),
+        doc: B("The object manipulated indirectly: never touches the hand; it leaves or joins the main. It\nmoves, so it is never a root."),
         robot: false,
-        moved: false,
+        moved: true,
         derived: false,
         rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Never(Cell::T)]), line: 42 },
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Changes]), line: 43 },
+            RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Never(Cell::T)]), line: 43 },
+            RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Changes]), line: 44 },
         ]),
-        line: 41,
+        line: 42,
     },
     Role {
         id: ROLE_CONTAINER,
@@ -175,9 +175,9 @@ pub static ROLES: &[Role] = &[
         moved: false,
         derived: false,
         rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_LOAD)), b: Term::Ref(RoleRef::Role(ROLE_CONTAINER)), patterns: B(&[Pattern::Changes]), line: 48 },
+            RowRule { a: Term::Ref(RoleRef::Role(ROLE_LOAD)), b: Term::Ref(RoleRef::Role(ROLE_CONTAINER)), patterns: B(&[Pattern::Changes]), line: 49 },
         ]),
-        line: 47,
+        line: 48,
     },
     Role {
         id: ROLE_SUPPORT,
@@ -187,24 +187,31 @@ pub static ROLES: &[Role] = &[
         moved: false,
         derived: true,
         rules: B(&[
-            RowRule { a: Term::Param, b: Term::DerivedOfParam, patterns: B(&[Pattern::Always(Cell::T)]), line: 53 },
+            RowRule { a: Term::Param, b: Term::DerivedOfParam, patterns: B(&[Pattern::Always(Cell::T)]), line: 54 },
         ]),
-        line: 52,
+        line: 53,
     },
 ];
 
 /// The object properties, in declaration order.
 pub static PROPERTIES: &[Property] = &[
-    Property { id: PropertyId(0), name: B("liquid"), doc: B("Flows and takes the shape of what holds it (water, sauce)."), line: 62 },
-    Property { id: PropertyId(1), name: B("container"), doc: B("Can hold other objects or a liquid inside it (cup, bowl, jar)."), line: 64 },
-    Property { id: PropertyId(2), name: B("breakable"), doc: B("Breaks into parts under force without being cut (bread, chocolate)."), line: 66 },
-    Property { id: PropertyId(3), name: B("cover"), doc: B("Lies on another object to cover it (lid, cloth, towel)."), line: 68 },
-    Property { id: PropertyId(4), name: B("hollow"), doc: B("Open on one side so it can be put over another object (bowl, cup upside down)."), line: 70 },
-    Property { id: PropertyId(5), name: B("rigid"), doc: B("Keeps its shape under a lever (box, book; not a sponge)."), line: 72 },
+    Property { id: PropertyId(0), name: B("liquid"), doc: B("Flows and takes the shape of what holds it (water, sauce)."), line: 68 },
+    Property { id: PropertyId(1), name: B("container"), doc: B("Can hold other objects or a liquid inside it (cup, bowl, jar)."), line: 70 },
+    Property { id: PropertyId(2), name: B("breakable"), doc: B("Breaks into parts under force without being cut (bread, chocolate)."), line: 72 },
+    Property { id: PropertyId(3), name: B("cover"), doc: B("Lies on another object to cover it (lid, cloth, towel)."), line: 74 },
+    Property { id: PropertyId(4), name: B("hollow"), doc: B("Open on one side so it can be put over another object (bowl, cup upside down)."), line: 76 },
+    Property { id: PropertyId(5), name: B("rigid"), doc: B("Keeps its shape under a lever (box, book; not a sponge)."), line: 78 },
+    Property { id: PropertyId(6), name: B("pourable"), doc: B("Flows out of what holds it when that is tipped (water, milk, rice, sugar)."), line: 80 },
 ];
 
 /// The kinds of tools, in declaration order.
 pub static TOOLS: &[ToolKind] = &[
+    ToolKind { id: ToolId(0), name: B("knife"), doc: B("A blade: chop, cut."), line: 88 },
+    ToolKind { id: ToolId(1), name: B("drill"), doc: B("A drill: bore."), line: 90 },
+    ToolKind { id: ToolId(2), name: B("scissors"), doc: B("Scissors: scissor-cut."), line: 92 },
+    ToolKind { id: ToolId(3), name: B("pencil"), doc: B("A pencil or pen: draw."), line: 94 },
+    ToolKind { id: ToolId(4), name: B("spoon"), doc: B("A spoon: stir, scoop."), line: 96 },
+    ToolKind { id: ToolId(5), name: B("spatula"), doc: B("A flat blade to pry with (a spatula, a pry bar): lever."), line: 98 },
 ];
 
 /// The categories of Table 1, in declaration order.
@@ -218,7 +225,7 @@ pub static CATEGORIES: &[Category] = &[
             (B("with_secondary"), B("Hand, main, main support and secondary.")),
             (B("with_primary_and_secondary"), B("Hand, main, main support, primary and secondary.")),
         ]),
-        line: 79,
+        line: 105,
     },
     Category {
         name: B("without_main_support"),
@@ -230,7 +237,7 @@ pub static CATEGORIES: &[Category] = &[
             (B("secondary_supports_primary"), B("Primary ≠ secondary, and the secondary supports the primary.")),
             (B("same_object"), B("Primary = secondary.")),
         ]),
-        line: 91,
+        line: 117,
     },
     Category {
         name: B("load_and_container"),
@@ -239,7 +246,7 @@ pub static CATEGORIES: &[Category] = &[
             (B("loading"), B("The load joins the main (N -> T).")),
             (B("unloading"), B("The load leaves the main (T -> N).")),
         ]),
-        line: 105,
+        line: 131,
     },
 ];
 
@@ -256,15 +263,15 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 121 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 122 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 147 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 148 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 124 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 150 },
         ]),
         needs: B(&[
         ]),
@@ -277,7 +284,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 117,
+        line: 143,
     },
     // flick
     Action {
@@ -290,15 +297,15 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 133 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 134 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 159 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 160 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 136 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 162 },
         ]),
         needs: B(&[
         ]),
@@ -311,7 +318,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 129,
+        line: 155,
     },
     // poke
     Action {
@@ -324,15 +331,15 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 145 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 146 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 171 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 172 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 148 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 174 },
         ]),
         needs: B(&[
         ]),
@@ -345,7 +352,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 141,
+        line: 167,
     },
     // chop
     Action {
@@ -358,30 +365,31 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 157 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 158 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 159 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 184 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 185 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 186 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 161 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 188 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 162 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 189 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 190 },
         ]),
-        tool: None,
+        tool: Some(ToolId(0)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 153,
+        line: 179,
     },
     // bore
     Action {
@@ -394,29 +402,30 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 171 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 172 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 173 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 200 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 201 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 202 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 175 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 204 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 205 },
         ]),
-        tool: None,
+        tool: Some(ToolId(1)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Pierce },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 167,
+        line: 195,
     },
     // cut
     Action {
@@ -429,32 +438,33 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 185 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 186 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 187 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 216 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 217 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 218 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 189 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 189 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 220 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 220 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 190 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 191 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 221 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 222 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 223 },
         ]),
-        tool: None,
+        tool: Some(ToolId(0)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 181,
+        line: 211,
     },
     // scratch
     Action {
@@ -467,15 +477,15 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 200 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 201 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 232 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 233 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 203 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 235 },
         ]),
         needs: B(&[
         ]),
@@ -488,7 +498,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 196,
+        line: 228,
     },
     // scissor_cut
     Action {
@@ -501,30 +511,31 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 212 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 213 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 214 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 245 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 246 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 247 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 216 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 249 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 217 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 250 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 251 },
         ]),
-        tool: None,
+        tool: Some(ToolId(2)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 208,
+        line: 240,
     },
     // squash
     Action {
@@ -537,19 +548,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 227 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 228 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 261 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 262 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 230 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 264 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 265 },
         ]),
         tool: None,
         primitives: B(&[
@@ -558,7 +570,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 223,
+        line: 257,
     },
     // draw
     Action {
@@ -571,29 +583,30 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 240 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 241 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 242 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 276 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 277 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 278 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 244 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 280 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 281 },
         ]),
-        tool: None,
+        tool: Some(ToolId(3)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 236,
+        line: 271,
     },
     // push
     Action {
@@ -606,20 +619,21 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 253 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 254 },
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::N, Cell::N, Cell::N]), line: 255 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 290 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 291 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::N, Cell::N, Cell::N]), line: 292 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 257 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 294 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 295 },
         ]),
         tool: None,
         primitives: B(&[
@@ -628,7 +642,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 249,
+        line: 286,
     },
     // stir
     Action {
@@ -641,31 +655,31 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 267 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 268 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 269 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 306 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 307 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 308 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 271 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 310 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 272 },
-            Need { property: PropertyId(1), role: RoleRef::Support(ROLE_MAIN), line: 272 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 311 },
+            Need { property: PropertyId(1), role: RoleRef::Support(ROLE_MAIN), line: 311 },
         ]),
         forbids: B(&[
         ]),
-        tool: None,
+        tool: Some(ToolId(4)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stir },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 263,
+        line: 301,
     },
     // knead
     Action {
@@ -678,19 +692,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 281 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 282 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 320 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 321 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 284 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 323 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 324 },
         ]),
         tool: None,
         primitives: B(&[
@@ -699,7 +714,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 277,
+        line: 316,
     },
     // rub
     Action {
@@ -712,19 +727,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 294 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 295 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 334 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 335 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 297 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 337 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 338 },
         ]),
         tool: None,
         primitives: B(&[
@@ -733,7 +749,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 290,
+        line: 330,
     },
     // lever
     Action {
@@ -746,31 +762,32 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T]), line: 307 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 308 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 309 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T]), line: 349 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 350 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 351 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 311 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 353 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 312 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 354 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(5), role: RoleRef::Role(ROLE_MAIN), line: 313 },
+            Need { property: PropertyId(5), role: RoleRef::Role(ROLE_MAIN), line: 355 },
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 356 },
         ]),
-        tool: None,
+        tool: Some(ToolId(5)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lever },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 303,
+        line: 344,
     },
     // scoop
     Action {
@@ -783,29 +800,29 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 322 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 323 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 324 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 366 },
+                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 367 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 368 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 326 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 370 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
         ]),
-        tool: None,
+        tool: Some(ToolId(4)),
         primitives: B(&[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Scoop },
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 318,
+        line: 361,
     },
     // take_down
     Action {
@@ -818,21 +835,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 335 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 336 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 337 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 379 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 380 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 381 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 339 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 383 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 340 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 384 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 385 },
         ]),
         tool: None,
         primitives: B(&[
@@ -844,7 +862,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 331,
+        line: 375,
     },
     // push_down
     Action {
@@ -857,21 +875,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 350 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 351 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 352 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 395 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 396 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 397 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 354 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 399 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 355 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 400 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 401 },
         ]),
         tool: None,
         primitives: B(&[
@@ -880,7 +899,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 346,
+        line: 391,
     },
     // rip_off
     Action {
@@ -893,21 +912,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 367 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 368 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 369 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 413 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 414 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 415 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 371 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 417 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 372 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 418 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 419 },
         ]),
         tool: None,
         primitives: B(&[
@@ -919,7 +939,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 363,
+        line: 409,
     },
     // break_off
     Action {
@@ -932,21 +952,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 383 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 384 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 385 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 430 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 431 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 432 },
             ]),
             keyframes: 5,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 387 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 434 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 388 },
+            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 435 },
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 436 },
         ]),
         tool: None,
         primitives: B(&[
@@ -958,7 +979,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 379,
+        line: 426,
     },
     // uncover_pick_place
     Action {
@@ -971,22 +992,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 399 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 400 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 401 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 447 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 448 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 449 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 403 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 451 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 404 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 452 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 405 },
+            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 453 },
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 454 },
         ]),
         tool: None,
         primitives: B(&[
@@ -998,7 +1020,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 395,
+        line: 443,
     },
     // uncover_push
     Action {
@@ -1011,22 +1033,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 416 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 417 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 418 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 465 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 466 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 467 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 420 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 469 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 421 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 470 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 422 },
+            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 471 },
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 472 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1035,7 +1058,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 412,
+        line: 461,
     },
     // put_on_top
     Action {
@@ -1048,23 +1071,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 431 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 432 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 433 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 481 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 482 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 483 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 435 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 435 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 485 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 485 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 436 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 437 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 486 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 487 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 488 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1076,7 +1100,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 427,
+        line: 477,
     },
     // push_on_top
     Action {
@@ -1089,22 +1113,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 447 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 448 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 498 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 499 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 450 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 450 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 501 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 501 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 451 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 452 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 502 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 503 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 504 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1113,7 +1138,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 443,
+        line: 494,
     },
     // put_over
     Action {
@@ -1126,24 +1151,25 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 462 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 463 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 464 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 514 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 515 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 516 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 466 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 466 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 518 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 518 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 467 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 468 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 519 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 520 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 469 },
+            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 521 },
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 522 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1155,7 +1181,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 458,
+        line: 510,
     },
     // push_over
     Action {
@@ -1168,23 +1194,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 479 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 480 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 532 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 533 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 482 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 482 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 535 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 535 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 483 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 484 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 536 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 537 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 485 },
+            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 538 },
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 539 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1193,7 +1220,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 475,
+        line: 528,
     },
     // grasp
     Action {
@@ -1206,19 +1233,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 494 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 495 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 548 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 549 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 497 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 551 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 552 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1228,7 +1256,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 490,
+        line: 544,
     },
     // push_apart
     Action {
@@ -1241,23 +1269,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 506 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 507 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 508 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 561 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 562 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 563 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 510 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 510 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 565 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 565 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 511 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 512 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 566 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 567 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 568 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1266,7 +1295,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 502,
+        line: 557,
     },
     // push_together
     Action {
@@ -1279,22 +1308,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 522 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 523 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 524 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 578 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 579 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 580 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 526 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 582 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 527 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 528 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 583 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 584 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 585 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1303,7 +1333,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 518,
+        line: 574,
     },
     // pick_and_place
     Action {
@@ -1316,23 +1346,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 542 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 543 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 544 },
-                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 545 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 599 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 600 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 601 },
+                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 602 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 547 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 604 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 548 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 549 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 605 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 606 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 607 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1344,7 +1375,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 538,
+        line: 595,
     },
     // push_from_a_to_b
     Action {
@@ -1357,22 +1388,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 562 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 563 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 564 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 565 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 620 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 621 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 622 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 623 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 567 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 625 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 568 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 626 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 627 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1381,36 +1413,38 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 558,
+        line: 616,
     },
     // pour
     Action {
         id: ActionId(31),
         ident: B("pour"),
         name: B("pour"),
-        doc: B("Pick up the main, which holds the load, pour the load into the container and put the main\ndown on the secondary (the recorded SEC). Touching relations cannot tell a jug holding milk\nfrom a pedestal holding a jar: the main must be known to be a container."),
+        doc: B("Pick up the main, which holds the load, pour the load into the container and put the main\ndown on the secondary (the recorded SEC). Touching relations cannot tell a jug holding milk\nfrom a pedestal holding a jar: the main must be known to be a container, the load to pour\nand the container to be one (not an apple, not the table)."),
         category: B("load_and_container"),
         subcategory: B("unloading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_LOAD, ROLE_CONTAINER, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 579 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 580 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 581 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 582 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 583 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 639 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 640 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 641 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 642 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 643 },
             ]),
             keyframes: 7,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 585 },
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 585 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 645 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 645 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 587 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 647 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 588 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 648 },
+            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 648 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 648 },
         ]),
         forbids: B(&[
         ]),
@@ -1426,33 +1460,34 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 575,
+        line: 635,
     },
     // drop
     Action {
         id: ActionId(32),
         ident: B("drop"),
         name: B("drop"),
-        doc: B("Hold the main over the container and let the load drop from it. The container must be known\nto be one: any object nearby could be bound to the role otherwise."),
+        doc: B("Hold the main over the container and let the load drop from it. The load must be known to\npour and the container to be one: any object nearby could be bound to the role otherwise."),
         category: B("load_and_container"),
         subcategory: B("unloading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 600 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 601 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 602 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 660 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 661 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 662 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 604 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 664 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 606 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 666 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 607 },
+            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 667 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 667 },
         ]),
         forbids: B(&[
         ]),
@@ -1467,33 +1502,34 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 596,
+        line: 656,
     },
     // pipetting
     Action {
         id: ActionId(33),
         ident: B("pipetting"),
         name: B("pipetting"),
-        doc: B("Take up the load, a liquid, from the container into the main (a pipette). Needs to know the\nload is a liquid."),
+        doc: B("Take up the load, a liquid, from the container into the main (a pipette). Needs to know the\nload is a liquid and the container a container (a board holding a spoon is neither)."),
         category: B("load_and_container"),
         subcategory: B("loading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 618 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 619 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 620 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 678 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 679 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 680 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 622 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 682 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 623 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 683 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 624 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 684 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 684 },
         ]),
         forbids: B(&[
         ]),
@@ -1508,7 +1544,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 614,
+        line: 674,
     },
 ];
 

@@ -325,16 +325,15 @@ pub enum SceneError {
         earlier: String,
     },
 
-    /// An object lists the same attribute twice.
-    #[error("{file}:{line}:{column}: duplicate attribute `{attribute}` at `{path}`")]
+    /// An object lists the same attribute twice, or the scene the same tool.
+    #[error("{file}:{line}:{column}: duplicate {kind} `{attribute}` at `{path}`")]
     #[cfg_attr(
         feature = "compiler",
-        diagnostic(
-            code(secc::scene::duplicate_attribute),
-            help("list each attribute once")
-        )
+        diagnostic(code(secc::scene::duplicate_attribute), help("list each {kind} once"))
     )]
     DuplicateAttribute {
+        /// `attribute` or `tool`.
+        kind: &'static str,
         /// The file.
         file: String,
         /// Line of the second occurrence.

@@ -192,6 +192,7 @@ pub(super) fn from_cloud(
             supports,
             contacts,
             tolerance: options.contact_distance,
+            tools: None,
             up,
         },
         &options.name,

@@ -118,6 +118,8 @@ pub struct Scene {
     graph: TouchGraph,
     /// The objects resting on nothing, in index order: what the world holds.
     roots: Vec<ObjectIndex>,
+    /// The tools the robot has or can reach (the file's `tools`), when the scene says.
+    tools: Option<Vec<Attribute>>,
     /// What [`ObjectIndex::WORLD`] is, for `object` and `id`.
     world: Object,
     /// Distance (metres) under which shapes touch.
@@ -176,6 +178,7 @@ impl Scene {
         Scene {
             by_id,
             roots,
+            tools: parts.tools,
             world: Object {
                 id: "world".into(),
                 name: Some("the world".into()),
@@ -253,6 +256,12 @@ impl Scene {
             return None;
         }
         self.graph.support_of(object)
+    }
+
+    /// The tools the robot has or can reach, with where the scene file lists them; `None` when
+    /// the scene does not say (the paper's assumption: the robot holds what an action needs).
+    pub fn tools(&self) -> Option<&[Attribute]> {
+        self.tools.as_deref()
     }
 
     /// What `object` stands on: its support, or [`ObjectIndex::WORLD`] for a root; `None` only

@@ -27,9 +27,11 @@ pub(crate) struct Parts {
     pub tolerance: f64,
     /// Unit length.
     pub up: nalgebra::Vector3<f64>,
+    /// The tools the robot has, when the scene says.
+    pub tools: Option<Vec<Attribute>>,
 }
 
-const ROOT_FIELDS: [&str; 5] = ["name", "objects", "touches", "tolerance", "up"];
+const ROOT_FIELDS: [&str; 6] = ["name", "objects", "touches", "tolerance", "up", "tools"];
 const OBJECT_FIELDS: [&str; 6] = ["id", "name", "on", "attributes", "shape", "pose"];
 
 /// Parses and validates a scene file.
@@ -138,7 +140,10 @@ impl<'t> Ctx<'t> {
     fn scene(&self, root: &Value<'t>) -> Result<Parts, SceneError> {
         let path = JsonPath::Root;
         let obj = self.object(root, path)?;
-        let [name, objects, touches, tolerance, up] = self.fields(obj, path, ROOT_FIELDS)?;
+        let [name, objects, touches, tolerance, up, tools] = self.fields(obj, path, ROOT_FIELDS)?;
+        let tools = tools
+            .map(|v| self.names(v, JsonPath::Field(&path, "tools"), "tool"))
+            .transpose()?;
         let name = self.required(name, obj, path, "name")?;
         let name = self
             .string(name, JsonPath::Field(&path, "name"))?
@@ -184,6 +189,7 @@ impl<'t> Ctx<'t> {
             contacts,
             tolerance,
             up,
+            tools,
         })
     }
 
@@ -261,7 +267,22 @@ impl<'t> Ctx<'t> {
     }
 
     fn attributes(&self, value: &Value<'t>, path: JsonPath) -> Result<Vec<Attribute>, SceneError> {
-        let values = self.array(value, path, "an array of attribute names")?;
+        self.names(value, path, "attribute")
+    }
+
+    /// An array of distinct names (attributes of an object, the scene's tools), each located.
+    fn names(
+        &self,
+        value: &Value<'t>,
+        path: JsonPath,
+        kind: &'static str,
+    ) -> Result<Vec<Attribute>, SceneError> {
+        let expected = if kind == "tool" {
+            "an array of tool names"
+        } else {
+            "an array of attribute names"
+        };
+        let values = self.array(value, path, expected)?;
         let mut list: Vec<Attribute> = Vec::with_capacity(values.len());
         for (i, v) in values.iter().enumerate() {
             let item_path = JsonPath::Index(&path, i);
@@ -270,6 +291,7 @@ impl<'t> Ctx<'t> {
                 return Err(
                     self.at(v.range().start, item_path, |file, line, column, path| {
                         SceneError::DuplicateAttribute {
+                            kind,
                             file,
                             line,
                             column,

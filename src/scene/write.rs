@@ -46,10 +46,15 @@ pub(super) fn to_scene_json(scene: &Scene) -> String {
         .into_iter()
         .map(|(a, b)| strings([a, b].into_iter()))
         .collect();
-    let document = Json::Object(vec![
+    let mut fields = vec![
         ("name", string(scene.name())),
         ("up", numbers(up.iter().copied())),
         ("tolerance", number(tolerance(scene))),
+    ];
+    if let Some(tools) = scene.tools() {
+        fields.push(("tools", strings(tools.iter().map(|t| t.name.as_str()))));
+    }
+    fields.extend([
         (
             "objects",
             Json::Array {
@@ -65,6 +70,7 @@ pub(super) fn to_scene_json(scene: &Scene) -> String {
             },
         ),
     ]);
+    let document = Json::Object(fields);
     let mut out = String::new();
     write_expanded(&mut out, &document, 0);
     out.push('\n');
