@@ -715,7 +715,7 @@ fn tools_the_scene_lists_decide_tool_actions() {
     assert_eq!(kind, VerdictKind::Denied, "{reason}");
     assert_eq!(
         reason,
-        "chop: denied at layer 1: chop needs a `knife`, and the robot has none (the scene's \
+        "chop: denied at layer 1: chop uses a tool the robot does not have: `knife` (the scene's \
          `tools`: `spoon`)"
     );
     let (kind, reason) = verdict_of(&ontology, &spoon, &Query::main("apple"), "scoop");

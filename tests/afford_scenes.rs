@@ -45,3 +45,64 @@ fn every_action_on_an_empty_table() {
         r#"{"name": "empty", "objects": [{"id": "table"}, {"id": "apple", "on": "table"}]}"#
     ));
 }
+
+#[test]
+fn every_action_on_a_kitchen_table() {
+    // `examples/scenes/kitchen_table.json`: a cup on a saucer on the table, a spoon in the cup,
+    // a knife beside the saucer, soup on a plate, a bowl, bread; every object described, the
+    // robot holding a knife and a spoon.
+    let json = include_str!("../examples/scenes/kitchen_table.json");
+    insta::assert_snapshot!(all_verdicts(json));
+}
+
+/// The bindings a person would accept, on every example scene, every object as main, every
+/// action that is permitted or unknown: distinct roles bind distinct objects unless a `==`
+/// constraint joins them, no role binds the world, no role the action moves binds a root.
+#[test]
+fn bindings_are_audited_on_every_example_scene() {
+    use secc::ontology::{Relation, RoleRef};
+    let ontology = Ontology::builtin();
+    let engine = Engine::new(ontology).expect("the shipped ontology prepares");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("examples")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 9, "{files:?}");
+    let mut checked = 0;
+    for file in &files {
+        let scene = Scene::from_path(file).unwrap_or_else(|e| panic!("{e}"));
+        for report in engine.afford_all_mains(&scene).expect("valid") {
+            for v in report
+                .verdicts
+                .iter()
+                .filter(|v| v.kind() != secc::afford::VerdictKind::Denied)
+            {
+                let action = v.action();
+                let joined = |a: secc::ontology::RoleId, b: secc::ontology::RoleId| {
+                    action.require.iter().any(|c| {
+                        c.relation == Relation::Same
+                            && c.holds
+                            && ((c.a == RoleRef::Role(a) && c.b == RoleRef::Role(b))
+                                || (c.a == RoleRef::Role(b) && c.b == RoleRef::Role(a)))
+                    })
+                };
+                let bound: Vec<_> = v.binding().iter().collect();
+                for (i, &(ra, a)) in bound.iter().enumerate() {
+                    let why = || format!("{}: {}", file.display(), v.reason());
+                    assert!(!a.is_world(), "{}", why());
+                    if ontology.role(ra).moved {
+                        assert!(!scene.is_root(a), "{}", why());
+                    }
+                    for &(rb, b) in &bound[i + 1..] {
+                        assert!(a != b || joined(ra, rb), "{}", why());
+                    }
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 500, "only {checked} verdicts checked");
+}

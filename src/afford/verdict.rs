@@ -474,7 +474,7 @@ impl<'a> ActionVerdict<'a> {
                     .map(|t| format!("`{}`", t.name))
                     .collect();
                 format!(
-                    "{} needs a `{}`, and the robot has none (the scene's `tools`: {})",
+                    "{} uses a tool the robot does not have: `{}` (the scene's `tools`: {})",
                     self.action.name,
                     self.ontology.tool(tool).name,
                     if have.is_empty() {
