@@ -222,3 +222,78 @@ fn hostile_clouds_never_panic_the_segmenter() {
         }
     }
 }
+
+#[test]
+fn pick_and_place_of_the_real_mug_off_the_real_table_plans() {
+    // The real mug stands on the real table (PCL's cloud); a tray is added on the same table,
+    // 22 cm beside the mug, as sampled points (the cloud has no second object). The mug can be
+    // picked off the table, a root standing on the world, and placed on the tray.
+    let mut cloud = read("mug.pcd", true);
+    let up = estimate_up(&cloud, &PlaneOptions::default()).up;
+    let (truth, centroid) = answer_key();
+    let plane_d = {
+        let text = std::fs::read_to_string(fixture("mug.seg.json")).expect("key");
+        let key: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+        key["plane"][3].as_f64().expect("d")
+    };
+    assert!(angle_deg(&up, &truth) < 5.0);
+    let n = truth.normalize();
+    let (right, forward) = secc::segment::plane_axes(&nalgebra::Unit::new_normalize(n));
+    // The mug's foot on the plane, then 22 cm to the right: the tray's middle.
+    let foot = centroid - n * (n.dot(&centroid.coords) + plane_d);
+    let middle = foot + right * 0.22;
+    let mut rng = secc::geometry::rng::SplitMix64::new(5);
+    for _ in 0..12000 {
+        let (u, v, w) = (rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64());
+        // A 20 x 20 x 2 cm tray: its faces, seen all round.
+        let face = (rng.next_f64() * 3.0) as usize;
+        let (a, b, h) = match face {
+            0 => (u * 0.20, v * 0.20, 0.02),
+            1 => (u * 0.20, if v < 0.0 { -0.10 } else { 0.10 }, w * 0.02),
+            _ => (if u < 0.0 { -0.10 } else { 0.10 }, v * 0.20, w * 0.02),
+        };
+        cloud
+            .points
+            .push(middle + right * a + forward * b + n * (h + 0.001));
+        cloud.labels.push(3);
+    }
+    let names = LabelNames::from_json_str(r#"{"1": "table", "2": "mug", "3": "tray"}"#, "l.json")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let options = CloudOptions {
+        up: up.into_inner(),
+        ..CloudOptions::default()
+    };
+    let scene = Scene::from_cloud(&cloud, &names, &options).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(support_of(&scene, "mug").as_deref(), Some("table"));
+    assert_eq!(support_of(&scene, "tray").as_deref(), Some("table"));
+    let ontology = secc::Ontology::builtin();
+    let engine = secc::afford::Engine::new(ontology).expect("prepares");
+    let action = ontology.action_named("pick and place").expect("shipped").id;
+    let query = secc::afford::Query::main("mug").with_secondary("tray");
+    let (level, turn) = scene.leveled();
+    let verdict = engine
+        .afford_one(&level, &query, action)
+        .expect("a valid query");
+    assert_eq!(
+        verdict.kind(),
+        secc::afford::VerdictKind::Permitted,
+        "{}",
+        verdict.reason()
+    );
+    assert!(
+        verdict
+            .reason()
+            .contains("primary `table`, support(primary) `world`")
+    );
+    let mut plan_options = secc::plan::PlanOptions {
+        base: nalgebra::Isometry3::from_parts(nalgebra::Translation3::identity(), turn.inverse()),
+        ..secc::plan::PlanOptions::default()
+    };
+    // Hulls of noisy voxels overlap where their objects touch, as the CLI allows.
+    plan_options.penetration = plan_options.penetration.max(CloudOptions::default().voxel);
+    let plan = secc::plan::plan(&level, ontology, &verdict, &plan_options)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let verification = secc::plan::verify(&level, ontology, verdict.action(), &plan)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(verification.passed(), "{}", verification.render());
+}
