@@ -742,3 +742,23 @@ fn a_knife_standing_flush_on_its_holder_is_seen_touching_it() {
         assert!(verification.passed(), "{action}: {}", verification.render());
     }
 }
+
+#[test]
+fn pour_and_drop_carry_the_load_and_verify() {
+    // `examples/scenes/pour_shapes.json`: water (a disc on top of the jug: convex shapes cannot
+    // be inside one another) rides with the jug when it is lifted, and the tilt spills it into
+    // the bowl — touching the jug still for pour (a stream), falling free for drop.
+    let scene = example("pour_shapes");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    for action in ["pour", "drop"] {
+        let id = ONTOLOGY.action_named(action).expect("shipped").id;
+        let v = engine
+            .afford_one(&scene, &Query::main("jug"), id)
+            .expect("a valid query");
+        assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+        let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default())
+            .unwrap_or_else(|e| panic!("{action}: {e}"));
+        let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("runs");
+        assert!(verification.passed(), "{action}: {}", verification.render());
+    }
+}

@@ -372,6 +372,12 @@ impl<'a> Attempt<'a> {
         }
     }
 
+    /// The held object's pose relative to the TCP (identity when nothing is held).
+    fn held_offset(&self) -> Isometry3<f64> {
+        self.held
+            .map_or(Isometry3::identity(), |(_, offset)| offset)
+    }
+
     /// The held object and what rides on it.
     fn carried(&self) -> Vec<Carried> {
         self.held
@@ -791,7 +797,13 @@ impl<'a> Attempt<'a> {
                 let hc = self.centre(held);
                 let rise = (self.bounds(target).1.z + o.clearance - self.bounds(held).0.z).max(0.0);
                 let above = along(Vector3::new(c.x - hc.x, c.y - hc.y, rise));
-                let axis = horizontal(tcp.rotation * Vector3::y()).unwrap_or_else(Vector3::x_axis);
+                // Tip the top away from the hand: about up × (the approach, level), so that the
+                // hand ends above what it pours from rather than under it, by the container.
+                let approach = tcp.rotation * Vector3::z();
+                let axis = horizontal(approach)
+                    .and_then(|a| Unit::try_new(Vector3::z().cross(&a), 1e-9))
+                    .or_else(|| horizontal(tcp.rotation * Vector3::y()))
+                    .unwrap_or_else(Vector3::x_axis);
                 let turn = UnitQuaternion::from_axis_angle(&axis, o.tilt_deg.to_radians());
                 self.upright = Some(above.rotation);
                 let mut tilted = Isometry3::from_parts(above.translation, turn * above.rotation);
@@ -809,7 +821,13 @@ impl<'a> Attempt<'a> {
                         } else {
                             0.02
                         };
-                        let shift = Vector3::new(c.x - rc.x, c.y - rc.y, top + gap - lo.z);
+                        let mut shift = Vector3::new(c.x - rc.x, c.y - rc.y, top + gap - lo.z);
+                        // The held object itself stays clear of the target.
+                        if let Some(h) = self.world.body(held) {
+                            let held_low = aabb(&h.shape, &(tilted * self.held_offset())).0.z;
+                            let clear = top + self.options.penetration;
+                            shift.z = shift.z.max(clear - held_low);
+                        }
                         tilted = Translation3::from(shift) * tilted;
                     }
                 }
@@ -817,10 +835,15 @@ impl<'a> Attempt<'a> {
             }
             Transform::Untilt => {
                 let upright = self.upright.take().unwrap_or(tcp.rotation);
-                // Turning back up, the hand rises clear of what was poured out.
-                let back = Isometry3::from_parts(tcp.translation, upright);
-                let up = Translation3::new(0.0, 0.0, o.clearance) * back;
-                Ok((vec![back, up], hand_main(&[]), false))
+                // Up clear of what was poured out first (by the held object's size: turning back
+                // swings it through that much), then turned back upright.
+                let size = self.held.map_or(0.0, |(h, _)| {
+                    let (lo, hi) = self.bounds(h);
+                    (hi - lo).norm()
+                });
+                let up = Translation3::new(0.0, 0.0, o.clearance + size) * tcp;
+                let back = Isometry3::from_parts(up.translation, upright);
+                Ok((vec![up, back], hand_main(&[]), false))
             }
             Transform::Retreat => Ok((
                 vec![along(-a.into_inner() * o.approach_distance)],

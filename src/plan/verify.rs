@@ -334,6 +334,10 @@ struct Sim<'a> {
     base_inv: Isometry3<f64>,
     tcp: Isometry3<f64>,
     held: Option<(ObjectIndex, Isometry3<f64>)>,
+    /// What rests on the held object, carried with it until it tilts past 45°.
+    riders: Vec<(ObjectIndex, Isometry3<f64>)>,
+    /// The TCP orientation at the grasp.
+    grasped: Option<nalgebra::UnitQuaternion<f64>>,
     ends: &'a [(End, End)],
     options: &'a VerifyOptions,
     floor: f64,
@@ -366,6 +370,8 @@ impl<'a> Sim<'a> {
             base_inv,
             tcp,
             held: None,
+            riders: Vec::new(),
+            grasped: None,
             ends,
             options,
             floor,
@@ -450,20 +456,40 @@ impl<'a> Sim<'a> {
                     }
                     _ => None,
                 };
-                let carried = match (self.held, pushing) {
-                    (Some(h), _) => Some(h),
-                    (None, Some(m)) => self.world.body(m).map(|b| (m, self.tcp.inverse() * b.pose)),
-                    _ => None,
+                let mut carried: Vec<(ObjectIndex, Isometry3<f64>)> = match (self.held, pushing) {
+                    (Some(h), _) => std::iter::once(h)
+                        .chain(self.riders.iter().copied())
+                        .collect(),
+                    (None, Some(m)) => self
+                        .world
+                        .body(m)
+                        .map(|b| (m, self.tcp.inverse() * b.pose))
+                        .into_iter()
+                        .collect(),
+                    _ => Vec::new(),
                 };
                 for pose in step.poses() {
                     let to = self.base_inv * pose.to_isometry();
                     for tcp in interpolate(&self.tcp, &to, self.options.step) {
                         self.tcp = tcp;
-                        if let Some((o, offset)) = carried {
+                        for &(o, offset) in &carried {
                             self.world.set_pose(o, tcp * offset);
                         }
                         self.record()?;
                     }
+                }
+                // Left tilted past 45° from its grasp, the held object spills what rode on it:
+                // that falls straight down onto what is below.
+                let tilted = self
+                    .grasped
+                    .is_some_and(|g| self.tcp.rotation.angle_to(&g) > 45f64.to_radians());
+                if tilted && !self.riders.is_empty() {
+                    for (o, _) in std::mem::take(&mut self.riders) {
+                        let settled = settle(&self.world, o, self.floor, self.options.tolerance)?;
+                        self.world.set_pose(o, settled);
+                    }
+                    carried.truncate(1);
+                    self.record()?;
                 }
                 if let Some(m) = pushing {
                     let settled = settle(&self.world, m, self.floor, self.options.tolerance)?;
@@ -476,6 +502,18 @@ impl<'a> Sim<'a> {
                     if self.touching(End::Hand, End::Object(o))? {
                         let pose = self.world.body(o).map_or(self.tcp, |b| b.pose);
                         self.held = Some((o, self.tcp.inverse() * pose));
+                        self.grasped = Some(self.tcp.rotation);
+                        // What rests on it (and on that) rides along.
+                        self.riders.clear();
+                        let mut stack = vec![o];
+                        while let Some(x) = stack.pop() {
+                            for &y in scene.resting_on(x) {
+                                if let Some(b) = self.world.body(y) {
+                                    self.riders.push((y, self.tcp.inverse() * b.pose));
+                                    stack.push(y);
+                                }
+                            }
+                        }
                     } else {
                         problems.push(format!(
                             "grasp({role}): the hand does not touch `{}`",
@@ -487,10 +525,23 @@ impl<'a> Sim<'a> {
             }
             Step::Release { role } => {
                 self.held = None;
+                self.grasped = None;
                 if let Some(o) = object(role) {
+                    let before = self.world.body(o).map(|b| b.pose);
                     let settled = settle(&self.world, o, self.floor, self.options.tolerance)?;
                     self.world.set_pose(o, settled);
+                    // What still rides on it comes to rest with it.
+                    if let Some(before) = before {
+                        let shift = settled * before.inverse();
+                        for (y, _) in std::mem::take(&mut self.riders) {
+                            if let Some(b) = self.world.body(y) {
+                                let pose = shift * b.pose;
+                                self.world.set_pose(y, pose);
+                            }
+                        }
+                    }
                 }
+                self.riders.clear();
                 self.record()?;
             }
         }
