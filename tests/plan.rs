@@ -111,11 +111,11 @@ fn push_together_in_scene3() {
     assert_eq!(*transform, secc::ontology::Transform::PushTo);
 }
 
-/// Push down: off a 2 cm board the orange drops beside the hand, which still touches it when it
-/// lands, as the ontology's SEC says; off the 15 cm pedestal the apple falls away from the hand
-/// before it lands, and the replay says so.
+/// Push down: off a 2 cm board the orange lands while the hand still touches it; off the 15 cm
+/// pedestal the apple falls away from the hand before it lands. The ontology's SEC has the main
+/// leave, land and part from the hand as one change, which both replays give (in two steps).
 #[test]
-fn push_down_verifies_off_a_low_step_only() {
+fn push_down_verifies_off_a_low_step_and_a_tall_one() {
     let scene = example("scene3_shapes");
     let q = Query::main("orange").with_primary("board");
     let plan = plan_and_verify(&ONTOLOGY, &scene, &q, "push down");
@@ -132,8 +132,9 @@ fn push_down_verifies_off_a_low_step_only() {
     );
     let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("a plan");
     let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
-    assert_eq!(verification.agreement, Agreement::Differs);
-    // hand–main, main–primary, main–table: the hand lets go as the apple lands.
+    assert!(verification.passed(), "{}", verification.render());
+    // hand–main, main–primary, main–table: the apple leaves the pedestal, then lands as the hand
+    // lets go.
     use secc::ontology::Cell::{N, T};
     assert_eq!(
         verification.observed,
@@ -761,4 +762,52 @@ fn pour_and_drop_carry_the_load_and_verify() {
         let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("runs");
         assert!(verification.passed(), "{action}: {}", verification.render());
     }
+}
+
+/// Every action `afford` permits on every example scene with shapes, every object as main,
+/// either plans and verifies, or is refused for a reason the planner found in the geometry: a
+/// collision it names, nothing to reach or land on, no free spot, or nothing to set down on (the
+/// world). A plan that runs but does not give the action's SEC fails the test.
+#[test]
+fn every_permitted_action_on_the_example_scenes_plans_and_verifies_or_is_refused_for_a_reason() {
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    let (mut verified, mut refused) = (0, 0);
+    let mut failures = Vec::new();
+    for name in [
+        "scene1_shapes",
+        "scene2_shapes",
+        "scene3_shapes",
+        "two_cubes_shapes",
+        "boxed_in_shapes",
+        "pour_shapes",
+    ] {
+        let scene = example(name);
+        for report in engine.afford_all_mains(&scene).expect("valid") {
+            for v in report
+                .verdicts
+                .iter()
+                .filter(|v| v.kind() == VerdictKind::Permitted)
+            {
+                let what = format!("{name}: {}", v.reason());
+                match plan::plan(&scene, &ONTOLOGY, v, &PlanOptions::default()) {
+                    Ok(p) => match plan::verify(&scene, &ONTOLOGY, v.action(), &p) {
+                        Ok(check) if check.passed() => verified += 1,
+                        Ok(check) => failures.push(format!("{what}\n{}", check.render())),
+                        Err(e) => failures.push(format!("{what}: verification: {e}")),
+                    },
+                    Err(
+                        PlanError::Collision { .. }
+                        | PlanError::NoContact { .. }
+                        | PlanError::NoPlaceSpot { .. }
+                        | PlanError::NoSpotOnTop { .. }
+                        | PlanError::NoSupport { .. },
+                    ) => refused += 1,
+                    Err(e) => failures.push(format!("{what}: {e}")),
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+    eprintln!("{verified} verified, {refused} refused");
+    assert!(verified >= 150, "{verified} verified, {refused} refused");
 }

@@ -869,28 +869,28 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(17),
         ident: B("push_down"),
         name: B("push down"),
-        doc: B("Push the main off the primary, which it rests on, down onto the primary's support."),
+        doc: B("Push the main off the primary, which it rests on, down onto the primary's support. The main\nleaves the primary, lands and parts from the hand as one change: off a low step it lands\nwhile the hand still touches it, off a tall one it falls away from the hand first, and a SEC\nwith four keyframes fits only one of the two (the thesis's SEC is not published)."),
         category: B("without_main_support"),
         subcategory: B("secondary_supports_primary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 395 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 396 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 397 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 398 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 399 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T]), line: 400 },
             ]),
-            keyframes: 4,
+            keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 399 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 402 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 400 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 403 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 401 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 404 },
         ]),
         tool: None,
         primitives: B(&[
@@ -899,7 +899,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 391,
+        line: 394,
     },
     // rip_off
     Action {
@@ -912,22 +912,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 413 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 414 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 415 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 416 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 417 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 418 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 417 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 420 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 418 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 421 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 419 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 422 },
         ]),
         tool: None,
         primitives: B(&[
@@ -939,7 +939,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 409,
+        line: 412,
     },
     // break_off
     Action {
@@ -952,22 +952,22 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 430 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 431 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 432 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 433 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 434 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 435 },
             ]),
             keyframes: 5,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 434 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 437 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 435 },
+            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 438 },
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 436 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 439 },
         ]),
         tool: None,
         primitives: B(&[
@@ -979,7 +979,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 426,
+        line: 429,
     },
     // uncover_pick_place
     Action {
@@ -992,23 +992,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 447 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 448 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 449 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 450 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 451 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 452 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 451 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 454 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 452 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 455 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 453 },
+            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 456 },
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 454 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 457 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1020,7 +1020,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 443,
+        line: 446,
     },
     // uncover_push
     Action {
@@ -1033,23 +1033,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 465 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 466 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 467 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 468 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 469 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 470 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 469 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 472 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 470 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 473 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 471 },
+            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 474 },
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 472 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 475 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1058,7 +1058,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 461,
+        line: 464,
     },
     // put_on_top
     Action {
@@ -1071,24 +1071,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 481 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 482 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 483 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 484 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 485 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 486 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 485 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 485 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 488 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 488 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 486 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 487 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 489 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 490 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 488 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 491 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1100,7 +1100,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 477,
+        line: 480,
     },
     // push_on_top
     Action {
@@ -1113,23 +1113,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 498 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 499 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 501 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 502 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 501 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 501 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 504 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 504 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 502 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 503 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 505 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 506 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 504 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 507 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1138,7 +1138,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 494,
+        line: 497,
     },
     // put_over
     Action {
@@ -1151,25 +1151,25 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 514 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 515 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 516 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 517 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 518 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 519 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 518 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 518 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 521 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 521 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 519 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 520 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 522 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 523 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 521 },
+            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 524 },
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 522 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 525 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1181,7 +1181,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 510,
+        line: 513,
     },
     // push_over
     Action {
@@ -1194,24 +1194,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 532 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 533 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 535 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 536 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 535 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 535 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 538 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 538 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 536 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 537 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 539 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 540 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 538 },
+            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 541 },
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 539 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 542 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1220,7 +1220,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 528,
+        line: 531,
     },
     // grasp
     Action {
@@ -1233,20 +1233,20 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 548 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 549 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 551 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 552 },
             ]),
             keyframes: 3,
         },
         require: B(&[
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 551 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 554 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 552 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 555 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1256,7 +1256,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 544,
+        line: 547,
     },
     // push_apart
     Action {
@@ -1269,24 +1269,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 561 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 562 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 563 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 564 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 565 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 566 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 565 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 565 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 568 },
+            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 568 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 566 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 567 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 569 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 570 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 568 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 571 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1295,7 +1295,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 557,
+        line: 560,
     },
     // push_together
     Action {
@@ -1308,23 +1308,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 578 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 579 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 580 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 581 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 582 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 583 },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 582 },
+            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 585 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 583 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 584 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 586 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 587 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 585 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 588 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1333,7 +1333,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 574,
+        line: 577,
     },
     // pick_and_place
     Action {
@@ -1346,24 +1346,24 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 599 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 600 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 601 },
-                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 602 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 602 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 603 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 604 },
+                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 605 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 604 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 607 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 605 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 606 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 608 },
+            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 609 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 607 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 610 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1375,7 +1375,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 595,
+        line: 598,
     },
     // push_from_a_to_b
     Action {
@@ -1388,23 +1388,23 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 620 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 621 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 622 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 623 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 623 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 624 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 625 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 626 },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 625 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 628 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 626 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 629 },
         ]),
         needs: B(&[
         ]),
         forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 627 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 630 },
         ]),
         tool: None,
         primitives: B(&[
@@ -1413,7 +1413,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 616,
+        line: 619,
     },
     // pour
     Action {
@@ -1426,25 +1426,25 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_LOAD, ROLE_CONTAINER, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 639 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 640 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 641 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 642 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 643 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 642 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 643 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 644 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 645 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 646 },
             ]),
             keyframes: 7,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 645 },
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 645 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 648 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 648 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 647 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 650 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 648 },
-            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 648 },
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 648 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 651 },
+            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 651 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 651 },
         ]),
         forbids: B(&[
         ]),
@@ -1460,7 +1460,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 635,
+        line: 638,
     },
     // drop
     Action {
@@ -1473,21 +1473,21 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 660 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 661 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 662 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 663 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 664 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 665 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 664 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 667 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 666 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 669 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 667 },
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 667 },
+            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 670 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 670 },
         ]),
         forbids: B(&[
         ]),
@@ -1502,7 +1502,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 656,
+        line: 659,
     },
     // pipetting
     Action {
@@ -1515,21 +1515,21 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 678 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 679 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 680 },
+                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 681 },
+                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 682 },
+                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 683 },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 682 },
+            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 685 },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 683 },
+            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 686 },
         ]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 684 },
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 684 },
+            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 687 },
+            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 687 },
         ]),
         forbids: B(&[
         ]),
@@ -1544,7 +1544,7 @@ pub static ACTIONS: &[Action] = &[
             Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
             Primitive::Home,
         ]),
-        line: 674,
+        line: 677,
     },
 ];
 

@@ -102,10 +102,26 @@ pub fn plan_binding(
     // A direction that collides, or reaches nothing, makes way for the next; the error told is
     // the first direction's (the preferred one).
     let mut first_error = None;
+    // A plan whose replay does not give the action's SEC (a push that drove the main off the
+    // table rather than down onto it) also makes way for the next direction; if no direction
+    // gives one that does, the first plan is returned, and verification will say what differs.
+    let mut unverified = None;
+    let replay = super::VerifyOptions {
+        tolerance: scene.tolerance(),
+        ..super::VerifyOptions::default()
+    };
     for dir in &candidates {
         let mut attempt = Attempt::new(world.clone(), &roles, action, main, options);
         match attempt.run(mode, dir) {
-            Ok(steps) => return Ok(finish(&roles, action, options, steps)),
+            Ok(steps) => {
+                let plan = finish(&roles, action, options, steps);
+                match super::verify_in(world, scene, ontology, action, &plan, &replay) {
+                    Ok(v) if v.passed() => return Ok(plan),
+                    _ => {
+                        unverified.get_or_insert(plan);
+                    }
+                }
+            }
             Err(
                 e @ (PlanError::Collision { .. }
                 | PlanError::NoContact { .. }
@@ -116,6 +132,9 @@ pub fn plan_binding(
             }
             Err(e) => return Err(e),
         }
+    }
+    if let Some(plan) = unverified {
+        return Ok(plan);
     }
     Err(match first_error {
         Some(PlanError::Collision {
