@@ -167,7 +167,8 @@ fn a_plan_that_stops_short_fails_verification() {
     let Step::Move { poses, .. } = &mut plan.steps[0] else {
         panic!("step 1 is the approach");
     };
-    poses[1] = poses[0];
+    let n = poses.len();
+    poses[n - 1] = poses[n - 2];
     let action = ONTOLOGY.action_named("pick and place").expect("shipped");
     let verification = plan::verify(&scene, &ONTOLOGY, action, &plan).expect("replays");
     assert!(!verification.passed());
@@ -798,6 +799,8 @@ fn every_permitted_action_on_the_example_scenes_plans_and_verifies_or_is_refused
                     Err(
                         PlanError::Collision { .. }
                         | PlanError::NoContact { .. }
+                        | PlanError::TooLowToPush { .. }
+                        | PlanError::NoRoomToPush { .. }
                         | PlanError::NoPlaceSpot { .. }
                         | PlanError::NoSpotOnTop { .. }
                         | PlanError::NoSupport { .. },
@@ -810,4 +813,85 @@ fn every_permitted_action_on_the_example_scenes_plans_and_verifies_or_is_refused
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
     eprintln!("{verified} verified, {refused} refused");
     assert!(verified >= 150, "{verified} verified, {refused} refused");
+}
+
+/// A cube on a table with a tall pole between it and home (issue 10, items 1 and 2).
+const POLE_SCENE: &str = r#"{"name": "pole", "objects": [
+  {"id": "table", "shape": {"box": [0.3, 0.3, 0.02]}, "pose": {"position": [0, 0, 0.73]}},
+  {"id": "cube", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [0.25, 0, 0.78]}},
+  {"id": "pole", "shape": {"cylinder": {"radius": 0.02, "half_height": 0.25}},
+   "pose": {"position": [0.12, 0, 1.0]}}
+]}"#;
+
+#[test]
+fn the_move_from_home_goes_over_a_pole_and_a_straight_one_hits_it() {
+    let scene = Scene::from_json_str(POLE_SCENE, "pole.json").expect("a scene");
+    let v = permitted(&scene, &Query::main("cube"), "punch");
+    let mut plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(verification.passed(), "{}", verification.render());
+    // The plan starts where it ends: the replay begins at the last home pose.
+    let Step::Move { poses, .. } = &mut plan.steps[0] else {
+        panic!("step 1 is the approach");
+    };
+    // Over the pole's top (1.25 m) before coming down to the cube.
+    assert!(poses.len() > 2, "no via poses: {poses:?}");
+    assert!(poses[0].pos[2] > 1.25 + 0.06, "{poses:?}");
+    // Without the via poses the straight line from home runs through the pole.
+    let n = poses.len();
+    poses.drain(..n - 2);
+    let verification = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(!verification.passed());
+    assert_eq!(
+        verification.problems,
+        ["move(main, approach): the hand runs into `pole`, which the action has no role for"],
+        "{}",
+        verification.render()
+    );
+}
+
+/// A knife lying on a table, `height` metres tall.
+fn flat_knife(height: f64) -> Scene {
+    let json = format!(
+        r#"{{"name": "knife", "objects": [
+  {{"id": "table", "shape": {{"box": [0.3, 0.3, 0.02]}}, "pose": {{"position": [0, 0, 0.73]}}}},
+  {{"id": "knife", "shape": {{"box": [0.1, 0.015, {}]}}, "pose": {{"position": [0, 0, {}]}}}}
+]}}"#,
+        height / 2.0,
+        0.75 + height / 2.0
+    );
+    Scene::from_json_str(&json, "knife.json").expect("a scene")
+}
+
+#[test]
+fn a_push_that_would_graze_a_flat_knife_is_refused_and_fails_verification() {
+    // The hand pushes with its lower face 1 cm over the table (above the scene's touching
+    // tolerance), which is the top of a 1 cm knife.
+    let thin = flat_knife(0.01);
+    let v = permitted(&thin, &Query::main("knife"), "push");
+    match plan::plan(&thin, &ONTOLOGY, &v, &PlanOptions::default()) {
+        Err(e @ PlanError::TooLowToPush { .. }) => {
+            assert!(e.to_string().contains("it would graze the top"), "{e}");
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    // A plan made for a 16 mm knife meets its side with 6 mm of the face ...
+    let thick = flat_knife(0.016);
+    let v = permitted(&thick, &Query::main("knife"), "push");
+    let plan = plan::plan(&thick, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let verification = plan::verify(&thick, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(verification.passed(), "{}", verification.render());
+    // ... and replayed on the 1 cm knife only grazes it: the knife does not move.
+    let v = permitted(&thin, &Query::main("knife"), "push");
+    let verification = plan::verify(&thin, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(!verification.passed(), "{}", verification.render());
+    assert_eq!(
+        verification.problems,
+        [
+            "move(main, push): the hand only grazes `knife`: its face is not against a side, \
+             so the motion does not push it"
+        ],
+        "{}",
+        verification.render()
+    );
 }

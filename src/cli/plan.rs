@@ -223,7 +223,8 @@ pub fn run(args: &Args) -> Exit {
         }
     }
     if args.verify {
-        match secc::plan::verify(&scene, &ontology, verdict.action(), &plan) {
+        let replay = secc::plan::VerifyOptions::for_plan(&scene, &options);
+        match secc::plan::verify_with(&scene, &ontology, verdict.action(), &plan, &replay) {
             Ok(v) => {
                 eprint!("{}", v.render());
                 if !v.passed() {

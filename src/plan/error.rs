@@ -121,6 +121,70 @@ pub enum PlanError {
         target: String,
     },
 
+    /// The object is too low for the hand's face: pushing it at the height that keeps the hand
+    /// off the support would only graze its top.
+    #[error(
+        "step {step} `{primitive}`: `{object}` stands {height_mm:.1} mm above `{support}`, and \
+         the hand pushes with its lower face {clearance_mm:.1} mm above it: it would graze the top"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::too_low_to_push),
+            help(
+                "the face must cover at least {bite_mm:.1} mm of the side; lower the push \
+                 clearance (it stays above the scene's touching tolerance) or choose an action \
+                 that grasps `{object}`"
+            )
+        )
+    )]
+    TooLowToPush {
+        /// Index of the primitive (1-based).
+        step: usize,
+        /// The primitive.
+        primitive: String,
+        /// The pushed object.
+        object: String,
+        /// What it stands on.
+        support: String,
+        /// Its height over the support's top, mm.
+        height_mm: f64,
+        /// The hand's lower face over the support's top, mm.
+        clearance_mm: f64,
+        /// The least height of side the face must cover, mm.
+        bite_mm: f64,
+    },
+
+    /// A push that keeps the object on its support has no room to move it.
+    #[error(
+        "step {step} `{primitive}`: `{object}` can move only {room_mm:.1} mm this way before it \
+         would leave `{support}`"
+    )]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::plan::no_room_to_push),
+            help(
+                "a push must move `{object}` at least {needed_mm:.0} mm; give it room on \
+                 `{support}`, or choose an action that takes it off"
+            )
+        )
+    )]
+    NoRoomToPush {
+        /// Index of the primitive (1-based).
+        step: usize,
+        /// The primitive.
+        primitive: String,
+        /// The pushed object.
+        object: String,
+        /// What it must stay on.
+        support: String,
+        /// How far it could move, mm.
+        room_mm: f64,
+        /// The least push, mm.
+        needed_mm: f64,
+    },
+
     /// No spot beside an object on its support is free for the held object.
     #[error("no free spot for `{object}` beside `{beside}` on `{support}`")]
     #[cfg_attr(

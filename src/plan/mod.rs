@@ -142,12 +142,31 @@ pub fn plan(
 
 /// Replays a plan on a shaped scene's geometry and compares the SEC it makes with the action's:
 /// objects touch within the scene's own tolerance (the one its touch graph was derived with),
-/// sampled every centimetre.
+/// sampled every centimetre, and the hand may not go more than 1 mm into an object the action
+/// has no role for (the default [`PlanOptions::penetration`]; see [`verify_with`]).
 pub fn verify(
     scene: &Scene,
     ontology: &Ontology,
     action: &crate::ontology::Action,
     plan: &Plan,
+) -> Result<Verification, PlanError> {
+    verify_with(
+        scene,
+        ontology,
+        action,
+        plan,
+        &VerifyOptions::for_plan(scene, &PlanOptions::default()),
+    )
+}
+
+/// [`verify`] with the replay's settings, e.g. [`VerifyOptions::for_plan`] for a plan made
+/// with other [`PlanOptions`].
+pub fn verify_with(
+    scene: &Scene,
+    ontology: &Ontology,
+    action: &crate::ontology::Action,
+    plan: &Plan,
+    options: &VerifyOptions,
 ) -> Result<Verification, PlanError> {
     verify_in(
         &World::from_scene(scene),
@@ -155,9 +174,6 @@ pub fn verify(
         ontology,
         action,
         plan,
-        &VerifyOptions {
-            tolerance: scene.tolerance(),
-            ..VerifyOptions::default()
-        },
+        options,
     )
 }

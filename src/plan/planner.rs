@@ -9,7 +9,7 @@ use super::PlanError;
 use super::free::{DirectionSource, approach_candidates, compass, push_candidates};
 use super::model::{Bound, Plan, PlanOptions, Pose, Step};
 use super::world::{
-    Hand, Placed, World, aabb, cast, centre, extent, interpolate, penetration, settle,
+    Hand, PUSH_BITE, Placed, World, aabb, cast, centre, extent, interpolate, penetration, settle,
 };
 use crate::afford::Binding;
 use crate::ontology::{Action, Cell, Ontology, Primitive, RoleRef, Transform};
@@ -106,10 +106,7 @@ pub fn plan_binding(
     // table rather than down onto it) also makes way for the next direction; if no direction
     // gives one that does, the first plan is returned, and verification will say what differs.
     let mut unverified = None;
-    let replay = super::VerifyOptions {
-        tolerance: scene.tolerance(),
-        ..super::VerifyOptions::default()
-    };
+    let replay = super::VerifyOptions::for_plan(scene, options);
     for dir in &candidates {
         let mut attempt = Attempt::new(world.clone(), &roles, action, main, options);
         match attempt.run(mode, dir) {
@@ -125,6 +122,8 @@ pub fn plan_binding(
             Err(
                 e @ (PlanError::Collision { .. }
                 | PlanError::NoContact { .. }
+                | PlanError::TooLowToPush { .. }
+                | PlanError::NoRoomToPush { .. }
                 | PlanError::NoPlaceSpot { .. }
                 | PlanError::NoSpotOnTop { .. }),
             ) => {
@@ -257,6 +256,30 @@ fn nonempty(
     Ok((mode, dirs))
 }
 
+/// The shortest push (metres) that counts as moving an object: less is a touch.
+const PUSH_MIN: f64 = 0.01;
+
+/// Tool down, 0.3 m above the highest object, over the middle of the scene.
+fn default_home(world: &World) -> Isometry3<f64> {
+    let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut hi = -lo;
+    for b in world.objects().filter_map(|o| world.body(o)) {
+        let (a, b) = aabb(&b.shape, &b.pose);
+        lo = lo.inf(&a);
+        hi = hi.sup(&b);
+    }
+    let mid = if lo.x.is_finite() {
+        nalgebra::center(&lo, &hi)
+    } else {
+        Point3::origin()
+    };
+    let top = if hi.z.is_finite() { hi.z } else { 0.0 };
+    Isometry3::from_parts(
+        Translation3::new(mid.x, mid.y, top + 0.3),
+        tool_frame(&-Vector3::z_axis()),
+    )
+}
+
 /// The plan's header and steps in the base frame.
 fn finish(roles: &Roles, action: &Action, options: &PlanOptions, steps: Vec<SceneStep>) -> Plan {
     let mut binding: Vec<Bound> = roles
@@ -351,6 +374,8 @@ struct Attempt<'a> {
     grasped: Option<UnitQuaternion<f64>>,
     /// The orientation before `tilt`, for `untilt`.
     upright: Option<UnitQuaternion<f64>>,
+    /// Where the plan starts and ends (fixed before anything moves).
+    home: Isometry3<f64>,
     floor: f64,
 }
 
@@ -375,7 +400,9 @@ impl<'a> Attempt<'a> {
         options: &'a PlanOptions,
     ) -> Attempt<'a> {
         let floor = world.floor();
+        let home = options.home.unwrap_or_else(|| default_home(&world));
         Attempt {
+            home,
             world,
             roles,
             action,
@@ -474,6 +501,13 @@ impl<'a> Attempt<'a> {
             })
     }
 
+    /// What `o` rests on, for messages.
+    fn support_name(&self, o: ObjectIndex) -> String {
+        self.support(o)
+            .map_or("the floor", |s| self.world.id(s))
+            .to_string()
+    }
+
     fn placed(&self, o: ObjectIndex) -> Option<Placed<'_>> {
         self.world.body(o).map(|b| Placed {
             shape: b.shape.as_ref(),
@@ -487,6 +521,8 @@ impl<'a> Attempt<'a> {
     }
 
     fn run(&mut self, mode: Mode, dir: &Unit<Vector3<f64>>) -> Result<Vec<SceneStep>, PlanError> {
+        // The robot starts at home, so the first move is swept from there.
+        self.tcp = Some(self.home);
         let mut steps = Vec::new();
         let primitives = self.action.primitives.clone();
         for (i, p) in primitives.iter().enumerate() {
@@ -552,7 +588,7 @@ impl<'a> Attempt<'a> {
                 })
             }
             Primitive::Home => {
-                let home = self.options.home.unwrap_or_else(|| self.default_home());
+                let home = self.home;
                 let ignore = Ignore {
                     hand: vec![self.main],
                     carried: Vec::new(),
@@ -614,29 +650,43 @@ impl<'a> Attempt<'a> {
         }
     }
 
-    /// Tool down, 0.3 m above the highest object, over the middle of the scene.
-    fn default_home(&self) -> Isometry3<f64> {
-        let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
-        let mut hi = -lo;
-        for o in self.world.objects() {
-            let (a, b) = self.bounds(o);
-            lo = lo.inf(&a);
-            hi = hi.sup(&b);
-        }
-        let mid = if lo.x.is_finite() {
-            nalgebra::center(&lo, &hi)
-        } else {
-            Point3::origin()
+    /// The via poses from `from` to `to` over everything: straight up to the clearance height
+    /// (the highest object plus `clearance`, plus how far the hand and what it carries reach
+    /// below the TCP in either orientation), across to above `to` turning on the way, then
+    /// straight down to it. Empty when `to` is already at that height; the up leg is left out
+    /// when `from` is.
+    fn transit(&self, from: &Isometry3<f64>, to: &Isometry3<f64>) -> Vec<Isometry3<f64>> {
+        let carried = self.carried();
+        let except: Vec<ObjectIndex> = carried.iter().map(|c| c.0).collect();
+        let reach = |tcp: &Isometry3<f64>| {
+            let lowest = carried
+                .iter()
+                .filter_map(|&(o, offset)| {
+                    self.world
+                        .body(o)
+                        .map(|b| aabb(&b.shape, &(tcp * offset)).0.z)
+                })
+                .fold(aabb(&self.hand.shape, &self.hand.pose(tcp)).0.z, f64::min);
+            tcp.translation.z - lowest
         };
-        let top = if hi.z.is_finite() { hi.z } else { 0.0 };
-        Isometry3::from_parts(
-            Translation3::new(mid.x, mid.y, top + 0.3),
-            tool_frame(&-Vector3::z_axis()),
-        )
+        let clear = self.world.top(&except) + self.options.clearance + reach(from).max(reach(to));
+        if to.translation.z >= clear {
+            return Vec::new();
+        }
+        let mut poses = Vec::new();
+        if from.translation.z < clear {
+            poses.push(Translation3::new(0.0, 0.0, clear - from.translation.z) * from);
+        }
+        let height = from.translation.z.max(clear);
+        poses.push(Isometry3::from_parts(
+            Translation3::new(to.translation.x, to.translation.y, height),
+            to.rotation,
+        ));
+        poses
     }
 
     fn current(&self) -> Isometry3<f64> {
-        self.tcp.unwrap_or_else(|| self.default_home())
+        self.tcp.unwrap_or(self.home)
     }
 
     /// The tool's z axis at the current pose.
@@ -670,7 +720,9 @@ impl<'a> Attempt<'a> {
                 let contact = self.contact(index, describe, target, next, mode, dir)?;
                 let back = contact.rotation * Vector3::z();
                 let pre = Translation3::from(-back * o.approach_distance) * contact;
-                Ok((vec![pre, contact], hand_main(&[]), false))
+                let mut poses = self.transit(&tcp, &pre);
+                poses.extend([pre, contact]);
+                Ok((poses, hand_main(&[]), false))
             }
             Transform::Lift => {
                 let lifted: Vec<ObjectIndex> = self.held.iter().map(|h| h.0).collect();
@@ -744,7 +796,20 @@ impl<'a> Attempt<'a> {
                             target: self.world.id(target).to_string(),
                         })?
                     }
-                    _ => self.push_length(&u),
+                    _ => {
+                        let room = self.push_length(&u);
+                        if room < PUSH_MIN {
+                            return Err(PlanError::NoRoomToPush {
+                                step: index,
+                                primitive: describe.to_string(),
+                                object: self.world.id(main).to_string(),
+                                support: self.support_name(main),
+                                room_mm: room * 1000.0,
+                                needed_mm: PUSH_MIN * 1000.0,
+                            });
+                        }
+                        room
+                    }
                 };
                 Ok((vec![along(u.into_inner() * distance)], hand_main(&[]), true))
             }
@@ -869,11 +934,7 @@ impl<'a> Attempt<'a> {
                 hand_main(&[]),
                 false,
             )),
-            Transform::Home => Ok((
-                vec![self.options.home.unwrap_or_else(|| self.default_home())],
-                hand_main(&[]),
-                false,
-            )),
+            Transform::Home => Ok((vec![self.home], hand_main(&[]), false)),
         }
     }
 
@@ -953,8 +1014,20 @@ impl<'a> Attempt<'a> {
                 let support_top = self
                     .support(target)
                     .map_or(self.floor, |s| self.bounds(s).1.z);
-                let z =
-                    c.z.max(support_top + self.options.hand.x + self.options.push_clearance);
+                let face = support_top + self.options.push_clearance;
+                let top = self.bounds(target).1.z;
+                if top - face < PUSH_BITE {
+                    return Err(PlanError::TooLowToPush {
+                        step: index,
+                        primitive: describe.to_string(),
+                        object: self.world.id(target).to_string(),
+                        support: self.support_name(target),
+                        height_mm: (top - support_top) * 1000.0,
+                        clearance_mm: self.options.push_clearance * 1000.0,
+                        bite_mm: PUSH_BITE * 1000.0,
+                    });
+                }
+                let z = c.z.max(face + self.options.hand.x);
                 self.slide_to(
                     index,
                     describe,

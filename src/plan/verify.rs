@@ -4,11 +4,13 @@
 
 use std::fmt::Write as _;
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Translation3, Unit};
 
 use super::PlanError;
 use super::model::{Plan, Step};
-use super::world::{Hand, Placed, World, aabb, distance, interpolate, settle};
+use super::world::{
+    Hand, PUSH_BITE, Placed, World, aabb, distance, interpolate, penetration, settle,
+};
 use crate::ontology::{Action, Cell, Ontology, RoleRef, Transform};
 use crate::scene::{ObjectIndex, Scene};
 
@@ -19,6 +21,11 @@ pub struct VerifyOptions {
     pub tolerance: f64,
     /// Longest straight step between two samples, metres (default 0.01).
     pub step: f64,
+    /// Depth, metres, past which the hand or what it moves hits an object the action has no
+    /// role for (default 0.001, the planner's [`PlanOptions::penetration`](super::PlanOptions)).
+    /// Coming within `tolerance` of such an object is not a hit: a lifted apple may pass a jar
+    /// 5 mm away.
+    pub penetration: f64,
 }
 
 impl Default for VerifyOptions {
@@ -26,6 +33,20 @@ impl Default for VerifyOptions {
         VerifyOptions {
             tolerance: 0.002,
             step: 0.01,
+            penetration: 0.001,
+        }
+    }
+}
+
+impl VerifyOptions {
+    /// The replay of a plan made with `options` on `scene`: objects touch within the scene's
+    /// tolerance (the one its touch graph was derived with), and the hand may go as deep into
+    /// an object as the planner allowed.
+    pub fn for_plan(scene: &Scene, options: &super::PlanOptions) -> VerifyOptions {
+        VerifyOptions {
+            tolerance: scene.tolerance(),
+            penetration: options.penetration,
+            ..VerifyOptions::default()
         }
     }
 }
@@ -233,6 +254,11 @@ pub fn verify_in(
         }
     }
     let mut sim = Sim::new(world.clone(), plan, options, &ends)?;
+    sim.bound = plan
+        .binding
+        .iter()
+        .filter_map(|b| scene.index(&b.object))
+        .collect();
     let mut problems = Vec::new();
     sim.record()?;
     for step in &plan.steps {
@@ -338,6 +364,11 @@ struct Sim<'a> {
     riders: Vec<(ObjectIndex, Isometry3<f64>)>,
     /// The TCP orientation at the grasp.
     grasped: Option<nalgebra::UnitQuaternion<f64>>,
+    /// The objects the plan's binding names (roles and supports): contacts with them are the
+    /// SEC's business; contacts of the hand or of what it moves with any other are problems.
+    bound: Vec<ObjectIndex>,
+    /// Unexpected contacts found so far, (mover, object), each reported once.
+    bumped: Vec<(Option<ObjectIndex>, ObjectIndex)>,
     ends: &'a [(End, End)],
     options: &'a VerifyOptions,
     floor: f64,
@@ -372,6 +403,8 @@ impl<'a> Sim<'a> {
             held: None,
             riders: Vec::new(),
             grasped: None,
+            bound: Vec::new(),
+            bumped: Vec::new(),
             ends,
             options,
             floor,
@@ -416,6 +449,77 @@ impl<'a> Sim<'a> {
         }
     }
 
+    /// Whether the hand, moving towards the step's first pose, meets `o` with its face against a
+    /// side: advanced a little further with `o` held still it goes into it, where a hand sliding
+    /// over `o`'s top (a push grazing a flat knife) does not.
+    fn face_against(&self, step: &Step, o: ObjectIndex) -> Result<bool, PlanError> {
+        let Some(first) = step.poses().first() else {
+            return Ok(false);
+        };
+        let d =
+            (self.base_inv * first.to_isometry()).translation.vector - self.tcp.translation.vector;
+        let Some(d) = Unit::try_new(d, 1e-9) else {
+            // A push that does not move: nothing to graze; the SEC says whether it is enough.
+            return Ok(true);
+        };
+        let advance = self.options.tolerance + PUSH_BITE;
+        let ahead = Translation3::from(d.into_inner() * advance) * self.tcp;
+        let hand = Placed {
+            shape: self.hand.shape.as_ref(),
+            pose: self.hand.pose(&ahead),
+            name: "hand",
+        };
+        match self.placed(End::Object(o)) {
+            Some(b) => Ok(penetration(&hand, &b)? >= PUSH_BITE / 2.0),
+            None => Ok(false),
+        }
+    }
+
+    /// Whether `end` is deeper than the allowed penetration in object `o`.
+    fn hits(&self, end: End, o: ObjectIndex) -> Result<bool, PlanError> {
+        match (self.placed(end), self.placed(End::Object(o))) {
+            (Some(a), Some(b)) => Ok(penetration(&a, &b)? > self.options.penetration),
+            _ => Ok(false),
+        }
+    }
+
+    /// Reports the hand, or an object it moves, touching an object the action has no role for
+    /// (a pole between home and the main, a cup beside the path), once per pair.
+    fn bumps(
+        &mut self,
+        step: &Step,
+        carried: &[(ObjectIndex, Isometry3<f64>)],
+        scene: &Scene,
+        problems: &mut Vec<String>,
+    ) -> Result<(), PlanError> {
+        let movers: Vec<(Option<ObjectIndex>, End)> = std::iter::once((None, End::Hand))
+            .chain(carried.iter().map(|&(o, _)| (Some(o), End::Object(o))))
+            .collect();
+        let others: Vec<ObjectIndex> = self
+            .world
+            .objects()
+            .filter(|o| !self.bound.contains(o) && !carried.iter().any(|c| c.0 == *o))
+            .collect();
+        for (who, end) in movers {
+            for &o in &others {
+                if self.bumped.contains(&(who, o)) || !self.hits(end, o)? {
+                    continue;
+                }
+                self.bumped.push((who, o));
+                let mover = match who {
+                    None => "the hand".to_string(),
+                    Some(m) => format!("`{}`, which the hand moves,", scene.id(m)),
+                };
+                problems.push(format!(
+                    "{}: {mover} runs into `{}`, which the action has no role for",
+                    step.describe(),
+                    scene.id(o)
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn record(&mut self) -> Result<(), PlanError> {
         let column = self
             .ends
@@ -452,7 +556,19 @@ impl<'a> Sim<'a> {
                 );
                 let pushing = match object("main") {
                     Some(m) if push && self.held.is_none() => {
-                        self.touching(End::Hand, End::Object(m))?.then_some(m)
+                        if !self.touching(End::Hand, End::Object(m))? {
+                            None
+                        } else if self.face_against(step, m)? {
+                            Some(m)
+                        } else {
+                            problems.push(format!(
+                                "{}: the hand only grazes `{}`: its face is not against a side, \
+                                 so the motion does not push it",
+                                step.describe(),
+                                scene.id(m)
+                            ));
+                            None
+                        }
                     }
                     _ => None,
                 };
@@ -468,6 +584,9 @@ impl<'a> Sim<'a> {
                         .collect(),
                     _ => Vec::new(),
                 };
+                // Contacts there before the motion (a main beside a neighbour) are not bumps.
+                let mut quiet = Vec::new();
+                self.bumps(step, &carried, scene, &mut quiet)?;
                 for pose in step.poses() {
                     let to = self.base_inv * pose.to_isometry();
                     for tcp in interpolate(&self.tcp, &to, self.options.step) {
@@ -475,6 +594,7 @@ impl<'a> Sim<'a> {
                         for &(o, offset) in &carried {
                             self.world.set_pose(o, tcp * offset);
                         }
+                        self.bumps(step, &carried, scene, problems)?;
                         self.record()?;
                     }
                 }

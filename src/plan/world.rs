@@ -208,6 +208,10 @@ fn unsupported(a: &Placed, b: &Placed) -> PlanError {
     }
 }
 
+/// How much of a pushed object's side the hand's face must cover (metres): less is a graze of
+/// its top edge, which moves nothing. The planner refuses such a push and verification fails it.
+pub const PUSH_BITE: f64 = 0.005;
+
 /// How deep two shapes overlap (0 when apart or just touching).
 pub fn penetration(a: &Placed, b: &Placed) -> Result<f64, PlanError> {
     let contact = query::contact(&f32_iso(&a.pose), a.shape, &f32_iso(&b.pose), b.shape, 0.0)
