@@ -624,11 +624,11 @@ fn plan_from_a_cloud_to_krl_verified() {
         "{err}"
     );
     let program = std::fs::read_to_string(&src).expect("the .src was written");
-    assert!(program.starts_with("DEF put_apple( )"), "{program}");
+    assert!(program.contains("\nDEF put_apple( )\n"), "{program}");
     assert!(program.contains("$OUT[1] = TRUE") && program.trim_end().ends_with("END"));
     let data = std::fs::read_to_string(dir.join("put_apple.dat")).expect("the .dat was written");
     assert!(
-        data.starts_with("DEFDAT put_apple PUBLIC") && data.trim_end().ends_with("ENDDAT"),
+        data.contains("\nDEFDAT put_apple\n") && data.trim_end().ends_with("ENDDAT"),
         "{data}"
     );
     let _ = std::fs::remove_dir_all(&dir);

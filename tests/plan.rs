@@ -340,6 +340,7 @@ fn e6pos(line: &str) -> (usize, [f64; 6]) {
     let rest = line.strip_prefix("DECL E6POS P").expect("an E6POS line");
     let (n, rest) = rest.split_once(" = {").expect("` = {`");
     let body = rest.strip_suffix('}').expect("a closing brace");
+    // X Y Z A B C come first; S, T and the external axes follow.
     let mut v = [0.0; 6];
     for (i, (part, name)) in body
         .split(", ")
@@ -363,43 +364,81 @@ fn krl_structure_and_angles() {
     let krl = plan.to_krl(&options).expect("a KRL program");
     assert_eq!(krl.name, "secc_pick_and_place");
     let src: Vec<&str> = krl.src.lines().collect();
-    assert_eq!(src.first(), Some(&"DEF secc_pick_and_place( )"));
+    assert_eq!(&src[..3], ["&ACCESS RVP", "&REL 1", "DEF secc_pick_and_place( )"]);
     assert_eq!(src.last(), Some(&"END"));
-    assert!(src.contains(&"$VEL.CP = 0.25"));
+    // The INI fold initialises the motion system before anything moves, and secc's settings
+    // come after it (BAS(#INITMOV) resets them).
+    let at = |text: &str| {
+        src.iter()
+            .position(|l| l.trim() == text)
+            .unwrap_or_else(|| panic!("no `{text}` in\n{}", krl.src))
+    };
+    let first_motion = src
+        .iter()
+        .position(|l| l.starts_with("PTP ") || l.starts_with("LIN "))
+        .expect("motions");
+    assert!(at(";FOLD INI") < at("BAS(#INITMOV, 0)"));
+    assert!(at("BAS(#INITMOV, 0)") < at("BAS(#TOOL, 1)"));
+    for set in [
+        "BAS(#TOOL, 1)",
+        "$BASE = $NULLFRAME",
+        "$VEL.CP = 0.25",
+        "$VEL_AXIS[1] = 20",
+        "$ACC_AXIS[6] = 20",
+        "$VEL_EXTAX[1] = 20",
+        "$ACC.CP = 1",
+        "$VEL.ORI1 = 100",
+        "$APO.CDIS = 10",
+    ] {
+        assert!(at(set) < first_motion, "{set}");
+    }
+    assert!(at(";ENDFOLD (INI)") < first_motion);
+    // HOME first and last; then the plan's start pose point-to-point; LIN for the rest.
     let motions: Vec<&str> = src
         .iter()
         .copied()
         .filter(|l| l.starts_with("PTP ") || l.starts_with("LIN "))
         .collect();
     let poses: Vec<_> = plan.poses().collect();
-    assert_eq!(motions.len(), poses.len());
-    assert_eq!(motions[0], "PTP P1");
-    for (i, m) in motions.iter().enumerate().skip(1) {
-        assert_eq!(*m, format!("LIN P{}", i + 1));
+    assert_eq!(motions.len(), poses.len() + 3);
+    assert_eq!(motions[..2], ["PTP XHOME", "PTP P1"]);
+    assert_eq!(motions.last(), Some(&"PTP XHOME"));
+    // Blending only past the via poses (free space, the planner's clearance above everything).
+    let vias: Vec<bool> = plan.steps.iter().flat_map(|s| s.via()).collect();
+    assert!(vias.iter().any(|v| *v) && vias.iter().any(|v| !*v));
+    for (i, (m, via)) in motions[2..motions.len() - 1].iter().zip(&vias).enumerate() {
+        let blend = if *via { " C_DIS" } else { "" };
+        assert_eq!(*m, format!("LIN P{}{blend}", i + 2));
     }
-    // Each primitive is named in a comment, and the gripper closes on grasp and opens on release.
-    let grasp = src
-        .iter()
-        .position(|l| *l == "; grasp(main)")
-        .expect("a grasp comment");
-    assert_eq!(src[grasp + 1], "$OUT[1] = TRUE");
-    let release = src
-        .iter()
-        .position(|l| *l == "; release(main)")
-        .expect("a release comment");
-    assert_eq!(src[release + 1], "$OUT[1] = FALSE");
+    // Each primitive is named in a comment; the gripper opens before the approach, closes on
+    // grasp and opens on release, each time after an advance-run stop.
+    let switch = |comment: &str, value: &str| {
+        let i = at(comment);
+        assert_eq!(
+            &src[i + 1..i + 4],
+            ["WAIT SEC 0", &format!("$OUT[1] = {value}"), "WAIT SEC 0.5"],
+            "{comment}"
+        );
+    };
+    switch("; move(main, approach)", "FALSE");
+    switch("; grasp(main)", "TRUE");
+    switch("; release(main)", "FALSE");
     assert!(src.contains(&"; move(secondary, place_on_top)"));
 
     let dat: Vec<&str> = krl.dat.lines().collect();
-    assert_eq!(dat.first(), Some(&"DEFDAT secc_pick_and_place PUBLIC"));
+    // Not PUBLIC: its points are the program's own.
+    assert_eq!(&dat[..3], ["&ACCESS RVP", "&REL 1", "DEFDAT secc_pick_and_place"]);
     assert_eq!(dat.last(), Some(&"ENDDAT"));
     let decls: Vec<_> = dat
         .iter()
         .filter(|l| l.starts_with("DECL E6POS"))
         .map(|l| e6pos(l))
         .collect();
-    assert_eq!(decls.len(), poses.len());
-    for ((n, [x, y, z, a, b, c]), (i, pose)) in decls.iter().zip(poses.iter().enumerate()) {
+    // P1 is the start (the home pose, which the last step also ends at).
+    let start = plan.start().expect("a start");
+    let expected: Vec<_> = std::iter::once(start).chain(poses).collect();
+    assert_eq!(decls.len(), expected.len());
+    for ((n, [x, y, z, a, b, c]), (i, pose)) in decls.iter().zip(expected.iter().enumerate()) {
         assert_eq!(*n, i + 1);
         let expected = pose.to_isometry();
         let pos = Vector3::new(*x, *y, *z) / 1000.0;
@@ -407,38 +446,117 @@ fn krl_structure_and_angles() {
         let r = plan::from_abc(*a, *b, *c);
         assert!(r.angle_to(&expected.rotation) < 1e-6, "P{n}: {a} {b} {c}");
     }
+    // The first PTP target fixes the arm configuration, and every pose keeps E1.
+    assert!(dat[4].contains(", S 2, T 2, E1 0,"), "{}", dat[4]);
+    assert!(dat.iter().filter(|l| l.starts_with("DECL")).all(|l| l.contains("E1 0")));
 }
 
 #[test]
-fn krl_outputs_and_names_are_options() {
+fn krl_outputs_frames_and_names_are_options() {
     let (_, plan) = pick_and_place();
     let options = KrlOptions {
         name: Some("apple_move".to_string()),
+        tool: plan::CellFrame::Explicit([0.0, 0.0, 120.0, 0.0, 0.0, 0.0]),
+        base: plan::CellFrame::Data(3),
+        status: 6,
+        turn: 50,
+        e1: -12.5,
+        blend_mm: 0.0,
         gripper: plan::Gripper {
             close: 3,
             open: 4,
             wait_ms: 0,
+            closed_input: Some(7),
+            opened_input: None,
         },
         ..KrlOptions::default()
     };
     let krl = plan.to_krl(&options).expect("a KRL program");
-    let src: Vec<&str> = krl.src.lines().collect();
+    assert_eq!(krl.name, "apple_move");
+    let src: Vec<&str> = krl.src.lines().map(str::trim).collect();
+    assert!(src.contains(&"$TOOL = {X 0, Y 0, Z 120, A 0, B 0, C 0}"));
+    assert!(src.contains(&"BAS(#BASE, 3)"));
+    assert!(!krl.src.contains("C_DIS"), "blending is off");
     let grasp = src
         .iter()
         .position(|l| *l == "; grasp(main)")
         .expect("a grasp");
     assert_eq!(
-        &src[grasp + 1..grasp + 3],
-        &["$OUT[4] = FALSE", "$OUT[3] = TRUE"]
+        &src[grasp + 1..grasp + 5],
+        ["WAIT SEC 0", "$OUT[4] = FALSE", "$OUT[3] = TRUE", "WAIT FOR $IN[7]"]
     );
-    let bad = KrlOptions {
-        name: Some("1st".to_string()),
-        ..KrlOptions::default()
+    assert!(krl.dat.contains(", S 6, T 50, E1 -12.5,"));
+    assert!(krl.dat.contains("E1 -12.5, E2 0"));
+    // Names: a KRL identifier that is not a keyword (in any case), at most 24 characters.
+    for name in ["1st", "end", "End", "DEFDAT", "lin", "a-b", "", "abcdefghijklmnopqrstuvwxy"] {
+        let bad = KrlOptions {
+            name: Some(name.to_string()),
+            ..KrlOptions::default()
+        };
+        assert!(
+            matches!(plan.to_krl(&bad), Err(PlanError::BadOption { .. })),
+            "`{name}`"
+        );
+    }
+    // Nothing out of range is written: no zero or absurd speed, frame or port.
+    let out_of_range = [
+        KrlOptions {
+            speed: 0.00004,
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            speed: 5.0,
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            speed: f64::NAN,
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            axis_percent: 0,
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            tool: plan::CellFrame::Data(17),
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            base: plan::CellFrame::Explicit([1e9, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            e1: 400.0,
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            blend_mm: -1.0,
+            ..KrlOptions::default()
+        },
+        KrlOptions {
+            gripper: plan::Gripper {
+                closed_input: Some(0),
+                ..plan::Gripper::default()
+            },
+            ..KrlOptions::default()
+        },
+    ];
+    for o in &out_of_range {
+        let e = plan.to_krl(o).expect_err("refused");
+        assert!(e.is_invalid_input(), "{e}");
+    }
+    // A base that puts the poses 1e300 m away is refused too.
+    let moved: Plan = {
+        let mut p = plan.clone();
+        for step in &mut p.steps {
+            if let Step::Move { poses, .. } | Step::Home { poses } = step {
+                for pose in poses {
+                    pose.pos[0] += 1e300;
+                }
+            }
+        }
+        p
     };
-    assert!(matches!(
-        plan.to_krl(&bad),
-        Err(PlanError::BadOption { .. })
-    ));
+    assert!(moved.to_krl(&KrlOptions::default()).is_err());
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use super::{Exit, input};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use secc::afford::{Engine, Query, VerdictKind};
-use secc::plan::{Format as PlanFormat, KrlOptions, PlanOptions};
+use secc::plan::{CellFrame, Format as PlanFormat, KrlOptions, PlanError, PlanOptions};
 use std::path::PathBuf;
 
 /// Arguments of `secc plan`.
@@ -39,9 +39,35 @@ pub struct Args {
     /// The scene-to-robot-base transform: `x,y,z` (metres) or `x,y,z,qw,qx,qy,qz`.
     #[arg(long, allow_hyphen_values = true)]
     pub base: Option<String>,
-    /// KRL path speed `$VEL.CP`, m/s.
+    /// The program's name (KRL `DEF name( )` and every format's file stem); default the stem of
+    /// `-o`, else `secc_` + the action.
+    #[arg(long)]
+    pub name: Option<String>,
+    /// KRL path speed `$VEL.CP`, m/s (0.001 to 2).
     #[arg(long, default_value_t = 0.1)]
     pub speed: f64,
+    /// KRL point-to-point speed and acceleration, percent of the axes' maxima.
+    #[arg(long, default_value_t = 20)]
+    pub axis_speed: u8,
+    /// KRL `$TOOL`: `N` for `TOOL_DATA[N]`, `null`, or `x,y,z,a,b,c` (mm, degrees).
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    pub tool_frame: String,
+    /// KRL `$BASE` the poses are relative to: `null` (the robot base), `N` for `BASE_DATA[N]`,
+    /// or `x,y,z,a,b,c` (mm, degrees). `--base` then takes the scene to that frame.
+    #[arg(long, default_value = "null", allow_hyphen_values = true)]
+    pub base_frame: String,
+    /// KRL status S of the first point-to-point target (the arm configuration).
+    #[arg(long, default_value_t = 2)]
+    pub status: u8,
+    /// KRL turn T of the first point-to-point target.
+    #[arg(long, default_value_t = 2)]
+    pub turn: u8,
+    /// The LWR's redundancy angle E1 on every KRL pose, degrees.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub e1: f64,
+    /// KRL blending distance past via poses in free space, mm (0: stop at every pose).
+    #[arg(long, default_value_t = 10.0)]
+    pub blend: f64,
     /// KRL output that closes the gripper.
     #[arg(long, default_value_t = 1)]
     pub gripper_close: u16,
@@ -49,6 +75,15 @@ pub struct Args {
     /// TRUE when closed).
     #[arg(long, default_value_t = 1)]
     pub gripper_open: u16,
+    /// KRL wait after switching the gripper, ms.
+    #[arg(long, default_value_t = 500)]
+    pub gripper_wait: u32,
+    /// KRL input that confirms the gripper has closed (`WAIT FOR $IN[N]` after closing).
+    #[arg(long)]
+    pub gripper_closed_input: Option<u16>,
+    /// KRL input that confirms the gripper has opened.
+    #[arg(long)]
+    pub gripper_opened_input: Option<u16>,
     /// Point-cloud options.
     #[command(flatten)]
     pub cloud: input::CloudArgs,
@@ -95,6 +130,70 @@ fn parse_base(text: &str) -> Result<Isometry3<f64>, Exit> {
     }
 }
 
+/// A KRL frame option: `null`, `N`, or `x,y,z,a,b,c`.
+fn parse_frame(option: &str, text: &str) -> Result<CellFrame, Exit> {
+    let t = text.trim();
+    if t.eq_ignore_ascii_case("null") {
+        return Ok(CellFrame::Null);
+    }
+    if let Ok(n) = t.parse::<u8>() {
+        return Ok(CellFrame::Data(n));
+    }
+    let numbers: Option<Vec<f64>> = t
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect();
+    match numbers.as_deref() {
+        Some(&[x, y, z, a, b, c]) => Ok(CellFrame::Explicit([x, y, z, a, b, c])),
+        _ => {
+            eprintln!("error: `--{option} {text}` is not a frame");
+            eprintln!(
+                "  help: give `null`, a frame number `N` (TOOL_DATA[N] / BASE_DATA[N]), or \
+                 `x,y,z,a,b,c` in mm and degrees"
+            );
+            Err(Exit::Usage)
+        }
+    }
+}
+
+/// The KRL options from the arguments; the program name from `--name`, else `-o`'s stem.
+fn krl_options(args: &Args) -> Result<KrlOptions, Exit> {
+    let stem = args
+        .output
+        .as_ref()
+        .and_then(|o| o.file_stem())
+        .and_then(|s| s.to_str())
+        .map(str::to_string);
+    Ok(KrlOptions {
+        name: args.name.clone().or(stem),
+        speed: args.speed,
+        axis_percent: args.axis_speed,
+        tool: parse_frame("tool-frame", &args.tool_frame)?,
+        base: parse_frame("base-frame", &args.base_frame)?,
+        status: args.status,
+        turn: args.turn,
+        e1: args.e1,
+        blend_mm: args.blend,
+        gripper: secc::plan::Gripper {
+            close: args.gripper_close,
+            open: args.gripper_open,
+            wait_ms: args.gripper_wait,
+            closed_input: args.gripper_closed_input,
+            opened_input: args.gripper_opened_input,
+        },
+    })
+}
+
+/// The exit code of a planning error: 2 for invalid input (an option out of range, a scene
+/// without shapes), 1 for an action that cannot be planned here.
+fn plan_exit(e: &PlanError) -> Exit {
+    if e.is_invalid_input() {
+        Exit::Usage
+    } else {
+        Exit::Failure
+    }
+}
+
 /// Runs `secc plan`.
 pub fn run(args: &Args) -> Exit {
     let ontology = match input::ontology(args.ontology.as_deref()) {
@@ -120,6 +219,15 @@ pub fn run(args: &Args) -> Exit {
         Ok(b) => b.unwrap_or_else(Isometry3::identity),
         Err(exit) => return exit,
     };
+    // Options are checked before anything is planned, so that a bad one is not reported late.
+    let krl = match krl_options(args) {
+        Ok(k) => k,
+        Err(exit) => return exit,
+    };
+    if let Err(e) = krl.validate() {
+        input::report(&e);
+        return Exit::Usage;
+    }
     let engine = match Engine::new(&ontology) {
         Ok(e) => e,
         Err(e) => {
@@ -161,22 +269,20 @@ pub fn run(args: &Args) -> Exit {
         Ok(p) => p,
         Err(e) => {
             input::report(&e);
-            return Exit::Failure;
+            return plan_exit(&e);
         }
     };
-    let krl = KrlOptions {
-        name: args
-            .output
-            .as_ref()
-            .and_then(|o| o.file_stem())
-            .and_then(|s| s.to_str())
-            .map(str::to_string),
-        speed: args.speed,
-        gripper: secc::plan::Gripper {
-            close: args.gripper_close,
-            open: args.gripper_open,
-            ..secc::plan::Gripper::default()
-        },
+    let verification = if args.verify {
+        let replay = secc::plan::VerifyOptions::for_plan(&scene, &options);
+        match secc::plan::verify_with(&scene, &ontology, verdict.action(), &plan, &replay) {
+            Ok(v) => Some(v),
+            Err(e) => {
+                input::report(&e);
+                return plan_exit(&e);
+            }
+        }
+    } else {
+        None
     };
     let format = match args.format {
         Format::Lwr => PlanFormat::Lwr,
@@ -187,15 +293,20 @@ pub fn run(args: &Args) -> Exit {
         Ok(r) => r,
         Err(e) => {
             input::report(&e);
-            return Exit::Failure;
+            return plan_exit(&e);
         }
     };
-    if format == PlanFormat::Json && input::is_cloud(&args.scene) {
-        // The up of the cloud's own frame (the plan was made in a frame turned to make it +z).
-        let up = turn.inverse() * nalgebra::Vector3::z();
+    if format == PlanFormat::Json {
         for (_, text) in &mut rendered.files {
             if let Ok(mut value) = serde_json::from_str::<serde_json::Value>(text) {
-                input::with_up(&mut value, &up);
+                if input::is_cloud(&args.scene) {
+                    // The up of the cloud's own frame (the plan was made in a frame turned to
+                    // make it +z).
+                    input::with_up(&mut value, &(turn.inverse() * nalgebra::Vector3::z()));
+                }
+                if let (Some(v), Some(map)) = (&verification, value.as_object_mut()) {
+                    map.insert("verification".to_string(), v.to_json_value());
+                }
                 *text = serde_json::to_string_pretty(&value).unwrap_or_default() + "\n";
             }
         }
@@ -222,19 +333,10 @@ pub fn run(args: &Args) -> Exit {
             }
         }
     }
-    if args.verify {
-        let replay = secc::plan::VerifyOptions::for_plan(&scene, &options);
-        match secc::plan::verify_with(&scene, &ontology, verdict.action(), &plan, &replay) {
-            Ok(v) => {
-                eprint!("{}", v.render());
-                if !v.passed() {
-                    return Exit::Failure;
-                }
-            }
-            Err(e) => {
-                input::report(&e);
-                return Exit::Failure;
-            }
+    if let Some(v) = &verification {
+        eprint!("{}", v.render());
+        if !v.passed() {
+            return Exit::Failure;
         }
     }
     Exit::Success

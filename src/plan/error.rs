@@ -385,3 +385,22 @@ pub enum PlanError {
         norm: f64,
     },
 }
+
+impl PlanError {
+    /// Whether the error is in what was given (an option out of range, a scene without shapes,
+    /// a plan or script that does not fit the scene) rather than in the action not being
+    /// plannable here. The CLI exits 2 for the first, 1 for the second.
+    pub fn is_invalid_input(&self) -> bool {
+        matches!(
+            self,
+            PlanError::NoShape { .. }
+                | PlanError::UnknownObject { .. }
+                | PlanError::BadOption { .. }
+                | PlanError::Unsupported { .. }
+                | PlanError::LwrSyntax { .. }
+                | PlanError::LwrMissingHeader { .. }
+                | PlanError::LwrUnbound { .. }
+                | PlanError::LwrQuaternion { .. }
+        )
+    }
+}

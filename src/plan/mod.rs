@@ -23,7 +23,7 @@ pub use free::{
     CloudReasoner, ContactCones, DirectionSource, FreeDirections, approach_candidates, compass,
     openness, push_candidates,
 };
-pub use krl::{Gripper, Krl, KrlOptions, abc, from_abc};
+pub use krl::{CellFrame, Gripper, Krl, KrlOptions, abc, from_abc};
 pub use lwr::LWR_VERSION;
 pub use model::{Bound, Depths, Format, Plan, PlanOptions, Pose, Rendered, Step};
 pub use planner::{plan_binding, tool_frame};

@@ -113,6 +113,23 @@ impl Step {
         }
     }
 
+    /// For each pose, whether it is a via pose in free space, which a controller may blend
+    /// past: an approach's poses before its last two (the pre-contact and the contact pose),
+    /// and a home move's poses before the home pose. The planner sweeps every segment with the
+    /// hand at least `clearance` above everything there (see `docs/execution.md`).
+    pub fn via(&self) -> Vec<bool> {
+        let n = self.poses().len();
+        let free = match self {
+            Step::Move {
+                transform: Transform::Approach,
+                ..
+            } => n.saturating_sub(2),
+            Step::Home { .. } => n.saturating_sub(1),
+            _ => 0,
+        };
+        (0..n).map(|i| i < free).collect()
+    }
+
     /// The primitive as the DSL writes it: `move(main, approach)`, `grasp(main)`.
     pub fn describe(&self) -> String {
         match self {
@@ -172,6 +189,19 @@ impl Plan {
     /// Every TCP pose of the plan, in order.
     pub fn poses(&self) -> impl Iterator<Item = &Pose> {
         self.steps.iter().flat_map(|s| s.poses())
+    }
+
+    /// Where the robot is before the first step and after the last: the home pose (the last
+    /// pose of the last home step), or for a plan without one its first pose.
+    pub fn start(&self) -> Option<&Pose> {
+        self.steps
+            .iter()
+            .rev()
+            .find_map(|s| match s {
+                Step::Home { poses } => poses.last(),
+                _ => None,
+            })
+            .or_else(|| self.poses().next())
     }
 
     /// The plan as pretty-printed JSON (fields in declaration order: deterministic).

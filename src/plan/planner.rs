@@ -521,8 +521,11 @@ impl<'a> Attempt<'a> {
     }
 
     fn run(&mut self, mode: Mode, dir: &Unit<Vector3<f64>>) -> Result<Vec<SceneStep>, PlanError> {
-        // The robot starts at home, so the first move is swept from there.
-        self.tcp = Some(self.home);
+        // The robot starts at home (where the plan ends), so the first move is swept from
+        // there; a plan without a home step starts at its first pose.
+        if self.action.primitives.contains(&Primitive::Home) {
+            self.tcp = Some(self.home);
+        }
         let mut steps = Vec::new();
         let primitives = self.action.primitives.clone();
         for (i, p) in primitives.iter().enumerate() {

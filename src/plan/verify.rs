@@ -170,6 +170,73 @@ impl Verification {
     }
 }
 
+impl Verification {
+    /// What a script should read first: the first problem of the replay, else the first row
+    /// whose observed changes differ from the expected ones; `None` when it passed.
+    pub fn first_problem(&self) -> Option<String> {
+        if let Some(p) = self.problems.first() {
+            return Some(p.clone());
+        }
+        if self.agreement != Agreement::Differs {
+            return None;
+        }
+        let cells = |row: &[Cell]| {
+            row.iter()
+                .map(Cell::to_string)
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let differing = self
+            .rows
+            .iter()
+            .zip(self.expected.iter().zip(&self.observed))
+            .find(|(_, (e, o))| e != o);
+        Some(match differing {
+            Some((row, (e, o))) => format!(
+                "row `{} ({})`: expected {}, observed {}",
+                row.roles,
+                row.objects,
+                cells(e),
+                cells(o)
+            ),
+            None => "the rows change in another order than the action's SEC".to_string(),
+        })
+    }
+
+    /// The verification as JSON: `passed`, `agreement` (`exact`, `refined`, `differs`), every
+    /// row with its expected and observed cells, what was not observed, the problems, and the
+    /// first problem (`null` when it passed).
+    pub fn to_json_value(&self) -> serde_json::Value {
+        let cells = |row: &[Cell]| row.iter().map(Cell::to_string).collect::<Vec<_>>();
+        let rows: Vec<serde_json::Value> = self
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                serde_json::json!({
+                    "roles": r.roles,
+                    "objects": r.objects,
+                    "expected": cells(&self.expected[i]),
+                    "observed": cells(&self.observed[i]),
+                })
+            })
+            .collect();
+        let agreement = match self.agreement {
+            Agreement::Exact => "exact",
+            Agreement::Refined => "refined",
+            Agreement::Differs => "differs",
+        };
+        serde_json::json!({
+            "passed": self.passed(),
+            "agreement": agreement,
+            "rows": rows,
+            "not_observed": self.skipped,
+            "problems": self.problems,
+            "first_problem": self.first_problem(),
+        })
+    }
+}
+
 /// One end of an observed row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum End {
@@ -383,17 +450,9 @@ impl<'a> Sim<'a> {
         ends: &'a [(End, End)],
     ) -> Result<Sim<'a>, PlanError> {
         let base_inv = plan.base.to_isometry().inverse();
-        // The robot starts at home: the last home pose of the plan, else its first pose.
-        let start = plan
-            .steps
-            .iter()
-            .rev()
-            .find_map(|s| match s {
-                Step::Home { poses } => poses.last().copied(),
-                _ => None,
-            })
-            .or_else(|| plan.poses().next().copied());
-        let tcp = start.map_or(Isometry3::identity(), |p| base_inv * p.to_isometry());
+        let tcp = plan
+            .start()
+            .map_or(Isometry3::identity(), |p| base_inv * p.to_isometry());
         let floor = world.floor();
         Ok(Sim {
             hand: Hand::new(&nalgebra::Vector3::from(plan.hand)),
