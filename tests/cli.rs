@@ -1037,3 +1037,91 @@ fn a_tilted_real_cloud_plans_and_verifies_in_its_own_frame() {
     );
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+/// `plan` on `scene2_shapes` with `args` after the action.
+fn plan_push(extra: &[&str]) -> Output {
+    let base = [
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "push",
+    ];
+    secc(&[&base[..], extra].concat())
+}
+
+#[test]
+fn plan_exit_codes_follow_the_table() {
+    // 2: usage and invalid input, before anything is planned or written.
+    for (args, says) in [
+        (&["--speed", "5"][..], "option `speed` is 5"),
+        (&["--speed", "0.00004"][..], "option `speed` is 0.00004"),
+        (&["--axis-speed", "0"][..], "option `axis speed` is 0"),
+        (&["--tool-frame", "17"][..], "option `tool` is 17"),
+        (
+            &["--base-frame", "1,2"][..],
+            "`--base-frame 1,2` is not a frame",
+        ),
+        (&["--e1", "400"][..], "option `e1` is 400"),
+        (&["--name", "end"][..], "not a KRL keyword"),
+        (
+            &["--format", "krl", "-o", "/nonexistent-dir/while.src"][..],
+            "`while`",
+        ),
+        (
+            &["--gripper-closed-input", "0"][..],
+            "option `closed input` is 0",
+        ),
+    ] {
+        let o = plan_push(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(code(&o), 2, "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+    // A scene without shapes is invalid input for planning.
+    let o = secc(&[
+        "plan",
+        "examples/scenes/scene2.json",
+        "--main",
+        "apple",
+        "--action",
+        "push",
+    ]);
+    assert_eq!(code(&o), 2, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has no shape or pose"));
+    // 1: the action is not plannable here (a 0 mm push off the jar's pedestal).
+    let o = secc(&[
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "jar",
+        "--action",
+        "push",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(code(&o), 1, "{err}");
+    assert!(err.contains("secc::plan::no_room_to_push"), "{err}");
+}
+
+#[test]
+fn plan_json_carries_the_verification() {
+    let o = plan_push(&["--format", "json", "--verify"]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let value: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let v = &value["verification"];
+    assert_eq!(v["passed"], true);
+    assert_eq!(v["agreement"], "exact");
+    assert_eq!(v["first_problem"], serde_json::Value::Null);
+    let rows = v["rows"].as_array().expect("rows");
+    assert_eq!(rows[0]["roles"], "hand main");
+    assert_eq!(rows[0]["objects"], "hand apple");
+    assert_eq!(rows[0]["expected"], serde_json::json!(["N", "T", "N"]));
+    assert_eq!(rows[0]["observed"], rows[0]["expected"]);
+    // The steps are still there, and without --verify there is no verification.
+    assert!(value["steps"].as_array().is_some_and(|s| !s.is_empty()));
+    let o = plan_push(&["--format", "json"]);
+    let value: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert!(value.get("verification").is_none());
+}

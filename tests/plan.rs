@@ -364,7 +364,10 @@ fn krl_structure_and_angles() {
     let krl = plan.to_krl(&options).expect("a KRL program");
     assert_eq!(krl.name, "secc_pick_and_place");
     let src: Vec<&str> = krl.src.lines().collect();
-    assert_eq!(&src[..3], ["&ACCESS RVP", "&REL 1", "DEF secc_pick_and_place( )"]);
+    assert_eq!(
+        &src[..3],
+        ["&ACCESS RVP", "&REL 1", "DEF secc_pick_and_place( )"]
+    );
     assert_eq!(src.last(), Some(&"END"));
     // The INI fold initialises the motion system before anything moves, and secc's settings
     // come after it (BAS(#INITMOV) resets them).
@@ -427,7 +430,10 @@ fn krl_structure_and_angles() {
 
     let dat: Vec<&str> = krl.dat.lines().collect();
     // Not PUBLIC: its points are the program's own.
-    assert_eq!(&dat[..3], ["&ACCESS RVP", "&REL 1", "DEFDAT secc_pick_and_place"]);
+    assert_eq!(
+        &dat[..3],
+        ["&ACCESS RVP", "&REL 1", "DEFDAT secc_pick_and_place"]
+    );
     assert_eq!(dat.last(), Some(&"ENDDAT"));
     let decls: Vec<_> = dat
         .iter()
@@ -448,7 +454,11 @@ fn krl_structure_and_angles() {
     }
     // The first PTP target fixes the arm configuration, and every pose keeps E1.
     assert!(dat[4].contains(", S 2, T 2, E1 0,"), "{}", dat[4]);
-    assert!(dat.iter().filter(|l| l.starts_with("DECL")).all(|l| l.contains("E1 0")));
+    assert!(
+        dat.iter()
+            .filter(|l| l.starts_with("DECL"))
+            .all(|l| l.contains("E1 0"))
+    );
 }
 
 #[test]
@@ -483,12 +493,26 @@ fn krl_outputs_frames_and_names_are_options() {
         .expect("a grasp");
     assert_eq!(
         &src[grasp + 1..grasp + 5],
-        ["WAIT SEC 0", "$OUT[4] = FALSE", "$OUT[3] = TRUE", "WAIT FOR $IN[7]"]
+        [
+            "WAIT SEC 0",
+            "$OUT[4] = FALSE",
+            "$OUT[3] = TRUE",
+            "WAIT FOR $IN[7]"
+        ]
     );
     assert!(krl.dat.contains(", S 6, T 50, E1 -12.5,"));
     assert!(krl.dat.contains("E1 -12.5, E2 0"));
     // Names: a KRL identifier that is not a keyword (in any case), at most 24 characters.
-    for name in ["1st", "end", "End", "DEFDAT", "lin", "a-b", "", "abcdefghijklmnopqrstuvwxy"] {
+    for name in [
+        "1st",
+        "end",
+        "End",
+        "DEFDAT",
+        "lin",
+        "a-b",
+        "",
+        "abcdefghijklmnopqrstuvwxy",
+    ] {
         let bad = KrlOptions {
             name: Some(name.to_string()),
             ..KrlOptions::default()
@@ -838,6 +862,11 @@ fn a_wrong_sec_fails_verification_readably() {
         .find(|l| l.starts_with("main secondary"))
         .expect("the main–secondary row");
     assert!(row.contains("N  N  N* T  T"), "{row}");
+    // The first problem names the first differing row.
+    assert_eq!(
+        verification.first_problem().as_deref(),
+        Some("row `main primary (apple red_pedestal)`: expected T T T N N, observed T T N N N")
+    );
 }
 
 #[test]
@@ -966,6 +995,10 @@ fn the_move_from_home_goes_over_a_pole_and_a_straight_one_hits_it() {
         "{}",
         verification.render()
     );
+    // Scripts read the same from the JSON.
+    let json = verification.to_json_value();
+    assert_eq!(json["passed"], false);
+    assert_eq!(json["first_problem"], verification.problems[0].as_str());
 }
 
 /// A knife lying on a table, `height` metres tall.
