@@ -1046,3 +1046,29 @@ fn a_push_that_would_graze_a_flat_knife_is_refused_and_fails_verification() {
         verification.render()
     );
 }
+
+#[test]
+fn an_obstacle_the_transit_cannot_avoid_is_named() {
+    // A cube under a roof on two walls: every approach comes down from the clearance height
+    // through the roof.
+    let json = r#"{"name": "roof", "objects": [
+      {"id": "table", "shape": {"box": [0.4, 0.4, 0.02]}, "pose": {"position": [0, 0, 0.73]}},
+      {"id": "cube", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [0, 0, 0.78]}},
+      {"id": "wall_a", "shape": {"box": [0.02, 0.3, 0.06]}, "pose": {"position": [-0.3, 0, 0.81]}},
+      {"id": "wall_b", "shape": {"box": [0.02, 0.3, 0.06]}, "pose": {"position": [0.3, 0, 0.81]}},
+      {"id": "roof", "shape": {"box": [0.32, 0.3, 0.01]}, "pose": {"position": [0, 0, 0.88]}}
+    ]}"#;
+    let scene = Scene::from_json_str(json, "roof.json").expect("a scene");
+    let v = permitted(&scene, &Query::main("cube"), "punch");
+    let err = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect_err("refused");
+    let PlanError::Collision {
+        ref obstacle,
+        ref moving,
+        ..
+    } = err
+    else {
+        panic!("{err}");
+    };
+    assert_eq!((obstacle.as_str(), moving.as_str()), ("roof", "hand"), "{err}");
+    assert!(!err.is_invalid_input());
+}
