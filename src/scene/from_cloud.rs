@@ -565,3 +565,36 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
         .collect();
     per_segment.into_iter().flatten().collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Rest;
+
+    fn rest(rests: usize, rise: f64) -> Rest {
+        Rest {
+            rests,
+            base: 100,
+            rise,
+        }
+    }
+
+    #[test]
+    fn the_closest_support_under_the_base_wins_then_the_larger_share() {
+        // A plate 1 cm over the table holds the apple, however much of the base the table
+        // (seen around the plate) is under.
+        let plate = rest(30, -0.002);
+        let table = rest(90, -0.012);
+        assert!(plate.beats(&table));
+        assert!(!table.beats(&plate));
+        // Within a millimetre the heights are equal and the larger share wins, either way round.
+        let left = rest(70, -0.0030);
+        let right = rest(30, -0.0025);
+        assert!(left.beats(&right));
+        assert!(!right.beats(&left));
+        // Past a millimetre, height decides even against a larger share.
+        let lower = rest(70, -0.0042);
+        assert!(right.beats(&lower) && !lower.beats(&right));
+        // A tie is not a win: the first candidate met stays.
+        assert!(!left.beats(&left));
+    }
+}
