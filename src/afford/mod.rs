@@ -81,6 +81,9 @@ pub struct Engine<'o> {
     ontology: &'o Ontology,
     roles: QueryRoles,
     actions: Vec<Prepared>,
+    /// Skip subtrees of the binding search that cannot beat the best binding so far (off only
+    /// in the test that checks it changes no verdict).
+    prune: bool,
 }
 
 /// A query resolved against a scene: its objects.
@@ -104,6 +107,7 @@ impl<'o> Engine<'o> {
             ontology,
             roles,
             actions,
+            prune: true,
         })
     }
 
@@ -304,6 +308,7 @@ impl<'o> Engine<'o> {
             resolved.given,
             workspace,
         )
+        .pruning(self.prune)
         .run();
         ActionVerdict::new(self.ontology, scene, action, outcome)
     }
@@ -385,4 +390,112 @@ pub fn afford_all_mains<'a>(
 ) -> Result<Vec<AffordReport<'a>>, AffordError> {
     let engine = Engine::new(ontology)?;
     Ok(engine.afford_all_mains(scene)?.collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Engine, Query};
+    use crate::generated::ONTOLOGY;
+    use crate::scene::Scene;
+
+    /// A small deterministic generator (xorshift), so the test needs no crate.
+    struct Rng(u64);
+
+    impl Rng {
+        fn below(&mut self, n: usize) -> usize {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 % n as u64) as usize
+        }
+    }
+
+    /// A random scene: a forest of supports, side contacts between siblings, some objects
+    /// described (with 0 to 3 of the ontology's properties), the others not.
+    fn random_scene(seed: u64) -> String {
+        let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+        let properties = [
+            "liquid",
+            "container",
+            "breakable",
+            "cover",
+            "hollow",
+            "rigid",
+            "pourable",
+        ];
+        let n = 6 + rng.below(16);
+        let mut on: Vec<Option<usize>> = Vec::new();
+        let mut objects = Vec::new();
+        for i in 0..n {
+            let support = (i > 0 && rng.below(5) != 0).then(|| rng.below(i));
+            on.push(support);
+            let mut o = format!(r#"{{"id": "o{i}""#);
+            if let Some(s) = support {
+                o += &format!(r#", "on": "o{s}""#);
+            }
+            if rng.below(3) == 0 {
+                let k = rng.below(4);
+                let mut names: Vec<&str> = (0..k).map(|_| properties[rng.below(7)]).collect();
+                names.sort_unstable();
+                names.dedup();
+                let list: Vec<String> = names.iter().map(|p| format!("\"{p}\"")).collect();
+                o += &format!(r#", "attributes": [{}]"#, list.join(", "));
+            }
+            objects.push(o + "}");
+        }
+        let mut touches = Vec::new();
+        for a in 0..n {
+            for b in a + 1..n {
+                let unrelated = on[a] != Some(b) && on[b] != Some(a);
+                if unrelated && on[a] == on[b] && on[a].is_some() && rng.below(3) == 0 {
+                    touches.push(format!(r#"["o{a}", "o{b}"]"#));
+                }
+            }
+        }
+        format!(
+            r#"{{"name": "random{seed}", "objects": [{}], "touches": [{}]}}"#,
+            objects.join(", "),
+            touches.join(", ")
+        )
+    }
+
+    #[test]
+    fn pruning_the_binding_search_changes_no_verdict() {
+        let pruned = Engine::new(&ONTOLOGY).expect("prepares");
+        let mut full = Engine::new(&ONTOLOGY).expect("prepares");
+        full.prune = false;
+        let mut verdicts = 0;
+        for seed in 0..150 {
+            let json = random_scene(seed);
+            let scene = Scene::from_json_str(&json, "random.json").expect("a valid scene");
+            let ids: Vec<String> = scene.indices().map(|o| scene.id(o).to_string()).collect();
+            let mut queries: Vec<Query> = ids.iter().map(|m| Query::main(m.clone())).collect();
+            // Queries that give the primary, the secondary or both.
+            for (k, m) in ids.iter().enumerate() {
+                let other = &ids[(k * 7 + 3) % ids.len()];
+                let third = &ids[(k * 5 + 1) % ids.len()];
+                if other == m || third == m || third == other {
+                    continue;
+                }
+                queries.push(Query::main(m.clone()).with_primary(other.clone()));
+                queries.push(Query::main(m.clone()).with_secondary(other.clone()));
+                queries.push(
+                    Query::main(m.clone())
+                        .with_primary(other.clone())
+                        .with_secondary(third.clone()),
+                );
+            }
+            for q in &queries {
+                let a = pruned.report(&scene, q).expect("valid query");
+                let b = full.report(&scene, q).expect("valid query");
+                let (a, b) = (
+                    serde_json::to_string(&a).expect("json"),
+                    serde_json::to_string(&b).expect("json"),
+                );
+                assert_eq!(a, b, "seed {seed}, {q:?}");
+                verdicts += ONTOLOGY.actions.len();
+            }
+        }
+        assert!(verdicts > 100_000, "{verdicts}");
+    }
 }

@@ -12,55 +12,95 @@ use super::prepare::{Prepared, Slot, Source, Step, Test};
 use super::topology::subgraphs;
 use super::verdict::{Binding, Denial, MissingKnowledge, Outcome};
 
-/// Scratch space reused across searches: the main's neighbourhood and a visited stamp per
-/// object (so collecting it costs no hashing).
+/// What is computed once per scene and reused by every search on it: for each property of the
+/// ontology, the objects whose attributes list it (sorted).
 #[derive(Debug, Default)]
 pub(super) struct Workspace {
-    near_of: Option<ObjectIndex>,
-    near: Vec<ObjectIndex>,
-    stamp: Vec<u32>,
-    generation: u32,
+    /// `stated[p]`: the objects stated to have property `p`; built on the first search.
+    stated: Option<Vec<Vec<ObjectIndex>>>,
 }
 
 impl Workspace {
-    /// The main's neighbourhood, in a fixed order: what touches it, its chain of supports, what
-    /// touches each support. Computed once per main.
-    fn near(&mut self, scene: &Scene, main: ObjectIndex) -> &[ObjectIndex] {
-        if self.near_of == Some(main) {
-            return &self.near;
-        }
-        if self.stamp.len() != scene.len() {
-            self.stamp = vec![0; scene.len()];
-            self.generation = 0;
-        }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.stamp.fill(0);
-            self.generation = 1;
-        }
-        self.near.clear();
-        self.near_of = Some(main);
-        let generation = self.generation;
-        let stamp = &mut self.stamp;
-        let near = &mut self.near;
-        let mut add = |o: ObjectIndex| {
-            if o != main && stamp[o.get()] != generation {
-                stamp[o.get()] = generation;
-                near.push(o);
-            }
-        };
-        scene.neighbours(main).iter().copied().for_each(&mut add);
-        let mut support = scene.support_of(main);
+    fn stated(&mut self, ontology: &Ontology, scene: &Scene) -> &[Vec<ObjectIndex>] {
+        self.stated.get_or_insert_with(|| {
+            ontology
+                .properties
+                .iter()
+                .map(|p| {
+                    scene
+                        .indices()
+                        .filter(|&o| scene.object(o).has(&p.name) == Some(true))
+                        .collect()
+                })
+                .collect()
+        })
+    }
+}
+
+/// The main's neighbourhood, in a fixed order without repeats: what touches it, its chain of
+/// supports, what touches each support. It is walked lazily, because on a floor holding
+/// thousands of tables the last part is every table, and most searches stop at the first
+/// candidate.
+#[derive(Clone, Debug)]
+struct Near<'a> {
+    main: ObjectIndex,
+    chain: Vec<ObjectIndex>,
+    /// `neighbours(main)`, `chain`, then `neighbours(s)` for each `s` in `chain`.
+    segments: Vec<&'a [ObjectIndex]>,
+}
+
+impl<'a> Near<'a> {
+    fn new(scene: &'a Scene, main: ObjectIndex) -> Near<'a> {
         let mut chain = Vec::new();
+        let mut support = scene.support_of(main);
         while let Some(s) = support {
-            add(s);
             chain.push(s);
             support = scene.support_of(s);
         }
-        for s in chain {
-            scene.neighbours(s).iter().copied().for_each(&mut add);
+        let mut segments = vec![scene.neighbours(main)];
+        segments.extend(chain.iter().map(|&s| scene.neighbours(s)));
+        Near {
+            main,
+            chain,
+            segments,
         }
-        &self.near
+    }
+
+    /// Where `o` first occurs: (segment, position in it); segment 1 is the chain.
+    fn position(&self, o: ObjectIndex) -> Option<(usize, usize)> {
+        if o == self.main {
+            return None;
+        }
+        if let Ok(i) = self.segments[0].binary_search(&o) {
+            return Some((0, i));
+        }
+        if let Some(i) = self.chain.iter().position(|&s| s == o) {
+            return Some((1, i));
+        }
+        self.segments[1..]
+            .iter()
+            .enumerate()
+            .find_map(|(k, seg)| seg.binary_search(&o).ok().map(|i| (k + 2, i)))
+    }
+
+    /// The `(segment, index)` after `at`, skipping what an earlier segment held.
+    fn next(&self, mut at: (usize, usize)) -> Option<((usize, usize), ObjectIndex)> {
+        loop {
+            let (seg, i) = at;
+            let items: &[ObjectIndex] = match seg {
+                0 => self.segments[0],
+                1 => &self.chain,
+                k => self.segments.get(k - 1)?,
+            };
+            let Some(&o) = items.get(i) else {
+                at = (seg + 1, 0);
+                continue;
+            };
+            at = (seg, i + 1);
+            if self.position(o) == Some((seg, i)) {
+                return Some((at, o));
+            }
+        }
     }
 }
 
@@ -77,7 +117,30 @@ struct Best {
 enum Candidates<'a> {
     One(ObjectIndex),
     Slice(&'a [ObjectIndex]),
-    Near,
+    Near(Near<'a>),
+    /// Only these (the candidates stated to have what the role needs), in candidate order.
+    Listed(Vec<ObjectIndex>),
+}
+
+impl Candidates<'_> {
+    /// The candidate after cursor `at` (0 to start), and the next cursor.
+    fn next(&self, at: (usize, usize)) -> Option<((usize, usize), ObjectIndex)> {
+        match self {
+            Candidates::One(o) => (at.1 == 0).then_some(((0, 1), *o)),
+            Candidates::Slice(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
+            Candidates::Listed(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
+            Candidates::Near(near) => near.next(at),
+        }
+    }
+
+    fn contains(&self, o: ObjectIndex) -> bool {
+        match self {
+            Candidates::One(x) => *x == o,
+            Candidates::Slice(s) => s.binary_search(&o).is_ok(),
+            Candidates::Listed(s) => s.contains(&o),
+            Candidates::Near(near) => near.position(o).is_some(),
+        }
+    }
 }
 
 pub(super) struct Search<'a, 'w> {
@@ -93,6 +156,14 @@ pub(super) struct Search<'a, 'w> {
     best: Option<Best>,
     /// Slots whose object the query fixes: their layer-2 result is the same in every binding.
     fixed: u16,
+    /// Bindings and layer-1 tests of a complete binding: the progress every binding that
+    /// passes layer 1 reaches before layer 2.
+    layer1: u32,
+    /// The first topology rule (position in `prepared.topologies`) on a fixed slot that fails,
+    /// whatever the other roles are bound to.
+    fixed_fails: Option<u32>,
+    /// Whether subtrees that cannot beat the best binding are skipped.
+    prune: bool,
 }
 
 const PERMITTED: u8 = 3;
@@ -124,7 +195,156 @@ impl<'a, 'w> Search<'a, 'w> {
                 .iter()
                 .filter(|s| matches!(s.source, Source::Given(_)))
                 .fold(0, |mask, s| mask | (1 << s.slot)),
+            layer1: steps.iter().map(|s| 1 + s.tests.len() as u32).sum(),
+            fixed_fails: None,
+            prune: true,
         }
+    }
+
+    /// Turns the pruning of hopeless subtrees on or off (the verdict is the same either way).
+    pub fn pruning(mut self, prune: bool) -> Self {
+        self.prune = prune;
+        self
+    }
+
+    /// The first topology rule on a fixed slot that fails (see `fixed_fails`).
+    fn first_fixed_failure(&self) -> Option<u32> {
+        let given_object = |slot: Slot| {
+            let step = self.steps.iter().find(|s| s.slot == slot.index)?;
+            let Source::Given(which) = step.source else {
+                return None;
+            };
+            let o = self.given[which]?;
+            if slot.support {
+                self.scene.ground(o)
+            } else {
+                Some(o)
+            }
+        };
+        self.prepared
+            .topologies
+            .iter()
+            .position(|rule| {
+                self.fixed & (1 << rule.slot.index) != 0
+                    && given_object(rule.slot).is_some_and(|o| {
+                        let action_rule = &self.action.topologies[rule.index];
+                        subgraphs(self.scene, o).any(|g| !action_rule.permits(g.topology))
+                    })
+            })
+            .map(|i| i as u32)
+    }
+
+    /// The best (class, progress) any completion of the current partial binding could record:
+    /// an upper bound, so that a subtree that cannot beat the best so far is skipped without
+    /// changing the verdict (records replace the best only when strictly better).
+    fn bound(&self) -> (u8, u32) {
+        self.bound_assuming(None)
+    }
+
+    /// [`Search::bound`], with the needs of the unbound slot `unstated` taken as not stated
+    /// true (the bound of every candidate for it that the scene does not describe so).
+    fn bound_assuming(&self, unstated: Option<u8>) -> (u8, u32) {
+        let stated = self.workspace.stated.as_deref().unwrap_or_default();
+        let mut unbound_needs = false;
+        let mut unknown = false;
+        let mut lost = 0;
+        let mut class = PERMITTED;
+        for need in &self.prepared.needs {
+            let property = self.action.needs[need.index].property;
+            let Some(object) = self.bound_object(need.slot) else {
+                unbound_needs = true;
+                // A need no object is stated to meet is not met, whatever is bound.
+                let nobody = stated.get(property.0 as usize).is_some_and(Vec::is_empty);
+                if nobody || unstated == Some(need.slot.index) {
+                    lost += 1;
+                    class = class.min(UNKNOWN_LAYERS_PASS);
+                }
+                continue;
+            };
+            let property = &self.ontology.property(property).name;
+            match self.scene.object(object).has(property) {
+                Some(true) => {}
+                Some(false) => {
+                    lost += 1;
+                    class = class.min(UNKNOWN);
+                }
+                None => {
+                    lost += 1;
+                    class = class.min(UNKNOWN_LAYERS_PASS);
+                    unknown = true;
+                }
+            }
+        }
+        if let Some(rule) = self.fixed_fails {
+            // Layer 2 fails: unknown at best, and only while some need could be missing.
+            let missing = unbound_needs || unknown;
+            let class = if missing { UNKNOWN } else { DENIED };
+            return (class, self.layer1 + rule);
+        }
+        let vetoed = self.prepared.forbids.iter().any(|f| {
+            self.bound_object(f.slot).is_some_and(|o| {
+                let property = &self
+                    .ontology
+                    .property(self.action.forbids[f.index].property)
+                    .name;
+                self.scene.object(o).has(property) == Some(true)
+            })
+        });
+        if vetoed {
+            class = class.min(UNKNOWN);
+        }
+        let full =
+            self.layer1 + (self.prepared.topologies.len() + self.prepared.needs.len()) as u32;
+        (class, full - lost)
+    }
+
+    /// Whether nothing below the current partial binding can replace the best so far.
+    fn cannot_beat(&self) -> bool {
+        self.prune
+            && self
+                .best
+                .as_ref()
+                .is_some_and(|b| self.bound() <= (b.class, b.progress))
+    }
+
+    /// When only candidates stated to meet every need of the step's role could replace the
+    /// best so far, those candidates (in the order `all` gives them); `None` when the others
+    /// could too, or when listing them would cost more than walking `all`.
+    fn only_stated(&self, step: &Step, all: &Candidates<'a>) -> Option<Vec<ObjectIndex>> {
+        const MAX_LISTED: usize = 1024;
+        if !self.prune {
+            return None;
+        }
+        let best = self.best.as_ref()?;
+        let stated = self.workspace.stated.as_deref()?;
+        let lists: Vec<&Vec<ObjectIndex>> = self
+            .prepared
+            .needs
+            .iter()
+            .filter(|n| n.slot.index == step.slot && !n.slot.support)
+            .map(|n| &stated[self.action.needs[n.index].property.0 as usize])
+            .collect();
+        let shortest = lists.iter().min_by_key(|l| l.len())?;
+        if shortest.len() > MAX_LISTED
+            || self.bound_assuming(Some(step.slot)) > (best.class, best.progress)
+        {
+            return None;
+        }
+        let mut listed: Vec<ObjectIndex> = shortest
+            .iter()
+            .copied()
+            .filter(|&o| lists.iter().all(|l| l.binary_search(&o).is_ok()) && all.contains(o))
+            .collect();
+        if let Candidates::Near(near) = all {
+            listed.sort_by_key(|&o| near.position(o));
+        }
+        Some(listed)
+    }
+
+    /// The object of a slot reference if its slot is bound.
+    fn bound_object(&self, slot: Slot) -> Option<ObjectIndex> {
+        self.binding.slot(slot.index)?;
+        self.object(slot)
     }
 
     /// Runs the search and returns the verdict's outcome.
@@ -140,6 +360,8 @@ impl<'a, 'w> Search<'a, 'w> {
                 };
             }
         }
+        self.fixed_fails = self.first_fixed_failure();
+        self.workspace.stated(self.ontology, self.scene);
         self.step(0, 0);
         let Some(best) = self.best.take() else {
             // Unreachable: the main's step always records something; deny rather than panic.
@@ -181,24 +403,23 @@ impl<'a, 'w> Search<'a, 'w> {
         let Some(step) = self.steps.get(depth) else {
             return self.finish(progress);
         };
-        let candidates = self.candidates(step.source);
-        let count = match &candidates {
-            Candidates::One(_) => 1,
-            Candidates::Slice(s) => s.len(),
-            Candidates::Near => self.workspace.near.len(),
+        let all = self.candidates(step.source);
+        let candidates = match self.only_stated(step, &all) {
+            Some(listed) => Candidates::Listed(listed),
+            None => all,
         };
+        let mut at = (0, 0);
         let mut tried = false;
-        for i in 0..count {
-            let c = match &candidates {
-                Candidates::One(o) => *o,
-                Candidates::Slice(s) => s[i],
-                Candidates::Near => self.workspace.near[i],
-            };
+        while let Some((next, c)) = candidates.next(at) {
+            at = next;
             // The world is what roots stand on, never a role's object.
             if c.is_world() || self.taken(step.slot, c) {
                 continue;
             }
             tried = true;
+            if self.cannot_beat() {
+                break;
+            }
             if self.try_candidate(step, c, depth, progress) {
                 return true;
             }
@@ -236,6 +457,10 @@ impl<'a, 'w> Search<'a, 'w> {
                 }
                 progress += 1;
             }
+            // With this candidate bound, nothing below may be able to beat the best so far.
+            if self.cannot_beat() {
+                break 'check false;
+            }
             self.step(depth + 1, progress)
         };
         self.binding.unset(step.slot);
@@ -262,10 +487,8 @@ impl<'a, 'w> Search<'a, 'w> {
         }
     }
 
-    fn near(&mut self) -> Candidates<'a> {
-        let main = self.main();
-        self.workspace.near(self.scene, main);
-        Candidates::Near
+    fn near(&self) -> Candidates<'a> {
+        Candidates::Near(Near::new(self.scene, self.main()))
     }
 
     /// Whether `c` is already another role's object (and no `==` lets them share it).
