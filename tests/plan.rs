@@ -1069,6 +1069,10 @@ fn an_obstacle_the_transit_cannot_avoid_is_named() {
     else {
         panic!("{err}");
     };
-    assert_eq!((obstacle.as_str(), moving.as_str()), ("roof", "hand"), "{err}");
+    assert_eq!(
+        (obstacle.as_str(), moving.as_str()),
+        ("roof", "hand"),
+        "{err}"
+    );
     assert!(!err.is_invalid_input());
 }
