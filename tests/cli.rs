@@ -170,7 +170,7 @@ fn afford_explain_gives_the_reason() {
 
 #[test]
 fn afford_json_has_the_documented_fields() {
-    let o = secc(&[
+    let args = [
         "afford",
         "examples/scenes/scene2.json",
         "--main",
@@ -181,7 +181,26 @@ fn afford_json_has_the_documented_fields() {
         "blue_plate",
         "--format",
         "json",
-    ]);
+    ];
+    // Compact by default: what a program acts on, no English.
+    let o = secc(&args);
+    assert_eq!(code(&o), 0);
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let cut = doc["verdicts"]
+        .as_array()
+        .and_then(|v| v.iter().find(|v| v["action"] == "cut"))
+        .expect("cut");
+    assert_eq!(cut["verdict"], "denied");
+    assert_eq!(cut["layer"], 1);
+    assert_eq!(cut["denial"]["kind"], "constraint");
+    assert!(cut.get("reason").is_none() && cut.get("name").is_none(), "{cut}");
+    let permitted = doc["verdicts"]
+        .as_array()
+        .and_then(|v| v.iter().find(|v| v["verdict"] == "permitted"))
+        .expect("a permitted verdict");
+    assert!(permitted.get("primitives").is_none());
+    // With --explain, the name, the reason and the primitives too.
+    let o = secc(&[&args[..], &["--explain"]].concat());
     assert_eq!(code(&o), 0);
     let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     assert_eq!(doc["scene"], "scene2");
@@ -220,6 +239,77 @@ fn afford_all_evaluates_every_object() {
         .filter_map(|d| d["main"].as_str())
         .collect();
     assert_eq!(mains, ["table", "cup", "box", "red_pedestal", "apple"]);
+}
+
+#[test]
+fn afford_all_json_is_one_report_a_line_and_the_same_for_any_thread_count() {
+    let args = [
+        "afford",
+        "examples/scenes/kitchen_table.json",
+        "--all",
+        "--format",
+        "json",
+    ];
+    let run = |extra: &[&str], threads: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_secc"))
+            .args(args)
+            .args(extra)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("secc runs");
+        assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+        o.stdout
+    };
+    let one = run(&[], "1");
+    assert_eq!(one, run(&[], "2"));
+    let text = String::from_utf8(one).expect("UTF-8");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.first(), Some(&"["));
+    assert_eq!(lines.last(), Some(&"]"));
+    let compact: Vec<serde_json::Value> = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(compact.len(), lines.len() - 2, "one report a line");
+    // --explain adds fields and changes nothing else.
+    let full: Vec<serde_json::Value> =
+        serde_json::from_slice(&run(&["--explain"], "2")).expect("JSON");
+    assert_eq!(full.len(), compact.len());
+    for (f, c) in full.iter().zip(&compact) {
+        let mut f = f.clone();
+        for v in f["verdicts"].as_array_mut().expect("verdicts") {
+            let v = v.as_object_mut().expect("a verdict");
+            for key in ["name", "reason", "primitives"] {
+                v.remove(key);
+            }
+        }
+        assert_eq!(&f, c);
+    }
+    // Past one block of mains (256): blocks are written in file order.
+    let dir = temp_dir("all-blocks");
+    let path = dir.join("crowded.json");
+    let objects: Vec<String> = std::iter::once(r#"{"id": "t"}"#.to_string())
+        .chain((0..700).map(|i| format!(r#"{{"id": "o{i}", "on": "t"}}"#)))
+        .collect();
+    std::fs::write(
+        &path,
+        format!(r#"{{"name": "crowded", "objects": [{}]}}"#, objects.join(", ")),
+    )
+    .expect("written");
+    let path = path.display().to_string();
+    let crowded = |threads: &str| {
+        Command::new(env!("CARGO_BIN_EXE_secc"))
+            .args(["afford", &path, "--all", "--format", "json"])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("secc runs")
+            .stdout
+    };
+    let one = crowded("1");
+    assert_eq!(one, crowded("2"));
+    let docs: Vec<serde_json::Value> = serde_json::from_slice(&one).expect("JSON");
+    let mains: Vec<&str> = docs.iter().filter_map(|d| d["main"].as_str()).collect();
+    assert_eq!(mains.len(), 701);
+    assert_eq!((mains[0], mains[1], mains[700]), ("t", "o0", "o699"));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

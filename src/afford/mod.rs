@@ -35,12 +35,13 @@ pub use error::AffordError;
 pub use prepare::MAX_BOUND;
 pub use table::table;
 pub use verdict::{
-    ActionVerdict, AffordReport, Binding, BoundPrimitive, Denial, MissingKnowledge, Outcome, Stage,
-    VerdictKind,
+    ActionVerdict, AffordReport, Binding, BoundPrimitive, Denial, Detail, MissingKnowledge,
+    Outcome, ReportJson, Stage, VerdictJson, VerdictKind,
 };
 
 use prepare::{Prepared, QueryRoles};
-use search::{Search, Workspace};
+pub use search::SceneFacts;
+use search::Search;
 
 /// What to ask: the main object, and optionally the primary and secondary ones (object ids).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -199,8 +200,8 @@ impl<'o> Engine<'o> {
     {
         self.check_scene(scene)?;
         let resolved = self.resolve(scene, query)?;
-        let mut workspace = Workspace::default();
-        Ok(self.verdicts(scene, resolved, &mut workspace))
+        let facts = SceneFacts::new(self.ontology, scene);
+        Ok(self.verdicts(scene, resolved, &facts))
     }
 
     /// One action's verdict for a query.
@@ -222,7 +223,8 @@ impl<'o> Engine<'o> {
         }
         self.check_scene(scene)?;
         let resolved = self.resolve(scene, query)?;
-        Ok(self.verdict(scene, index, resolved, &mut Workspace::default()))
+        let facts = SceneFacts::new(self.ontology, scene);
+        Ok(self.verdict(scene, index, resolved, &facts))
     }
 
     /// The report for a query: the scene, the query's objects and every verdict.
@@ -255,34 +257,54 @@ impl<'o> Engine<'o> {
     where
         'o: 'a,
     {
+        let facts = self.facts(scene)?;
+        Ok(scene
+            .indices()
+            .map(move |main| self.report_main(scene, &facts, main)))
+    }
+
+    /// What every query on `scene` shares, checked and computed once: pass it to
+    /// [`Engine::report_main`] (from any thread).
+    pub fn facts(&self, scene: &Scene) -> Result<SceneFacts, AffordError> {
         self.check_scene(scene)?;
-        let mut workspace = Workspace::default();
-        Ok(scene.indices().map(move |main| {
-            let resolved = Resolved {
-                given: [Some(main), None, None],
-                mask: 0,
-            };
-            AffordReport {
-                scene: scene.name(),
-                main: scene.id(main),
-                primary: None,
-                secondary: None,
-                verdicts: self.verdicts(scene, resolved, &mut workspace),
-            }
-        }))
+        Ok(SceneFacts::new(self.ontology, scene))
+    }
+
+    /// The report with `main` as the main object and nothing else given (one entry of
+    /// [`Engine::afford_all_mains`]); `facts` must come from [`Engine::facts`] on this scene.
+    pub fn report_main<'a>(
+        &self,
+        scene: &'a Scene,
+        facts: &SceneFacts,
+        main: ObjectIndex,
+    ) -> AffordReport<'a>
+    where
+        'o: 'a,
+    {
+        let resolved = Resolved {
+            given: [Some(main), None, None],
+            mask: 0,
+        };
+        AffordReport {
+            scene: scene.name(),
+            main: scene.id(main),
+            primary: None,
+            secondary: None,
+            verdicts: self.verdicts(scene, resolved, facts),
+        }
     }
 
     fn verdicts<'a>(
         &self,
         scene: &'a Scene,
         resolved: Resolved,
-        workspace: &mut Workspace,
+        facts: &SceneFacts,
     ) -> Vec<ActionVerdict<'a>>
     where
         'o: 'a,
     {
         (0..self.actions.len())
-            .map(|i| self.verdict(scene, i, resolved, workspace))
+            .map(|i| self.verdict(scene, i, resolved, facts))
             .collect()
     }
 
@@ -291,7 +313,7 @@ impl<'o> Engine<'o> {
         scene: &'a Scene,
         index: usize,
         resolved: Resolved,
-        workspace: &mut Workspace,
+        facts: &SceneFacts,
     ) -> ActionVerdict<'a>
     where
         'o: 'a,
@@ -306,7 +328,7 @@ impl<'o> Engine<'o> {
             prepared,
             steps,
             resolved.given,
-            workspace,
+            facts,
         )
         .pruning(self.prune)
         .run();

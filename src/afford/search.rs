@@ -12,18 +12,18 @@ use super::prepare::{Prepared, Slot, Source, Step, Test};
 use super::topology::subgraphs;
 use super::verdict::{Binding, Denial, MissingKnowledge, Outcome};
 
-/// What is computed once per scene and reused by every search on it: for each property of the
-/// ontology, the objects whose attributes list it (sorted).
-#[derive(Debug, Default)]
-pub(super) struct Workspace {
-    /// `stated[p]`: the objects stated to have property `p`; built on the first search.
-    stated: Option<Vec<Vec<ObjectIndex>>>,
+/// What the engine derives once per scene and every query on it shares (also across threads):
+/// for each property of the ontology, the objects whose attributes list it, sorted. Made by
+/// [`Engine::facts`](super::Engine::facts).
+#[derive(Clone, Debug)]
+pub struct SceneFacts {
+    stated: Vec<Vec<ObjectIndex>>,
 }
 
-impl Workspace {
-    fn stated(&mut self, ontology: &Ontology, scene: &Scene) -> &[Vec<ObjectIndex>] {
-        self.stated.get_or_insert_with(|| {
-            ontology
+impl SceneFacts {
+    pub(super) fn new(ontology: &Ontology, scene: &Scene) -> SceneFacts {
+        SceneFacts {
+            stated: ontology
                 .properties
                 .iter()
                 .map(|p| {
@@ -32,8 +32,8 @@ impl Workspace {
                         .filter(|&o| scene.object(o).has(&p.name) == Some(true))
                         .collect()
                 })
-                .collect()
-        })
+                .collect(),
+        }
     }
 }
 
@@ -143,7 +143,7 @@ impl Candidates<'_> {
     }
 }
 
-pub(super) struct Search<'a, 'w> {
+pub(super) struct Search<'a> {
     ontology: &'a Ontology,
     scene: &'a Scene,
     action: &'a Action,
@@ -151,7 +151,7 @@ pub(super) struct Search<'a, 'w> {
     steps: &'a [Step],
     /// The query's main, primary and secondary objects.
     given: [Option<ObjectIndex>; 3],
-    workspace: &'w mut Workspace,
+    facts: &'a SceneFacts,
     binding: Binding,
     best: Option<Best>,
     /// Slots whose object the query fixes: their layer-2 result is the same in every binding.
@@ -171,7 +171,7 @@ const UNKNOWN_LAYERS_PASS: u8 = 2;
 const UNKNOWN: u8 = 1;
 const DENIED: u8 = 0;
 
-impl<'a, 'w> Search<'a, 'w> {
+impl<'a> Search<'a> {
     pub fn new(
         ontology: &'a Ontology,
         scene: &'a Scene,
@@ -179,7 +179,7 @@ impl<'a, 'w> Search<'a, 'w> {
         prepared: &'a Prepared,
         steps: &'a [Step],
         given: [Option<ObjectIndex>; 3],
-        workspace: &'w mut Workspace,
+        facts: &'a SceneFacts,
     ) -> Self {
         Search {
             ontology,
@@ -188,7 +188,7 @@ impl<'a, 'w> Search<'a, 'w> {
             prepared,
             steps,
             given,
-            workspace,
+            facts,
             binding: Binding::new(&prepared.roles, prepared.needs_support),
             best: None,
             fixed: steps
@@ -244,7 +244,7 @@ impl<'a, 'w> Search<'a, 'w> {
     /// [`Search::bound`], with the needs of the unbound slot `unstated` taken as not stated
     /// true (the bound of every candidate for it that the scene does not describe so).
     fn bound_assuming(&self, unstated: Option<u8>) -> (u8, u32) {
-        let stated = self.workspace.stated.as_deref().unwrap_or_default();
+        let stated = &self.facts.stated;
         let mut unbound_needs = false;
         let mut unknown = false;
         let mut lost = 0;
@@ -316,7 +316,7 @@ impl<'a, 'w> Search<'a, 'w> {
             return None;
         }
         let best = self.best.as_ref()?;
-        let stated = self.workspace.stated.as_deref()?;
+        let stated = &self.facts.stated;
         let lists: Vec<&Vec<ObjectIndex>> = self
             .prepared
             .needs
@@ -361,7 +361,6 @@ impl<'a, 'w> Search<'a, 'w> {
             }
         }
         self.fixed_fails = self.first_fixed_failure();
-        self.workspace.stated(self.ontology, self.scene);
         self.step(0, 0);
         let Some(best) = self.best.take() else {
             // Unreachable: the main's step always records something; deny rather than panic.

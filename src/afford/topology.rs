@@ -24,11 +24,17 @@ pub struct Subgraph {
 pub fn subgraphs(scene: &Scene, object: ObjectIndex) -> impl Iterator<Item = Subgraph> + '_ {
     let support = scene.ground(object);
     let root = scene.is_root(object);
-    let mut others = scene
-        .neighbours(object)
+    // A root's side contacts are its neighbours that do not rest on it: read them directly,
+    // since a floor may hold thousands of tables.
+    let near = if root {
+        scene.side_contacts(object)
+    } else {
+        scene.neighbours(object)
+    };
+    let mut others = near
         .iter()
         .copied()
-        .filter(move |&n| Some(n) != support && !(root && scene.support_of(n) == Some(object)))
+        .filter(move |&n| Some(n) != support)
         .peekable();
     let single = others.peek().is_none().then_some(Subgraph {
         topology: Topology::Single,

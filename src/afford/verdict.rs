@@ -651,13 +651,67 @@ pub struct AffordReport<'a> {
     pub verdicts: Vec<ActionVerdict<'a>>,
 }
 
+/// How much a verdict's JSON says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detail {
+    /// What a program acts on: `action`, `verdict`, `layer` and `stage`, `binding`, and the
+    /// structured `denial` or `missing` (about 230 bytes a verdict instead of 790).
+    Compact,
+    /// Also the display `name`, the English `reason` and a permitted verdict's bound
+    /// `primitives` (the plain `Serialize` of a verdict).
+    Full,
+}
+
+/// A verdict serialised with a [`Detail`].
+pub struct VerdictJson<'v, 'a>(pub &'v ActionVerdict<'a>, pub Detail);
+
+/// A report serialised with a [`Detail`], and the scene's `up` when it came from a cloud.
+pub struct ReportJson<'r, 'a> {
+    /// The report.
+    pub report: &'r AffordReport<'a>,
+    /// How much each verdict says.
+    pub detail: Detail,
+    /// Written as `"up": [x, y, z]` after `secondary` when given.
+    pub up: Option<[f64; 3]>,
+}
+
+impl Serialize for ReportJson<'_, '_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let r = self.report;
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("scene", r.scene)?;
+        map.serialize_entry("main", r.main)?;
+        map.serialize_entry("primary", &r.primary)?;
+        map.serialize_entry("secondary", &r.secondary)?;
+        if let Some(up) = &self.up {
+            map.serialize_entry("up", up)?;
+        }
+        let verdicts: Vec<VerdictJson<'_, '_>> = r
+            .verdicts
+            .iter()
+            .map(|v| VerdictJson(v, self.detail))
+            .collect();
+        map.serialize_entry("verdicts", &verdicts)?;
+        map.end()
+    }
+}
+
 impl Serialize for ActionVerdict<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        VerdictJson(self, Detail::Full).serialize(serializer)
+    }
+}
+
+impl Serialize for VerdictJson<'_, '_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let (v, full) = (self.0, self.1 == Detail::Full);
         let mut map = serializer.serialize_map(None)?;
-        map.serialize_entry("action", self.action.ident.as_ref())?;
-        map.serialize_entry("name", self.action.name.as_ref())?;
-        map.serialize_entry("verdict", self.kind().name())?;
-        match &self.outcome {
+        map.serialize_entry("action", v.action.ident.as_ref())?;
+        if full {
+            map.serialize_entry("name", v.action.name.as_ref())?;
+        }
+        map.serialize_entry("verdict", v.kind().name())?;
+        match &v.outcome {
             Outcome::Permitted { .. } => {}
             Outcome::Denied { denial, .. } => {
                 map.serialize_entry("layer", &denial.stage().layer())?;
@@ -665,28 +719,31 @@ impl Serialize for ActionVerdict<'_> {
             }
             Outcome::Unknown { .. } => {}
         }
-        map.serialize_entry("reason", &self.reason())?;
-        map.serialize_entry("binding", &BindingView(self))?;
-        match &self.outcome {
+        if full {
+            map.serialize_entry("reason", &v.reason())?;
+        }
+        map.serialize_entry("binding", &BindingView(v))?;
+        match &v.outcome {
+            Outcome::Permitted { .. } if !full => {}
             Outcome::Permitted { .. } => {
-                let primitives: Vec<PrimitiveView<'_, '_>> = self
+                let primitives: Vec<PrimitiveView<'_, '_>> = v
                     .primitives()
                     .unwrap_or_default()
                     .into_iter()
-                    .map(|p| PrimitiveView(self, p))
+                    .map(|p| PrimitiveView(v, p))
                     .collect();
                 map.serialize_entry("primitives", &primitives)?;
             }
             Outcome::Denied { denial, .. } => {
-                map.serialize_entry("denial", &DenialView(self, denial))?
+                map.serialize_entry("denial", &DenialView(v, denial))?
             }
             Outcome::Unknown {
                 missing, layers, ..
             } => {
                 let missing: Vec<MissingView<'_, '_>> =
-                    missing.iter().map(|m| MissingView(self, *m)).collect();
+                    missing.iter().map(|m| MissingView(v, *m)).collect();
                 map.serialize_entry("missing", &missing)?;
-                map.serialize_entry("layers", &layers.as_ref().map(|d| DenialView(self, d)))?;
+                map.serialize_entry("layers", &layers.as_ref().map(|d| DenialView(v, d)))?;
             }
         }
         map.end()
@@ -694,6 +751,38 @@ impl Serialize for ActionVerdict<'_> {
 }
 
 /// `{"main": "apple", "support(main)": "green_plate", ...}` in role order.
+/// A role reference as the DSL writes it (`main`, `support(main)`), serialised without
+/// building a string: there are tens of them a verdict.
+struct RefName<'o>(&'o Ontology, RoleRef);
+
+impl Serialize for RefName<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let name = self.0.role(self.1.base()).name.as_ref();
+        match self.1 {
+            RoleRef::Role(_) => serializer.serialize_str(name),
+            RoleRef::Support(_) => {
+                // Short names fit on the stack; longer ones are rare.
+                let mut buf = [0u8; 64];
+                let text = format_support(&mut buf, name);
+                match text {
+                    Some(t) => serializer.serialize_str(t),
+                    None => serializer.serialize_str(&format!("support({name})")),
+                }
+            }
+        }
+    }
+}
+
+/// `support(name)` written into `buf`, if it fits.
+fn format_support<'b>(buf: &'b mut [u8; 64], name: &str) -> Option<&'b str> {
+    let len = name.len() + "support()".len();
+    let out = buf.get_mut(..len)?;
+    out[..8].copy_from_slice(b"support(");
+    out[8..len - 1].copy_from_slice(name.as_bytes());
+    out[len - 1] = b')';
+    std::str::from_utf8(out).ok()
+}
+
 struct BindingView<'v, 'a>(&'v ActionVerdict<'a>);
 
 impl Serialize for BindingView<'_, '_> {
@@ -701,7 +790,7 @@ impl Serialize for BindingView<'_, '_> {
         let v = self.0;
         let mut map = serializer.serialize_map(None)?;
         for (r, o) in v.binding().refs(v.scene) {
-            map.serialize_entry(&v.ontology.ref_name(r), v.scene.id(o))?;
+            map.serialize_entry(&RefName(v.ontology, r), v.scene.id(o))?;
         }
         map.end()
     }
@@ -723,7 +812,7 @@ impl Serialize for PrimitiveView<'_, '_> {
         };
         map.serialize_entry("op", op)?;
         if let Some(role) = role {
-            map.serialize_entry("role", &v.ontology.ref_name(role))?;
+            map.serialize_entry("role", &RefName(v.ontology, role))?;
             map.serialize_entry("object", &p.object.map(|o| v.scene.id(o)))?;
         }
         if let Some(transform) = transform {
@@ -740,7 +829,7 @@ impl Serialize for MissingView<'_, '_> {
         let (v, m) = (self.0, self.1);
         let mut map = serializer.serialize_map(Some(3))?;
         map.serialize_entry("property", v.ontology.property(m.property).name.as_ref())?;
-        map.serialize_entry("role", &v.ontology.ref_name(m.role))?;
+        map.serialize_entry("role", &RefName(v.ontology, m.role))?;
         map.serialize_entry("object", v.scene.id(m.object))?;
         map.end()
     }

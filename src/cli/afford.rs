@@ -1,7 +1,11 @@
 //! `secc afford SCENE --main ID`: what the robot can do with the main object, and why not.
 
 use super::{Exit, input};
-use secc::afford::{AffordReport, Engine, Query, VerdictKind, table};
+use secc::afford::{
+    AffordReport, Detail, Engine, Query, ReportJson, SceneFacts, VerdictKind, table,
+};
+use secc::scene::{ObjectIndex, Scene};
+use std::io::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `secc afford`.
@@ -27,7 +31,8 @@ pub struct Args {
     /// How to print the verdicts.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
-    /// Add the reason of every verdict to the table.
+    /// Add the reason of every verdict to the table; in JSON, the display name, the reason and
+    /// a permitted verdict's primitives.
     #[arg(long)]
     pub explain: bool,
     /// Point-cloud options.
@@ -40,7 +45,7 @@ pub struct Args {
 pub enum Format {
     /// Like the paper's Table 2: ✓ permitted, - denied, n unknown.
     Table,
-    /// One JSON document (an array of them with `--all`).
+    /// One JSON document; with `--all` an array of them, one report a line.
     Json,
 }
 
@@ -61,65 +66,154 @@ pub fn run(args: &Args) -> Exit {
             return Exit::Usage;
         }
     };
-    let reports: Vec<AffordReport<'_>> = if args.all {
+    let mut query = Query::main(args.main.clone().unwrap_or_default());
+    if let Some(p) = &args.primary {
+        query = query.with_primary(p.clone());
+    }
+    if let Some(s) = &args.secondary {
+        query = query.with_secondary(s.clone());
+    }
+    let detail = if args.explain {
+        Detail::Full
+    } else {
+        Detail::Compact
+    };
+    let up = input::is_cloud(&args.scene).then(|| input::rounded_up(&scene.up()));
+    if args.all && args.format == Format::Json {
+        let facts = match engine.facts(&scene) {
+            Ok(f) => f,
+            Err(e) => {
+                input::report(&e);
+                return Exit::Usage;
+            }
+        };
+        return written(write_all_json(&engine, &scene, &facts, detail, up));
+    }
+    let reports: Box<dyn Iterator<Item = AffordReport<'_>>> = if args.all {
         match engine.afford_all_mains(&scene) {
-            Ok(all) => all.collect(),
+            Ok(all) => Box::new(all),
             Err(e) => {
                 input::report(&e);
                 return Exit::Usage;
             }
         }
     } else {
-        let mut query = Query::main(args.main.clone().unwrap_or_default());
-        if let Some(p) = &args.primary {
-            query = query.with_primary(p.clone());
-        }
-        if let Some(s) = &args.secondary {
-            query = query.with_secondary(s.clone());
-        }
         match engine.report(&scene, &query) {
-            Ok(r) => vec![r],
+            Ok(r) => Box::new(std::iter::once(r)),
             Err(e) => {
                 input::report(&e);
                 return Exit::Usage;
             }
         }
     };
-    match args.format {
-        Format::Json => {
-            let mut value = if args.all {
-                serde_json::to_value(&reports)
-            } else {
-                serde_json::to_value(&reports[0])
-            }
-            .unwrap_or_default();
-            if input::is_cloud(&args.scene) {
-                input::with_up(&mut value, &scene.up());
-            }
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&value).unwrap_or_default()
-            );
-        }
+    written(match args.format {
+        Format::Json => write_json(reports, detail, up),
         Format::Table => {
-            print!("{}", table(&reports));
-            if args.explain {
-                for report in &reports {
-                    println!();
-                    if reports.len() > 1 {
-                        println!("main `{}`:", report.main);
-                    }
-                    for v in &report.verdicts {
-                        let mark = if v.kind() == VerdictKind::Permitted {
-                            '✓'
-                        } else {
-                            v.symbol()
-                        };
-                        println!("  {mark} {}", v.reason());
-                    }
+            let reports: Vec<AffordReport<'_>> = reports.collect();
+            write_table(&reports, args.explain)
+        }
+    })
+}
+
+/// The exit code after writing the output.
+fn written(result: std::io::Result<()>) -> Exit {
+    match result {
+        Ok(()) => Exit::Success,
+        // A reader that stops early (`| head`) is not an error of ours.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Exit::Success,
+        Err(e) => {
+            eprintln!("error: cannot write the verdicts: {e}");
+            Exit::Usage
+        }
+    }
+}
+
+/// Every object as main, as a JSON array with one compact report a line. Blocks of mains are
+/// decided and serialised on all cores, then written in file order, so the output is the same
+/// for any number of threads and memory stays that of a few blocks.
+fn write_all_json(
+    engine: &Engine<'_>,
+    scene: &Scene,
+    facts: &SceneFacts,
+    detail: Detail,
+    up: Option<[f64; 3]>,
+) -> std::io::Result<()> {
+    use rayon::prelude::*;
+    const BLOCK: usize = 256;
+    let mains: Vec<ObjectIndex> = scene.indices().collect();
+    let blocks: Vec<&[ObjectIndex]> = mains.chunks(BLOCK).collect();
+    let wave = 4 * rayon::current_num_threads().max(1);
+    let mut out = std::io::stdout().lock();
+    out.write_all(b"[")?;
+    let mut first = true;
+    // One buffer a block, reused from wave to wave (fresh ones cost page faults).
+    let mut texts: Vec<Vec<u8>> = vec![Vec::with_capacity(BLOCK * 8192); wave];
+    for group in blocks.chunks(wave) {
+        texts
+            .par_iter_mut()
+            .zip(group.par_iter())
+            .for_each(|(text, block)| {
+                text.clear();
+                for &main in *block {
+                    let report = engine.report_main(scene, facts, main);
+                    let json = ReportJson {
+                        report: &report,
+                        detail,
+                        up,
+                    };
+                    text.extend_from_slice(b",\n");
+                    // Serialising borrowed strings and numbers into memory cannot fail.
+                    let _ = serde_json::to_writer(&mut *text, &json);
                 }
+            });
+        for text in &texts[..group.len()] {
+            // The first report has no comma before it.
+            let skip = usize::from(first && !text.is_empty());
+            first &= text.is_empty();
+            out.write_all(&text[skip..])?;
+        }
+    }
+    out.write_all(b"\n]\n")?;
+    out.flush()
+}
+
+/// Streams the reports as JSON, one pretty document each.
+fn write_json<'a>(
+    reports: impl Iterator<Item = AffordReport<'a>>,
+    detail: Detail,
+    up: Option<[f64; 3]>,
+) -> std::io::Result<()> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    for report in reports {
+        let json = ReportJson {
+            report: &report,
+            detail,
+            up,
+        };
+        serde_json::to_writer_pretty(&mut out, &json)?;
+        out.write_all(b"\n")?;
+    }
+    out.flush()
+}
+
+fn write_table(reports: &[AffordReport<'_>], explain: bool) -> std::io::Result<()> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    out.write_all(table(reports).as_bytes())?;
+    if explain {
+        for report in reports {
+            writeln!(out)?;
+            if reports.len() > 1 {
+                writeln!(out, "main `{}`:", report.main)?;
+            }
+            for v in &report.verdicts {
+                let mark = if v.kind() == VerdictKind::Permitted {
+                    '✓'
+                } else {
+                    v.symbol()
+                };
+                writeln!(out, "  {mark} {}", v.reason())?;
             }
         }
     }
-    Exit::Success
+    out.flush()
 }

@@ -290,11 +290,7 @@ fn snap_to_axis(
 /// `value` (a JSON object, or an array of them) with `"up": [x, y, z]` added to each object:
 /// every JSON document made from a cloud says which up was used.
 pub fn with_up(value: &mut serde_json::Value, up: &nalgebra::Vector3<f64>) {
-    let round = |x: f64| {
-        let r = (x * 1e6).round() / 1e6;
-        if r == 0.0 { 0.0 } else { r }
-    };
-    let up = serde_json::json!([round(up.x), round(up.y), round(up.z)]);
+    let up = serde_json::json!(rounded_up(up));
     match value {
         serde_json::Value::Object(map) => {
             map.insert("up".to_owned(), up);
@@ -308,6 +304,15 @@ pub fn with_up(value: &mut serde_json::Value, up: &nalgebra::Vector3<f64>) {
         }
         _ => {}
     }
+}
+
+/// An up vector as JSON writes it: to 1e-6, without `-0`.
+pub fn rounded_up(up: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    let round = |x: f64| {
+        let r = (x * 1e6).round() / 1e6;
+        if r == 0.0 { 0.0 } else { r }
+    };
+    [round(up.x), round(up.y), round(up.z)]
 }
 
 /// `(0.016, -0.838, -0.546)`, or `+z` for an axis.

@@ -29,6 +29,9 @@ pub struct TouchGraph {
     /// `resting[rest_start[i]..rest_start[i + 1]]` rest on object `i`, sorted.
     rest_start: Vec<u32>,
     resting: Vec<ObjectIndex>,
+    /// `sides[side_start[i]..side_start[i + 1]]` touch object `i` sideways, sorted.
+    side_start: Vec<u32>,
+    sides: Vec<ObjectIndex>,
 }
 
 impl TouchGraph {
@@ -44,6 +47,7 @@ impl TouchGraph {
             graph.add_node(ObjectIndex(i));
         }
         let mut touch_pairs = Vec::with_capacity(2 * (len + contacts.len()));
+        let mut side_pairs = Vec::with_capacity(2 * contacts.len());
         let mut rest_pairs = Vec::with_capacity(len);
         for (i, support) in supports.iter().enumerate() {
             if let Some(s) = *support {
@@ -60,9 +64,11 @@ impl TouchGraph {
                 Contact::Side,
             );
             touch_pairs.extend([(a, b), (b, a)]);
+            side_pairs.extend([(a, b), (b, a)]);
         }
         let (touch_start, touch) = adjacency(len, touch_pairs);
         let (rest_start, resting) = adjacency(len, rest_pairs);
+        let (side_start, sides) = adjacency(len, side_pairs);
         TouchGraph {
             graph,
             support: supports.to_vec(),
@@ -70,6 +76,8 @@ impl TouchGraph {
             touch,
             rest_start,
             resting,
+            side_start,
+            sides,
         }
     }
 
@@ -86,6 +94,11 @@ impl TouchGraph {
     /// The objects resting on `object`, sorted.
     pub fn resting_on(&self, object: ObjectIndex) -> &[ObjectIndex] {
         slice(&self.rest_start, &self.resting, object)
+    }
+
+    /// The objects touching `object` sideways (neither its support nor resting on it), sorted.
+    pub fn side_contacts(&self, object: ObjectIndex) -> &[ObjectIndex] {
+        slice(&self.side_start, &self.sides, object)
     }
 
     /// The objects touching `object`, sorted.

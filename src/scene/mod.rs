@@ -296,6 +296,15 @@ impl Scene {
         }
     }
 
+    /// The objects touching `object` sideways: neither its support nor resting on it, in index
+    /// order (none for the world).
+    pub fn side_contacts(&self, object: ObjectIndex) -> &[ObjectIndex] {
+        if object.is_world() {
+            return &[];
+        }
+        self.graph.side_contacts(object)
+    }
+
     /// The objects touching `object` (supports, objects resting on it, side contacts), in index
     /// order; the roots for the world. A root's list does not name the world.
     pub fn neighbours(&self, object: ObjectIndex) -> &[ObjectIndex] {

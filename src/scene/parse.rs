@@ -77,6 +77,9 @@ struct Ctx<'t> {
     file: &'t str,
     text: &'t str,
     line_starts: Vec<usize>,
+    /// The last location asked for, (byte offset, column): locations come mostly in file
+    /// order, so counting on from there keeps a scene written on one line linear.
+    last: std::cell::Cell<(usize, usize)>,
 }
 
 impl<'t> Ctx<'t> {
@@ -88,6 +91,7 @@ impl<'t> Ctx<'t> {
             file,
             text,
             line_starts,
+            last: std::cell::Cell::new((0, 1)),
         }
     }
 
@@ -96,10 +100,17 @@ impl<'t> Ctx<'t> {
         let offset = offset.min(self.text.len());
         let line = self.line_starts.partition_point(|&s| s <= offset).max(1);
         let start = self.line_starts[line - 1];
+        let (last, last_column) = self.last.get();
+        let (from, base) = if (start..=offset).contains(&last) {
+            (last, last_column)
+        } else {
+            (start, 1)
+        };
         let column = self
             .text
-            .get(start..offset)
-            .map_or(1, |s| s.chars().count() + 1);
+            .get(from..offset)
+            .map_or(base, |s| base + s.chars().count());
+        self.last.set((offset, column));
         Location { line, column }
     }
 
