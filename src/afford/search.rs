@@ -5,7 +5,7 @@
 //! failed binding: unknown beats denied (a missing fact could still allow the action), and
 //! among equals the one that passed most steps (bindings, tests, rules), the first found on ties.
 
-use crate::ontology::{Action, Cell, Ontology, Relation};
+use crate::ontology::{Action, Cell, Ontology, Relation, Topology};
 use crate::scene::{ObjectIndex, Scene};
 
 use super::prepare::{Prepared, Slot, Source, Step, Test};
@@ -18,11 +18,34 @@ use super::verdict::{Binding, Denial, MissingKnowledge, Outcome};
 #[derive(Clone, Debug)]
 pub struct SceneFacts {
     stated: Vec<Vec<ObjectIndex>>,
+    /// `within[m]`: the objects whose subgraphs (layer 2) are all among the cases of mask `m`
+    /// (bit 0 single, 1 neighbour, 2 tower), sorted. An object's subgraphs do not depend on the
+    /// binding, so a topology rule can be met by listing, not by trying every candidate.
+    within: [Vec<ObjectIndex>; 8],
+}
+
+/// The bit of a topology case in a mask.
+fn topology_bit(t: Topology) -> u8 {
+    match t {
+        Topology::Single => 1,
+        Topology::Neighbour => 2,
+        Topology::Tower => 4,
+    }
 }
 
 impl SceneFacts {
     pub(super) fn new(ontology: &Ontology, scene: &Scene) -> SceneFacts {
+        let mut within: [Vec<ObjectIndex>; 8] = Default::default();
+        for o in scene.indices() {
+            let mask = subgraphs(scene, o).fold(0u8, |m, g| m | topology_bit(g.topology));
+            for (m, list) in within.iter_mut().enumerate() {
+                if mask & !(m as u8) == 0 {
+                    list.push(o);
+                }
+            }
+        }
         SceneFacts {
+            within,
             stated: ontology
                 .properties
                 .iter()
@@ -114,6 +137,7 @@ struct Best {
 }
 
 /// The candidates of one step, without borrowing the search.
+#[derive(Clone)]
 enum Candidates<'a> {
     One(ObjectIndex),
     Slice(&'a [ObjectIndex]),
@@ -130,6 +154,16 @@ impl Candidates<'_> {
             Candidates::Slice(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
             Candidates::Listed(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
             Candidates::Near(near) => near.next(at),
+        }
+    }
+
+    /// Where `o` comes in the candidate order (`None`: not a candidate).
+    fn position(&self, o: ObjectIndex) -> Option<(usize, usize)> {
+        match self {
+            Candidates::One(x) => (*x == o).then_some((0, 0)),
+            Candidates::Slice(s) => s.binary_search(&o).ok().map(|i| (0, i)),
+            Candidates::Listed(s) => s.iter().position(|&x| x == o).map(|i| (0, i)),
+            Candidates::Near(near) => near.position(o),
         }
     }
 
@@ -307,27 +341,51 @@ impl<'a> Search<'a> {
                 .is_some_and(|b| self.bound() <= (b.class, b.progress))
     }
 
-    /// When only candidates stated to meet every need of the step's role could replace the
-    /// best so far, those candidates (in the order `all` gives them); `None` when the others
-    /// could too, or when listing them would cost more than walking `all`.
-    fn only_stated(&self, step: &Step, all: &Candidates<'a>) -> Option<Vec<ObjectIndex>> {
+    /// When only some candidates of the step could replace the best so far, those (in the
+    /// order `all` gives them): the ones stated to meet every need of the step's role, when a
+    /// candidate that is not would be no better; the ones whose subgraphs every topology rule
+    /// on the role permits, when a candidate that fails one would be no better. `None` when
+    /// every candidate could, or when listing would cost more than walking `all`.
+    fn only_promising(&self, step: &Step, all: &Candidates<'a>) -> Option<Vec<ObjectIndex>> {
         const MAX_LISTED: usize = 1024;
         if !self.prune {
             return None;
         }
         let best = self.best.as_ref()?;
+        let best = (best.class, best.progress);
         let stated = &self.facts.stated;
-        let lists: Vec<&Vec<ObjectIndex>> = self
+        let mut lists: Vec<&Vec<ObjectIndex>> = Vec::new();
+        let needs: Vec<&Vec<ObjectIndex>> = self
             .prepared
             .needs
             .iter()
             .filter(|n| n.slot.index == step.slot && !n.slot.support)
             .map(|n| &stated[self.action.needs[n.index].property.0 as usize])
             .collect();
+        if !needs.is_empty() && self.bound_assuming(Some(step.slot)) <= best {
+            lists.extend(needs);
+        }
+        // The first rule on this role: a candidate failing it records no more than this.
+        let rules = self.prepared.topologies.iter().enumerate();
+        let mut mask = 7u8;
+        let mut first = None;
+        for (i, rule) in rules.filter(|(_, r)| r.slot.index == step.slot && !r.slot.support) {
+            first.get_or_insert(i);
+            let permitted = &self.action.topologies[rule.index].permitted;
+            mask &= permitted.iter().fold(0u8, |m, &t| m | topology_bit(t));
+        }
+        if let Some(i) = first {
+            let class = if self.prepared.needs.is_empty() {
+                DENIED
+            } else {
+                UNKNOWN
+            };
+            if (class, self.layer1 + i as u32) <= best {
+                lists.push(&self.facts.within[usize::from(mask)]);
+            }
+        }
         let shortest = lists.iter().min_by_key(|l| l.len())?;
-        if shortest.len() > MAX_LISTED
-            || self.bound_assuming(Some(step.slot)) > (best.class, best.progress)
-        {
+        if shortest.len() > MAX_LISTED {
             return None;
         }
         let mut listed: Vec<ObjectIndex> = shortest
@@ -341,9 +399,21 @@ impl<'a> Search<'a> {
         Some(listed)
     }
 
-    /// The object of a slot reference if its slot is bound.
+    /// The object of a slot reference if its slot is bound, or determined by a bound one (a
+    /// slot bound as `Same` another: `container == support(load)`).
     fn bound_object(&self, slot: Slot) -> Option<ObjectIndex> {
-        self.binding.slot(slot.index)?;
+        if self.binding.slot(slot.index).is_none() {
+            let step = self.steps.iter().find(|s| s.slot == slot.index)?;
+            let Source::Same(anchor) = step.source else {
+                return None;
+            };
+            let o = self.bound_object(anchor)?;
+            return if slot.support {
+                self.scene.ground(o)
+            } else {
+                Some(o)
+            };
+        }
         self.object(slot)
     }
 
@@ -403,10 +473,15 @@ impl<'a> Search<'a> {
             return self.finish(progress);
         };
         let all = self.candidates(step.source);
-        let candidates = match self.only_stated(step, &all) {
-            Some(listed) => Candidates::Listed(listed),
-            None => all,
+        let first = self.only_promising(step, &all);
+        let mut listed = first.is_some();
+        let mut candidates = match first {
+            Some(list) => Candidates::Listed(list),
+            None => all.clone(),
         };
+        // The best when the candidates were last narrowed: a better one may narrow them more.
+        let mut narrowed_at = self.best.as_ref().map(|b| (b.class, b.progress));
+        let mut narrowings = 0;
         let mut at = (0, 0);
         let mut tried = false;
         while let Some((next, c)) = candidates.next(at) {
@@ -421,6 +496,23 @@ impl<'a> Search<'a> {
             }
             if self.try_candidate(step, c, depth, progress) {
                 return true;
+            }
+            // A new best may leave only a few candidates able to beat it: list those that
+            // come after `c` (a few times at most, so listing never dominates).
+            let now = self.best.as_ref().map(|b| (b.class, b.progress));
+            if !listed && now != narrowed_at && narrowings < 4 {
+                narrowed_at = now;
+                narrowings += 1;
+                if let Some(list) = self.only_promising(step, &all) {
+                    let after = all.position(c);
+                    let rest = list
+                        .into_iter()
+                        .filter(|&o| all.position(o) > after)
+                        .collect();
+                    candidates = Candidates::Listed(rest);
+                    at = (0, 0);
+                    listed = true;
+                }
             }
         }
         if !tried {
