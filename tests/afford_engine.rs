@@ -760,3 +760,47 @@ fn no_root_plays_a_role_the_action_moves() {
         }
     }
 }
+
+#[test]
+fn a_search_with_many_free_roles_stops_at_its_limit_with_a_clear_verdict() {
+    let objects: Vec<String> = std::iter::once(r#"{"id": "t"}"#.to_string())
+        .chain((0..60).map(|i| format!(r#"{{"id": "o{i}", "on": "t"}}"#)))
+        .collect();
+    let scene = scene(&format!(
+        r#"{{"name": "star", "objects": [{}]}}"#,
+        objects.join(", ")
+    ));
+    // Four roles: 60^3 bindings past the main's, decided exactly.
+    let four = many_roles(4);
+    let engine = Engine::new(&four).expect("prepares");
+    let id = four.action_named("many").expect("declared").id;
+    let v = engine
+        .afford_one(&scene, &Query::main("o1"), id)
+        .expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Denied, "{}", v.reason());
+    // Seven: undecided at the limit, said so, and reported as unknown.
+    let seven = many_roles(7);
+    let engine = Engine::new(&seven).expect("prepares");
+    let id = seven.action_named("many").expect("declared").id;
+    let v = engine
+        .afford_one(&scene, &Query::main("o1"), id)
+        .expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Unknown);
+    assert!(
+        matches!(v.outcome(), Outcome::Undecided { tried, .. } if *tried > secc::afford::SEARCH_LIMIT),
+        "{:?}",
+        v.outcome()
+    );
+    assert!(
+        v.reason().contains("stopped at its limit"),
+        "{}",
+        v.reason()
+    );
+    let json = serde_json::to_value(&v).expect("JSON");
+    assert_eq!(json["verdict"], "unknown");
+    assert!(
+        json["search_limit"]
+            .as_u64()
+            .is_some_and(|n| n > secc::afford::SEARCH_LIMIT)
+    );
+}

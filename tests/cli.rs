@@ -193,7 +193,10 @@ fn afford_json_has_the_documented_fields() {
     assert_eq!(cut["verdict"], "denied");
     assert_eq!(cut["layer"], 1);
     assert_eq!(cut["denial"]["kind"], "constraint");
-    assert!(cut.get("reason").is_none() && cut.get("name").is_none(), "{cut}");
+    assert!(
+        cut.get("reason").is_none() && cut.get("name").is_none(),
+        "{cut}"
+    );
     let permitted = doc["verdicts"]
         .as_array()
         .and_then(|v| v.iter().find(|v| v["verdict"] == "permitted"))
@@ -291,7 +294,10 @@ fn afford_all_json_is_one_report_a_line_and_the_same_for_any_thread_count() {
         .collect();
     std::fs::write(
         &path,
-        format!(r#"{{"name": "crowded", "objects": [{}]}}"#, objects.join(", ")),
+        format!(
+            r#"{{"name": "crowded", "objects": [{}]}}"#,
+            objects.join(", ")
+        ),
     )
     .expect("written");
     let path = path.display().to_string();

@@ -40,8 +40,8 @@ pub use verdict::{
 };
 
 use prepare::{Prepared, QueryRoles};
-pub use search::SceneFacts;
 use search::Search;
+pub use search::{SEARCH_LIMIT, SceneFacts};
 
 /// What to ask: the main object, and optionally the primary and secondary ones (object ids).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

@@ -30,7 +30,7 @@ pub(super) enum Test {
 }
 
 impl Test {
-    fn slots(self) -> (Slot, Slot) {
+    pub(super) fn slots(self) -> (Slot, Slot) {
         match self {
             Test::Row { a, b, .. } | Test::Require { a, b, .. } => (a, b),
         }

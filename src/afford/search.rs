@@ -198,7 +198,15 @@ pub(super) struct Search<'a> {
     fixed_fails: Option<u32>,
     /// Whether subtrees that cannot beat the best binding are skipped.
     prune: bool,
+    /// Candidates tried so far (bounded by [`SEARCH_LIMIT`]).
+    tried: u64,
 }
+
+/// The most candidate bindings one verdict tries: past it the verdict is undecided rather
+/// than the search running on (a user action with many free roles that fails on its last
+/// constraint has a number of bindings exponential in its roles). The shipped ontology on
+/// the crowded benchmark scenes never comes near it.
+pub const SEARCH_LIMIT: u64 = 1_000_000;
 
 const PERMITTED: u8 = 3;
 const UNKNOWN_LAYERS_PASS: u8 = 2;
@@ -232,6 +240,7 @@ impl<'a> Search<'a> {
             layer1: steps.iter().map(|s| 1 + s.tests.len() as u32).sum(),
             fixed_fails: None,
             prune: true,
+            tried: 0,
         }
     }
 
@@ -431,7 +440,14 @@ impl<'a> Search<'a> {
             }
         }
         self.fixed_fails = self.first_fixed_failure();
-        self.step(0, 0);
+        let _ = self.step(0, 0);
+        if self.tried > SEARCH_LIMIT && self.best.as_ref().is_none_or(|b| b.class != PERMITTED) {
+            let binding = self.best.take().map_or(self.binding, |b| b.binding);
+            return Outcome::Undecided {
+                binding,
+                tried: self.tried,
+            };
+        }
         let Some(best) = self.best.take() else {
             // Unreachable: the main's step always records something; deny rather than panic.
             let denial = Denial::NoCandidate {
@@ -467,14 +483,28 @@ impl<'a> Search<'a> {
         self.given[0].unwrap_or(ObjectIndex(0))
     }
 
-    /// Binds step `depth` and below; true when the search can stop (see [`Search::finish`]).
-    fn step(&mut self, depth: usize, progress: u32) -> bool {
+    /// Binds step `depth` and below. Returns whether the search can stop (see
+    /// [`Search::finish`]) and the slots whose objects decided what the subtree recorded (its
+    /// conflict set): when a candidate's subtree does not depend on the step's own slot, every
+    /// other candidate would record the same, so the step backjumps. This keeps a user action
+    /// failing on its last `require` from trying every combination of the roles before it.
+    fn step(&mut self, depth: usize, progress: u32) -> (bool, u16) {
         let Some(step) = self.steps.get(depth) else {
-            return self.finish(progress);
+            return (self.finish(progress), self.all_slots());
         };
         let all = self.candidates(step.source);
+        let own = 1u16 << step.slot;
+        // The candidates depend on the slot they are drawn from (the main for the neighbourhood).
+        let mut conflict = match (step.source, &all) {
+            (_, Candidates::Near(_)) => self.main_slot(),
+            (Source::Same(a) | Source::Touching(a) | Source::RestingOn(a), _) => 1 << a.index,
+            _ => 0,
+        };
         let first = self.only_promising(step, &all);
         let mut listed = first.is_some();
+        if listed {
+            conflict |= self.bound_slots();
+        }
         let mut candidates = match first {
             Some(list) => Candidates::Listed(list),
             None => all.clone(),
@@ -487,20 +517,31 @@ impl<'a> Search<'a> {
         while let Some((next, c)) = candidates.next(at) {
             at = next;
             // The world is what roots stand on, never a role's object.
-            if c.is_world() || self.taken(step.slot, c) {
+            if c.is_world() {
+                continue;
+            }
+            if let Some(holder) = self.holder(step.slot, c) {
+                conflict |= 1 << holder;
                 continue;
             }
             tried = true;
             if self.cannot_beat() {
+                conflict |= self.bound_slots();
                 break;
             }
-            if self.try_candidate(step, c, depth, progress) {
-                return true;
+            let (stop, below) = self.try_candidate(step, c, depth, progress);
+            if stop {
+                return (true, 0);
+            }
+            conflict |= below & !own;
+            if self.prune && below & own == 0 {
+                // Nothing recorded below depended on this slot's object.
+                break;
             }
             // A new best may leave only a few candidates able to beat it: list those that
             // come after `c` (a few times at most, so listing never dominates).
             let now = self.best.as_ref().map(|b| (b.class, b.progress));
-            if !listed && now != narrowed_at && narrowings < 4 {
+            if !listed && now != narrowed_at && narrowings < 4 && !self.cannot_beat() {
                 narrowed_at = now;
                 narrowings += 1;
                 if let Some(list) = self.only_promising(step, &all) {
@@ -512,6 +553,7 @@ impl<'a> Search<'a> {
                     candidates = Candidates::Listed(rest);
                     at = (0, 0);
                     listed = true;
+                    conflict |= self.bound_slots();
                 }
             }
         }
@@ -521,12 +563,65 @@ impl<'a> Search<'a> {
                 near: self.main(),
             };
             self.fail(progress, denial);
+            conflict |= self.class_slots(progress);
         }
-        false
+        (false, conflict)
     }
 
-    fn try_candidate(&mut self, step: &Step, c: ObjectIndex, depth: usize, progress: u32) -> bool {
+    /// Every slot of the action.
+    fn all_slots(&self) -> u16 {
+        ((1u32 << self.prepared.roles.len()) - 1) as u16
+    }
+
+    /// The slots bound now.
+    fn bound_slots(&self) -> u16 {
+        (0..self.prepared.roles.len() as u8)
+            .filter(|&t| self.binding.slot(t).is_some())
+            .fold(0, |m, t| m | (1 << t))
+    }
+
+    /// The slots a failure recorded at `progress` depends on through its class (unknown or
+    /// denied): none once the best so far is an unknown at least that far, which another
+    /// class could not beat.
+    fn class_slots(&self, progress: u32) -> u16 {
+        match &self.best {
+            Some(b) if (b.class, b.progress) >= (UNKNOWN, progress) => 0,
+            _ => self.bound_need_slots(),
+        }
+    }
+
+    /// The bound slots that carry a need: what is unknown about them sets a failure's class.
+    fn bound_need_slots(&self) -> u16 {
+        self.prepared
+            .needs
+            .iter()
+            .map(|n| 1u16 << n.slot.index)
+            .fold(0, |m, b| m | b)
+            & self.bound_slots()
+    }
+
+    /// The main's slot (what the neighbourhood is around).
+    fn main_slot(&self) -> u16 {
+        self.steps
+            .iter()
+            .find(|s| s.source == Source::Given(0))
+            .map_or(0, |s| 1 << s.slot)
+    }
+
+    fn try_candidate(
+        &mut self,
+        step: &Step,
+        c: ObjectIndex,
+        depth: usize,
+        progress: u32,
+    ) -> (bool, u16) {
+        self.tried += 1;
+        if self.tried > SEARCH_LIMIT {
+            // Stop everything: the verdict is undecided (see `run`).
+            return (true, 0);
+        }
         self.binding.set(step.slot, c);
+        let own = 1u16 << step.slot;
         let mut progress = progress + 1;
         let found = 'check: {
             // Every object stands on something (a root on the world), but a root is part of the
@@ -539,18 +634,22 @@ impl<'a> Search<'a> {
                 // a denial, never an unknown.
                 let denial = Denial::NoSupport { role, object: c };
                 self.record(DENIED, progress, Some(denial));
-                break 'check false;
+                break 'check (false, own);
             }
             for &test in &step.tests {
                 if let Err(denial) = self.test(test) {
                     self.fail(progress, denial);
-                    break 'check false;
+                    // The record's class depends on what is unknown about the bound roles,
+                    // unless the best so far is already an unknown that got at least as far.
+                    let (a, b) = test.slots();
+                    let mask = own | (1 << a.index) | (1 << b.index) | self.class_slots(progress);
+                    break 'check (false, mask);
                 }
                 progress += 1;
             }
             // With this candidate bound, nothing below may be able to beat the best so far.
             if self.cannot_beat() {
-                break 'check false;
+                break 'check (false, self.bound_slots());
             }
             self.step(depth + 1, progress)
         };
@@ -582,11 +681,11 @@ impl<'a> Search<'a> {
         Candidates::Near(Near::new(self.scene, self.main()))
     }
 
-    /// Whether `c` is already another role's object (and no `==` lets them share it).
-    fn taken(&self, slot: u8, c: ObjectIndex) -> bool {
+    /// The other slot whose object `c` already is, unless a `==` lets them share it.
+    fn holder(&self, slot: u8, c: ObjectIndex) -> Option<u8> {
         let may_equal = self.prepared.may_equal[usize::from(slot)];
         (0..self.prepared.roles.len() as u8)
-            .any(|t| t != slot && may_equal & (1 << t) == 0 && self.binding.slot(t) == Some(c))
+            .find(|&t| t != slot && may_equal & (1 << t) == 0 && self.binding.slot(t) == Some(c))
     }
 
     /// The object of a slot reference: the role's object or what it stands on (the world for a

@@ -250,6 +250,14 @@ pub enum Outcome {
         /// What layers 1–2 found for this binding: `None` if they pass.
         layers: Option<Denial>,
     },
+    /// The search tried [`SEARCH_LIMIT`](super::SEARCH_LIMIT) candidate bindings without
+    /// finding a permitted one or running out of candidates: undecided, reported as unknown.
+    Undecided {
+        /// The best binding found so far.
+        binding: Binding,
+        /// How many candidates were tried.
+        tried: u64,
+    },
 }
 
 /// The three answers of Table 2.
@@ -331,7 +339,7 @@ impl<'a> ActionVerdict<'a> {
         match self.outcome {
             Outcome::Permitted { .. } => VerdictKind::Permitted,
             Outcome::Denied { .. } => VerdictKind::Denied,
-            Outcome::Unknown { .. } => VerdictKind::Unknown,
+            Outcome::Unknown { .. } | Outcome::Undecided { .. } => VerdictKind::Unknown,
         }
     }
 
@@ -345,7 +353,8 @@ impl<'a> ActionVerdict<'a> {
         match &self.outcome {
             Outcome::Permitted { binding }
             | Outcome::Denied { binding, .. }
-            | Outcome::Unknown { binding, .. } => binding,
+            | Outcome::Unknown { binding, .. }
+            | Outcome::Undecided { binding, .. } => binding,
         }
     }
 
@@ -423,6 +432,10 @@ impl<'a> ActionVerdict<'a> {
                     join_and(&needs)
                 )
             }
+            Outcome::Undecided { tried, .. } => format!(
+                "{name}: unknown: the search stopped at its limit after trying {tried} candidate \
+                 bindings, without finding one that passes or ruling them all out"
+            ),
         }
     }
 
@@ -718,6 +731,7 @@ impl Serialize for VerdictJson<'_, '_> {
                 map.serialize_entry("stage", denial.stage().name())?;
             }
             Outcome::Unknown { .. } => {}
+            Outcome::Undecided { tried, .. } => map.serialize_entry("search_limit", tried)?,
         }
         if full {
             map.serialize_entry("reason", &v.reason())?;
@@ -745,12 +759,12 @@ impl Serialize for VerdictJson<'_, '_> {
                 map.serialize_entry("missing", &missing)?;
                 map.serialize_entry("layers", &layers.as_ref().map(|d| DenialView(v, d)))?;
             }
+            Outcome::Undecided { .. } => {}
         }
         map.end()
     }
 }
 
-/// `{"main": "apple", "support(main)": "green_plate", ...}` in role order.
 /// A role reference as the DSL writes it (`main`, `support(main)`), serialised without
 /// building a string: there are tens of them a verdict.
 struct RefName<'o>(&'o Ontology, RoleRef);
@@ -783,6 +797,7 @@ fn format_support<'b>(buf: &'b mut [u8; 64], name: &str) -> Option<&'b str> {
     std::str::from_utf8(out).ok()
 }
 
+/// `{"main": "apple", "support(main)": "green_plate", ...}` in role order.
 struct BindingView<'v, 'a>(&'v ActionVerdict<'a>);
 
 impl Serialize for BindingView<'_, '_> {

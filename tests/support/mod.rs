@@ -376,3 +376,30 @@ pub fn relations(scene: &secc::scene::Scene) -> Vec<(String, String, &'static st
     out.sort();
     out
 }
+
+/// A user action `many` with `k` free roles, none of which may touch the main, failing only on
+/// its last constraint (`touching(r{k-1}, r{k})`): with 60 candidates a role, 60^k bindings.
+pub fn many_roles(k: usize) -> Ontology {
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/ontology.sec"))
+        .expect("the shipped ontology");
+    let roles: Vec<String> = (1..=k).map(|i| format!("r{i}")).collect();
+    let mut src = shipped;
+    for r in &roles {
+        src += &format!("\nrole {r} {{\n    main {r} : always N\n}}\n");
+    }
+    let rows: String = roles
+        .iter()
+        .map(|r| format!("        main {r} : N N N\n"))
+        .collect();
+    src += &format!(
+        "\naction many \"many\" {{\n    category with_main_support / hand_main_support\n    \
+         roles hand main {}\n    sec {{\n        hand main : N T N\n{rows}    }}\n    \
+         require touching(r{}, r{k})\n    primitives {{ move(main, approach) move(main, retreat) \
+         move(home) }}\n}}\n",
+        roles.join(" "),
+        k - 1
+    );
+    secc::compile_str(&src, "many.sec")
+        .expect("a valid ontology")
+        .ontology
+}
