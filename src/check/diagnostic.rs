@@ -409,14 +409,60 @@ pub struct Diagnostic {
     pub file: SourceFile,
     /// The problem.
     pub error: CheckError,
-    named: NamedSource<Arc<String>>,
+    named: NamedSource<IndexedSource>,
+}
+
+/// A file's text with its line index, as miette reads it: a label's context is found from the
+/// index, so rendering a diagnostic costs its few lines, not a scan of the file from its start
+/// (10,000 diagnostics in one file rendered in quadratic time otherwise).
+#[derive(Debug, Clone)]
+struct IndexedSource {
+    text: Arc<String>,
+    line_starts: Arc<Vec<usize>>,
+}
+
+impl miette::SourceCode for IndexedSource {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let offset = span.offset().min(self.text.len());
+        let line = self.line_starts.partition_point(|&s| s <= offset).max(1) - 1;
+        let first = line.saturating_sub(context_lines_before);
+        let base = self.line_starts[first];
+        let bytes = &self.text.as_bytes()[base..];
+        let local = SourceSpan::new((span.offset() - base.min(span.offset())).into(), span.len());
+        let inner = miette::SourceCode::read_span(
+            bytes,
+            &local,
+            context_lines_before,
+            context_lines_after,
+        )?;
+        let data = inner.data();
+        let start = base + inner.span().offset();
+        Ok(Box::new(miette::MietteSpanContents::new(
+            data,
+            SourceSpan::new(start.into(), inner.span().len()),
+            first + inner.line(),
+            inner.column(),
+            first + inner.line_count(),
+        )))
+    }
 }
 
 impl Diagnostic {
     /// A problem in a file.
     pub fn new(file: &SourceFile, error: CheckError) -> Self {
         Diagnostic {
-            named: NamedSource::new(file.name.clone(), file.text.clone()),
+            named: NamedSource::new(
+                file.name.clone(),
+                IndexedSource {
+                    text: file.text.clone(),
+                    line_starts: file.line_starts.clone(),
+                },
+            ),
             file: file.clone(),
             error,
         }
