@@ -224,12 +224,36 @@ fn supports(
     let reach = window.across.hypot(window.below.max(window.beside));
     let boxes: Vec<(Vector3<f64>, Vector3<f64>)> =
         segments.iter().map(|s| bounds(&s.voxels)).collect();
-    let pairs: Vec<(usize, usize)> = (0..segments.len())
-        .flat_map(|upper| (0..segments.len()).map(move |lower| (upper, lower)))
-        .filter(|&(upper, lower)| {
-            upper != lower
-                && segments[upper].centroid_height > segments[lower].centroid_height
-                && boxes_gap(&boxes[upper], &boxes[lower]) <= reach
+    // Only segments with a voxel within reach of the upper one's base can hold it (the window
+    // counts nothing farther): found on the grid, so the cost is linear in voxels, not
+    // quadratic in segments.
+    let pairs: Vec<(usize, usize)> = segments
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(upper, segment)| {
+            let base_top = segment.height.0 + options.voxel;
+            let mut lowers: Vec<usize> = Vec::new();
+            for v in segment
+                .voxels
+                .iter()
+                .filter(|v| v.coords.dot(up) <= base_top)
+            {
+                grid.for_each_within(v, reach, |j, _| {
+                    if owner[j] != upper {
+                        lowers.push(owner[j]);
+                    }
+                });
+            }
+            lowers.sort_unstable();
+            lowers.dedup();
+            lowers
+                .into_iter()
+                .filter(|&lower| {
+                    segments[upper].centroid_height > segments[lower].centroid_height
+                        && boxes_gap(&boxes[upper], &boxes[lower]) <= reach
+                })
+                .map(move |lower| (upper, lower))
+                .collect::<Vec<_>>()
         })
         .collect();
     let evidence: Vec<(usize, usize, Rest)> = pairs
@@ -506,6 +530,9 @@ fn hull(voxels: &[Point3<f64>], up: &Vector3<f64>, voxel: f64) -> Shape {
     Shape::ConvexHull { points: vertices }
 }
 
+/// Segments of at most this many voxels query the grid for every voxel (see [`closeness`]).
+const SMALL_SEGMENT: usize = 64;
+
 /// For every pair of segments (first < second) with a voxel pair within `distance`: the close
 /// pairs. Each voxel looks only at the grid cells around it.
 fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Closeness> {
@@ -537,15 +564,20 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
         .into_par_iter()
         .map(|a| {
             let mut local: Vec<((usize, usize), Closeness)> = Vec::new();
-            let near: Vec<usize> = (0..segments.len())
-                .filter(|&b| b != a && counts_from(a, b))
-                .filter(|&b| boxes_gap(&boxes[a], &boxes[b]) <= distance)
-                .collect();
-            if near.is_empty() {
+            // The boxes near a large segment let most of its voxels skip the grid; a small one
+            // asks the grid directly, so 10^5 one-point segments cost no pass over all boxes.
+            let near: Option<Vec<usize>> = (segments[a].voxels.len() > SMALL_SEGMENT).then(|| {
+                (0..segments.len())
+                    .filter(|&b| b != a && counts_from(a, b))
+                    .filter(|&b| boxes_gap(&boxes[a], &boxes[b]) <= distance)
+                    .collect()
+            });
+            if near.as_ref().is_some_and(Vec::is_empty) {
                 return local;
             }
             for p in &segments[a].voxels {
-                if near.iter().all(|&b| gap(p, &boxes[b]) > distance) {
+                let far = |near: &Vec<usize>| near.iter().all(|&b| gap(p, &boxes[b]) > distance);
+                if near.as_ref().is_some_and(far) {
                     continue;
                 }
                 grid.for_each_within(p, distance, |j, _| {
