@@ -1076,3 +1076,30 @@ fn an_obstacle_the_transit_cannot_avoid_is_named() {
     );
     assert!(!err.is_invalid_input());
 }
+
+#[test]
+fn an_object_the_hand_carries_into_an_obstacle_fails_verification() {
+    // The pick and place of scene2 lifts the apple (radius 4 cm) to z 1.08 and carries it to
+    // x -0.3; a low bar across its path at x 0, z 1.03-1.07, is below the hand but in the
+    // apple's way.
+    let (_, plan) = pick_and_place();
+    let path = format!(
+        "{}/examples/scenes/scene2_shapes.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).expect("the example");
+    let bar = r#"{"id": "bar", "shape": {"box": [0.01, 0.3, 0.02]}, "pose": {"position": [0, 0, 1.05]}},
+    {"id": "table""#;
+    let with_bar = text.replacen(r#"{"id": "table""#, bar, 1);
+    let scene = Scene::from_json_str(&with_bar, "bar.json").expect("a scene");
+    let action = ONTOLOGY.action_named("pick and place").expect("shipped");
+    let verification = plan::verify(&scene, &ONTOLOGY, action, &plan).expect("replays");
+    assert!(!verification.passed());
+    assert!(
+        verification.problems.iter().any(|p| p
+            == "move(secondary, place_on_top): `apple`, which the hand moves, runs into `bar`, \
+                which the action has no role for"),
+        "{}",
+        verification.render()
+    );
+}
