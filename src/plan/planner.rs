@@ -9,7 +9,8 @@ use super::PlanError;
 use super::free::{DirectionSource, approach_candidates, compass, push_candidates};
 use super::model::{Bound, Plan, PlanOptions, Pose, Step};
 use super::world::{
-    Hand, PUSH_BITE, Placed, World, aabb, cast, centre, extent, interpolate, penetration, settle,
+    Hand, PUSH_BITE, Placed, World, aabb, cast, centre, extent, interpolate, penetration, set_down,
+    settle,
 };
 use crate::afford::Binding;
 use crate::ontology::{Action, Cell, Ontology, Primitive, RoleRef, Transform};
@@ -635,19 +636,14 @@ impl<'a> Attempt<'a> {
                 let o = self.roles.object(r, self.action, &describe)?;
                 self.held = None;
                 self.grasped = None;
-                let before = self.world.body(o).map(|b| b.pose);
-                let settled = settle(&self.world, o, self.floor, self.options.penetration)?;
-                self.world.set_pose(o, settled);
                 // What still rides on it comes to rest with it.
-                if let Some(before) = before {
-                    let shift = settled * before.inverse();
-                    for (y, _) in std::mem::take(&mut self.riders) {
-                        if let Some(b) = self.world.body(y) {
-                            let pose = shift * b.pose;
-                            self.world.set_pose(y, pose);
-                        }
-                    }
-                }
+                set_down(
+                    &mut self.world,
+                    o,
+                    self.floor,
+                    self.options.penetration,
+                    &mut self.riders,
+                )?;
                 Ok(SceneStep::Release(self.roles.ontology.ref_name(r)))
             }
         }

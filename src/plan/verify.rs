@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Translation3, Unit};
 use super::PlanError;
 use super::model::{Plan, Step};
 use super::world::{
-    Hand, PUSH_BITE, Placed, World, aabb, distance, interpolate, penetration, settle,
+    Hand, PUSH_BITE, Placed, World, aabb, distance, interpolate, penetration, set_down, settle,
 };
 use crate::ontology::{Action, Cell, Ontology, RoleRef, Transform};
 use crate::scene::{ObjectIndex, Scene};
@@ -706,19 +706,14 @@ impl<'a> Sim<'a> {
                 self.held = None;
                 self.grasped = None;
                 if let Some(o) = object(role) {
-                    let before = self.world.body(o).map(|b| b.pose);
-                    let settled = settle(&self.world, o, self.floor, self.options.tolerance)?;
-                    self.world.set_pose(o, settled);
                     // What still rides on it comes to rest with it.
-                    if let Some(before) = before {
-                        let shift = settled * before.inverse();
-                        for (y, _) in std::mem::take(&mut self.riders) {
-                            if let Some(b) = self.world.body(y) {
-                                let pose = shift * b.pose;
-                                self.world.set_pose(y, pose);
-                            }
-                        }
-                    }
+                    set_down(
+                        &mut self.world,
+                        o,
+                        self.floor,
+                        self.options.tolerance,
+                        &mut self.riders,
+                    )?;
                 }
                 self.riders.clear();
                 self.record()?;

@@ -296,6 +296,30 @@ pub fn interpolate(a: &Isometry3<f64>, b: &Isometry3<f64>, step: f64) -> Vec<Iso
         .collect()
 }
 
+/// Lets go of `object`: it settles straight down (see [`settle`]), and what rode on it
+/// (`riders`, taken) moves with it by the same shift.
+pub fn set_down(
+    world: &mut World,
+    object: ObjectIndex,
+    floor: f64,
+    allowance: f64,
+    riders: &mut Vec<(ObjectIndex, Isometry3<f64>)>,
+) -> Result<(), PlanError> {
+    let before = world.body(object).map(|b| b.pose);
+    let settled = settle(world, object, floor, allowance)?;
+    world.set_pose(object, settled);
+    if let Some(before) = before {
+        let shift = settled * before.inverse();
+        for (y, _) in std::mem::take(riders) {
+            if let Some(b) = world.body(y) {
+                let pose = shift * b.pose;
+                world.set_pose(y, pose);
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Where `object` comes to rest when it falls straight down (−z) from its pose: on the first
 /// body below it (one whose top is not above the object's bottom and whose box overlaps it in
 /// x and y), or on the table plane at `floor`. An object already resting stays.
