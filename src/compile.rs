@@ -3,6 +3,7 @@
 use crate::check::{self, CheckError, Diagnostic, Report, SourceFile};
 use crate::ontology::Ontology;
 use crate::syntax;
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 /// Compiles an ontology from its text. `file_name` names it in diagnostics; `include` paths are
@@ -15,7 +16,6 @@ pub fn compile_str(source: &str, file_name: &str) -> Result<Compiled, Report> {
     let mut diagnostics = Vec::new();
     load(
         SourceFile::new(file_name, source),
-        &mut Vec::new(),
         &mut files,
         &mut diagnostics,
     );
@@ -63,72 +63,110 @@ pub struct Compiled {
     pub warnings: Report,
 }
 
-/// Parses a file and, first, the files it includes (depth first, each once).
-fn load(
+/// A file being loaded: its syntax tree and the next of its includes to follow.
+struct Open {
     file: SourceFile,
-    stack: &mut Vec<PathBuf>,
+    ast: syntax::ast::File,
+    canonical: PathBuf,
+    next_include: usize,
+}
+
+/// Parses a file and, first, the files it includes (depth first, each once).
+///
+/// The walk keeps its own stack rather than recursing, and remembers files by canonical path in
+/// sets, so a chain of thousands of includes costs one `canonicalize` per file and cannot
+/// overflow the thread's stack.
+fn load(
+    root: SourceFile,
     files: &mut Vec<(SourceFile, syntax::ast::File)>,
     diagnostics: &mut Vec<Diagnostic>,
 ) {
-    let (ast, errors) = syntax::parse_recovering(&file.text);
-    if !errors.is_empty() {
-        // Checking a file with syntax errors would report names the broken declarations
-        // failed to declare: report the syntax errors only.
-        for e in errors {
-            let help = (!e.expected.is_empty())
-                .then(|| "see docs/language.md for the grammar".to_string());
-            let error = CheckError::Syntax {
-                message: e.message(),
-                span: (e.span.start, e.span.len()).into(),
-                help,
-            };
-            diagnostics.push(Diagnostic::new(&file, error));
-        }
-        return;
+    let canonical = |path: &Path| path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    // Every file reached so far (open, loaded, or broken), and those on the stack now.
+    let mut reached: HashSet<PathBuf> = HashSet::new();
+    let mut on_stack: HashSet<PathBuf> = HashSet::new();
+    let mut stack: Vec<Open> = Vec::new();
+    let root_path = canonical(Path::new(&root.name));
+    reached.insert(root_path.clone());
+    if let Some(open) = parse_file(root, root_path, diagnostics) {
+        on_stack.insert(open.canonical.clone());
+        stack.push(open);
     }
-    let here = PathBuf::from(&file.name);
-    stack.push(here.clone());
-    for include in &ast.includes {
+    while let Some(top) = stack.last_mut() {
+        let Some(include) = top.ast.includes.get(top.next_include) else {
+            let done = stack.pop().expect("the loop saw a top");
+            on_stack.remove(&done.canonical);
+            files.push((done.file, done.ast));
+            continue;
+        };
+        top.next_include += 1;
+        let here = Path::new(&top.file.name);
         let path = normalize(&here.parent().unwrap_or(Path::new("")).join(&include.path));
         let span = (include.span.start, include.span.len()).into();
-        let canonical = path.canonicalize().unwrap_or_else(|_| path.clone());
-        let cycle = stack
-            .iter()
-            .any(|p| p.canonicalize().unwrap_or_else(|_| p.clone()) == canonical);
-        let seen = files
-            .iter()
-            .any(|(f, _)| Path::new(&f.name).canonicalize().ok().as_ref() == Some(&canonical));
-        if cycle {
+        let target = canonical(&path);
+        if on_stack.contains(&target) {
             let error = CheckError::Include {
                 path: include.path.clone(),
                 reason: "it includes this file back".into(),
                 span,
             };
-            diagnostics.push(Diagnostic::new(&file, error));
+            diagnostics.push(Diagnostic::new(&top.file, error));
             continue;
         }
-        if seen {
+        if reached.contains(&target) {
             continue;
         }
         match std::fs::read_to_string(&path) {
-            Ok(text) => load(
-                SourceFile::new(path.display().to_string(), text),
-                stack,
-                files,
-                diagnostics,
-            ),
+            Ok(text) => {
+                // Only a file that was read counts as reached: each include of an unreadable
+                // one is reported where it stands.
+                reached.insert(target.clone());
+                let file = SourceFile::new(path.display().to_string(), text);
+                if let Some(open) = parse_file(file, target, diagnostics) {
+                    on_stack.insert(open.canonical.clone());
+                    stack.push(open);
+                }
+            }
             Err(e) => {
                 let error = CheckError::Include {
                     path: include.path.clone(),
                     reason: e.to_string(),
                     span,
                 };
-                diagnostics.push(Diagnostic::new(&file, error));
+                diagnostics.push(Diagnostic::new(&top.file, error));
             }
         }
     }
-    stack.pop();
-    files.push((file, ast));
+}
+
+/// Parses one file; with syntax errors, reports them and gives `None`.
+fn parse_file(
+    file: SourceFile,
+    canonical: PathBuf,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Option<Open> {
+    let (ast, errors) = syntax::parse_recovering(&file.text);
+    if errors.is_empty() {
+        return Some(Open {
+            file,
+            ast,
+            canonical,
+            next_include: 0,
+        });
+    }
+    // Checking a file with syntax errors would report names the broken declarations failed
+    // to declare: report the syntax errors only.
+    for e in errors {
+        let help =
+            (!e.expected.is_empty()).then(|| "see docs/language.md for the grammar".to_string());
+        let error = CheckError::Syntax {
+            message: e.message(),
+            span: (e.span.start, e.span.len()).into(),
+            help,
+        };
+        diagnostics.push(Diagnostic::new(&file, error));
+    }
+    None
 }
 
 /// `a/b/../c` -> `a/c`, without touching the disk, so diagnostics name files the way a person

@@ -164,3 +164,71 @@ fn moved_roles_vetoes_and_tools_reach_the_model_and_both_emitters() {
         );
     }
 }
+
+/// A fresh folder for one test's files.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("secc-compile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("can make a scratch folder");
+    dir
+}
+
+fn compile_file(path: &Path) -> Result<secc::Compiled, secc::check::Report> {
+    let text = std::fs::read_to_string(path).expect("the test wrote it");
+    secc::compile_str(&text, &path.display().to_string())
+}
+
+#[test]
+fn an_include_cycle_is_reported_at_the_include_that_closes_it() {
+    let dir = scratch("cycle");
+    std::fs::write(dir.join("a.sec"), "include \"b.sec\"\n").unwrap();
+    std::fs::write(dir.join("b.sec"), "include \"./a.sec\"\n").unwrap();
+    let report = compile_file(&dir.join("a.sec")).expect_err("a cycle is an error");
+    let messages: Vec<String> = report.diagnostics.iter().map(|d| d.to_string()).collect();
+    assert_eq!(report.diagnostics.len(), 1, "{messages:?}");
+    let shown = format!("{report}");
+    assert!(shown.contains("includes this file back"), "{shown}");
+    assert!(
+        shown.contains("b.sec"),
+        "the include in b.sec closes it: {shown}"
+    );
+}
+
+#[test]
+fn a_file_included_twice_is_loaded_once() {
+    // a includes b and c, both include d: d's action would be a duplicate if loaded twice.
+    let dir = scratch("diamond");
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("ontology.sec");
+    std::fs::write(dir.join("d.sec"), std::fs::read_to_string(shipped).unwrap()).unwrap();
+    std::fs::write(dir.join("b.sec"), "include \"d.sec\"\n").unwrap();
+    // The same file spelt another way.
+    let folder = dir.file_name().unwrap().to_str().unwrap();
+    std::fs::write(
+        dir.join("c.sec"),
+        format!("include \"../{folder}/d.sec\"\n"),
+    )
+    .unwrap();
+    std::fs::write(dir.join("a.sec"), "include \"b.sec\"\ninclude \"c.sec\"\n").unwrap();
+    let compiled = compile_file(&dir.join("a.sec")).unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(compiled.ontology.actions.len(), 34);
+}
+
+#[test]
+fn a_long_include_chain_compiles() {
+    // Each file includes the next; the last includes the shipped ontology. The walk is not
+    // recursive, so the depth costs neither stack nor a scan of the chain per file.
+    const DEPTH: usize = 5_000;
+    let dir = scratch("chain");
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("ontology.sec");
+    for i in 0..DEPTH {
+        let text = if i + 1 < DEPTH {
+            format!("include \"f{}.sec\"\n", i + 1)
+        } else {
+            format!("include \"{}\"\n", shipped.display())
+        };
+        std::fs::write(dir.join(format!("f{i}.sec")), text).unwrap();
+    }
+    let compiled = compile_file(&dir.join("f0.sec")).unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(compiled.ontology.actions.len(), 34);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -289,6 +289,8 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
         }
     }
     let mut fields: Vec<Field> = Vec::with_capacity(n);
+    // A set, not a scan of `fields`: a header may declare 10^5 fields.
+    let mut names = std::collections::HashSet::with_capacity(n);
     for i in 0..n {
         let (name_column, name) = fields_line.values[i];
         let size_value = size_line.values[i];
@@ -326,7 +328,7 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
         };
         let at = fields_line.at(name_column);
         // PCL pads records with fields all named `_`; any other name must be unique.
-        if name != "_" && fields.iter().any(|f| f.name == name) {
+        if name != "_" && !names.insert(name) {
             return Err(CloudError::DuplicateField {
                 file: file.to_owned(),
                 at,

@@ -98,6 +98,9 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
     }
     let mut format: Option<(PlyFormat, usize)> = None;
     let mut elements: Vec<Element> = Vec::new();
+    // Sets, not scans of `elements`: a header may declare 10^5 properties.
+    let mut element_names = std::collections::HashSet::new();
+    let mut property_names = std::collections::HashSet::new();
     while let Some(line) = lines.next() {
         let text = line.text(file)?;
         let values: Vec<(usize, &str)> = tokens(text).collect();
@@ -146,7 +149,7 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
                 format = Some((parsed, line.number));
             }
             [(_, "element"), (name_column, name), (count_column, count)] => {
-                if elements.iter().any(|e| e.name == *name) {
+                if !element_names.insert(*name) {
                     return Err(CloudError::DuplicateField {
                         file: file.to_owned(),
                         at: line.at(*name_column),
@@ -169,13 +172,14 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
             }
             [(_, "element"), ..] => return Err(malformed("element <name> <count>")),
             [(_, "property"), rest @ ..] => {
+                let element_index = elements.len();
                 let Some(element) = elements.last_mut() else {
                     return Err(malformed("element <name> <count>"));
                 };
                 let property = parse_property(file, &line, rest).ok_or_else(|| {
                     malformed("property <type> <name> or property list <type> <type> <name>")
                 })??;
-                if element.properties.iter().any(|p| p.name == property.name) {
+                if !property_names.insert((element_index, property.name.clone())) {
                     return Err(CloudError::DuplicateField {
                         file: file.to_owned(),
                         at: property.at,
