@@ -65,3 +65,53 @@ fn fail_fixtures_report_their_code() {
         ));
     });
 }
+
+#[test]
+fn a_diagnostic_past_column_65535_renders_with_its_location() {
+    // miette cannot pad to a column past u16::MAX: the renderer shows a window of the line.
+    let text = " ".repeat(70_000) + "}\n";
+    let report = secc::compile_str(&text, "far.sec").expect_err("a stray brace");
+    let shown = human_with(&report, false, 100);
+    assert!(shown.contains("[far.sec:1:70001]"), "{shown}");
+    assert!(shown.contains("╰── here"), "{shown}");
+    assert!(shown.len() < 2_000, "{} bytes shown", shown.len());
+}
+
+#[test]
+fn diagnostics_on_one_long_line_each_show_a_window_of_it() {
+    // Every repeated column of a 2,000-column SEC row is a warning; each shows the part of the
+    // row around its own column, so the report grows with the warnings, not warnings × row.
+    const COLUMNS: usize = 2_000;
+    let hand_main = vec!["T"; COLUMNS].join(" ");
+    let main_support = vec!["T"; COLUMNS].join(" ");
+    let text = format!(
+        "include \"ontology.sec\"\n\
+         action wide \"wide\" {{\n    category with_main_support / hand_main_support\n    \
+         roles hand main\n    sec {{\n        hand main          : N {hand_main} N\n        \
+         main support(main) : T {main_support} T\n    }}\n    topology main: single neighbour\n    \
+         primitives {{ move(main, approach) move(main, push) move(main, retreat) move(home) }}\n}}\n"
+    );
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).expect("crate root exists");
+    let report = match secc::compile_str(&text, "wide.sec") {
+        Ok(compiled) => compiled.warnings,
+        Err(report) => report,
+    };
+    let repeated = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.code() == "repeated_keyframe")
+        .count();
+    assert_eq!(repeated, COLUMNS - 1);
+    let shown = human_with(&report, false, 100);
+    let per_diagnostic = shown.len() / report.diagnostics.len();
+    assert!(
+        per_diagnostic < 1_500,
+        "{per_diagnostic} bytes a diagnostic"
+    );
+    // The last one still points at its own column: after `N ` and 1,999 `T `, the `T` it flags.
+    let last = "        hand main          : ".len() + 1 + 2 * COLUMNS;
+    assert!(
+        shown.contains(&format!("[wide.sec:6:{last}]")),
+        "no location 6:{last}"
+    );
+}

@@ -421,6 +421,48 @@ struct IndexedSource {
     line_starts: Arc<Vec<usize>>,
 }
 
+/// A line longer than this is shown as a window around the label rather than whole: a SEC row of
+/// 10^5 columns would otherwise be reprinted by every diagnostic on it, and miette's renderer
+/// cannot pad to a column past 65,535.
+const LONG_LINE: usize = 1024;
+
+/// How much of a long line is shown on each side of a label's start.
+const WINDOW: usize = 160;
+
+impl IndexedSource {
+    /// The line holding byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.line_starts.partition_point(|&s| s <= offset).max(1) - 1
+    }
+
+    /// Where line `line` starts and where the next begins (its end, newline included).
+    fn line_bounds(&self, line: usize) -> (usize, usize) {
+        let start = self.line_starts[line];
+        let end = self
+            .line_starts
+            .get(line + 1)
+            .copied()
+            .unwrap_or(self.text.len());
+        (start, end)
+    }
+
+    /// The largest char boundary at or before `at`.
+    fn floor_boundary(&self, mut at: usize) -> usize {
+        while !self.text.is_char_boundary(at) {
+            at -= 1;
+        }
+        at
+    }
+
+    /// The smallest char boundary at or after `at`.
+    fn ceil_boundary(&self, mut at: usize) -> usize {
+        while !self.text.is_char_boundary(at) {
+            at += 1;
+        }
+        at
+    }
+}
+
 impl miette::SourceCode for IndexedSource {
     fn read_span<'a>(
         &'a self,
@@ -429,25 +471,44 @@ impl miette::SourceCode for IndexedSource {
         context_lines_after: usize,
     ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
         let offset = span.offset().min(self.text.len());
-        let line = self.line_starts.partition_point(|&s| s <= offset).max(1) - 1;
+        let end = (span.offset() + span.len()).clamp(offset, self.text.len());
+        let line = self.line_of(offset);
+        let end_line = self.line_of(end.saturating_sub(1).max(offset));
         let first = line.saturating_sub(context_lines_before);
-        let base = self.line_starts[first];
-        let bytes = &self.text.as_bytes()[base..];
-        let local = SourceSpan::new((span.offset() - base.min(span.offset())).into(), span.len());
-        let inner = miette::SourceCode::read_span(
-            bytes,
-            &local,
-            context_lines_before,
-            context_lines_after,
-        )?;
-        let data = inner.data();
-        let start = base + inner.span().offset();
+        let last = (end_line + context_lines_after).min(self.line_starts.len() - 1);
+        let column = offset - self.line_starts[line];
+        let long = (first..=last).any(|l| {
+            let (start, stop) = self.line_bounds(l);
+            stop - start > LONG_LINE
+        });
+        let (start, stop, first, last) = if long {
+            // One window of the label's first line; a label running past it is cut.
+            let (line_start, line_end) = self.line_bounds(line);
+            let start = self.floor_boundary(offset.saturating_sub(WINDOW).max(line_start));
+            let stop = (end.max(offset + 1) + WINDOW).min(offset + 2 * WINDOW);
+            let stop = self.ceil_boundary(stop.min(line_end));
+            (start, stop, line, line)
+        } else if context_lines_before == 0 {
+            // miette asks with no context for the label's own line and column.
+            (offset, self.line_bounds(last).1, line, last)
+        } else {
+            (
+                self.line_starts[first],
+                self.line_bounds(last).1,
+                first,
+                last,
+            )
+        };
+        let data = &self.text.as_bytes()[start..stop];
+        // As miette's own readers do: `column` is the label's (in bytes), and the line count
+        // runs from the file's start to the end of the data.
+        let line_count = last + usize::from(data.ends_with(b"\n"));
         Ok(Box::new(miette::MietteSpanContents::new(
             data,
-            SourceSpan::new(start.into(), inner.span().len()),
-            first + inner.line(),
-            inner.column(),
-            first + inner.line_count(),
+            SourceSpan::new(start.into(), stop - start),
+            first,
+            column,
+            line_count,
         )))
     }
 }
