@@ -4,6 +4,7 @@
 //!   (`one_support_row`);
 //! - a floor holding tables, each with 3–12 objects, some stacked, some touching sideways
 //!   (`floor_tables`, the shape of `../shared/peers/gen_scenes.py`, made here without Python);
+//! - a tower: each object resting on the one before, 10^3 and 10^4 deep (`tower`);
 //! - a user action with 5 or 7 free roles failing only on its last constraint, on a table of 60
 //!   objects (`user_roles`, one verdict).
 //!
@@ -78,6 +79,17 @@ fn floor_tables(n: usize) -> Scene {
     Scene::from_json_str(&json, "floor.json").expect("a valid scene")
 }
 
+/// A tower `n` deep: `o{i}` rests on `o{i-1}`.
+fn tower(n: usize) -> Scene {
+    let mut objects = vec![r#"{"id": "o0"}"#.to_string()];
+    objects.extend((1..n).map(|i| format!(r#"{{"id": "o{i}", "on": "o{}"}}"#, i - 1)));
+    let json = format!(
+        r#"{{"name": "tower", "objects": [{}]}}"#,
+        objects.join(", ")
+    );
+    Scene::from_json_str(&json, "tower.json").expect("a valid scene")
+}
+
 /// Every object as main, each report serialised compactly: the bytes written.
 fn afford_all(engine: &Engine<'_>, scene: &Scene) -> usize {
     let facts = engine.facts(scene).expect("valid");
@@ -113,6 +125,16 @@ fn crowded(c: &mut Criterion) {
     group.sample_size(10);
     for n in [1_000, 10_000, 100_000] {
         let scene = floor_tables(n);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &scene, |b, s| {
+            b.iter(|| afford_all(&engine, s))
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("tower");
+    group.sample_size(10);
+    for n in [1_000, 10_000] {
+        let scene = tower(n);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &scene, |b, s| {
             b.iter(|| afford_all(&engine, s))

@@ -24,6 +24,7 @@
 mod error;
 mod prepare;
 mod search;
+mod supports;
 mod table;
 pub mod topology;
 mod verdict;

@@ -9,6 +9,7 @@ use crate::ontology::{Action, Cell, Ontology, Relation, Topology};
 use crate::scene::{ObjectIndex, Scene};
 
 use super::prepare::{Prepared, Slot, Source, Step, Test};
+use super::supports::SupportForest;
 use super::topology::subgraphs;
 use super::verdict::{Binding, Denial, MissingKnowledge, Outcome};
 
@@ -22,6 +23,8 @@ pub struct SceneFacts {
     /// (bit 0 single, 1 neighbour, 2 tower), sorted. An object's subgraphs do not depend on the
     /// binding, so a topology rule can be met by listing, not by trying every candidate.
     within: [Vec<ObjectIndex>; 8],
+    /// The support forest, for the main's chain of supports.
+    supports: SupportForest,
 }
 
 /// The bit of a topology case in a mask.
@@ -46,6 +49,7 @@ impl SceneFacts {
         }
         SceneFacts {
             within,
+            supports: SupportForest::new(scene),
             stated: ontology
                 .properties
                 .iter()
@@ -64,58 +68,83 @@ impl SceneFacts {
 /// supports, what touches each support. It is walked lazily, because on a floor holding
 /// thousands of tables the last part is every table, and most searches stop at the first
 /// candidate.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 struct Near<'a> {
+    scene: &'a Scene,
+    supports: &'a SupportForest,
     main: ObjectIndex,
-    chain: Vec<ObjectIndex>,
-    /// `neighbours(main)`, `chain`, then `neighbours(s)` for each `s` in `chain`.
-    segments: Vec<&'a [ObjectIndex]>,
+    /// How many supports the main has: the chain is `support_below(main, 0..height)`.
+    height: usize,
 }
 
 impl<'a> Near<'a> {
-    fn new(scene: &'a Scene, main: ObjectIndex) -> Near<'a> {
-        let mut chain = Vec::new();
-        let mut support = scene.support_of(main);
-        while let Some(s) = support {
-            chain.push(s);
-            support = scene.support_of(s);
-        }
-        let mut segments = vec![scene.neighbours(main)];
-        segments.extend(chain.iter().map(|&s| scene.neighbours(s)));
+    fn new(scene: &'a Scene, supports: &'a SupportForest, main: ObjectIndex) -> Near<'a> {
         Near {
+            scene,
+            supports,
             main,
-            chain,
-            segments,
+            height: supports.depth(main),
+        }
+    }
+
+    /// Segment `k` of the order: `neighbours(main)`, the chain, then `neighbours(s)` for each `s`
+    /// in the chain (`None` past the last). The chain is given by its length only.
+    fn segment(&self, k: usize) -> Option<Segment<'a>> {
+        match k {
+            0 => Some(Segment::Objects(self.scene.neighbours(self.main))),
+            1 => Some(Segment::Chain),
+            k if k - 2 < self.height => {
+                let s = self.supports.support_below(self.main, k - 2)?;
+                Some(Segment::Objects(self.scene.neighbours(s)))
+            }
+            _ => None,
         }
     }
 
     /// Where `o` first occurs: (segment, position in it); segment 1 is the chain.
     fn position(&self, o: ObjectIndex) -> Option<(usize, usize)> {
-        if o == self.main {
+        if o == self.main || o.is_world() {
             return None;
         }
-        if let Ok(i) = self.segments[0].binary_search(&o) {
+        if let Ok(i) = self.scene.neighbours(self.main).binary_search(&o) {
             return Some((0, i));
         }
-        if let Some(i) = self.chain.iter().position(|&s| s == o) {
-            return Some((1, i));
+        if self.supports.is_under(o, self.main) {
+            return Some((1, self.height - 1 - self.supports.depth(o)));
         }
-        self.segments[1..]
-            .iter()
-            .enumerate()
-            .find_map(|(k, seg)| seg.binary_search(&o).ok().map(|i| (k + 2, i)))
+        // The first support of the chain that `o` touches: found from `o`'s side when it has
+        // fewer neighbours than the chain has supports, else by walking the chain.
+        let neighbours = self.scene.neighbours(o);
+        let first = if neighbours.len() <= self.height {
+            neighbours
+                .iter()
+                .filter(|&&s| self.supports.is_under(s, self.main))
+                .map(|&s| self.height - 1 - self.supports.depth(s))
+                .min()
+        } else {
+            let mut chain = self.scene.support_of(self.main);
+            (0..self.height).find(|_| {
+                let s = chain.expect("the chain has `height` supports");
+                chain = self.scene.support_of(s);
+                neighbours.binary_search(&s).is_ok()
+            })
+        }?;
+        let s = self.supports.support_below(self.main, first)?;
+        let i = self.scene.neighbours(s).binary_search(&o).ok()?;
+        Some((first + 2, i))
     }
 
     /// The `(segment, index)` after `at`, skipping what an earlier segment held.
     fn next(&self, mut at: (usize, usize)) -> Option<((usize, usize), ObjectIndex)> {
         loop {
             let (seg, i) = at;
-            let items: &[ObjectIndex] = match seg {
-                0 => self.segments[0],
-                1 => &self.chain,
-                k => self.segments.get(k - 1)?,
+            let item = match self.segment(seg)? {
+                Segment::Objects(items) => items.get(i).copied(),
+                Segment::Chain => (i < self.height)
+                    .then(|| self.supports.support_below(self.main, i))
+                    .flatten(),
             };
-            let Some(&o) = items.get(i) else {
+            let Some(o) = item else {
                 at = (seg + 1, 0);
                 continue;
             };
@@ -125,6 +154,13 @@ impl<'a> Near<'a> {
             }
         }
     }
+}
+
+/// One segment of a [`Near`] order.
+enum Segment<'a> {
+    Objects(&'a [ObjectIndex]),
+    /// The main's supports, nearest first.
+    Chain,
 }
 
 /// The best outcome so far, kept small (the list of missing knowledge is rebuilt at the end
@@ -678,7 +714,7 @@ impl<'a> Search<'a> {
     }
 
     fn near(&self) -> Candidates<'a> {
-        Candidates::Near(Near::new(self.scene, self.main()))
+        Candidates::Near(Near::new(self.scene, &self.facts.supports, self.main()))
     }
 
     /// The other slot whose object `c` already is, unless a `==` lets them share it.
