@@ -108,31 +108,51 @@ impl PointGrid {
         radius: f64,
         mut visit: impl FnMut(usize, &Point3<f64>),
     ) {
-        if self.points.is_empty() || radius.is_nan() || radius < 0.0 {
+        if radius.is_nan() || radius < 0.0 {
             return;
         }
         let r2 = radius * radius;
-        let lo = voxel_key(&(p - nalgebra::Vector3::repeat(radius)), self.cell);
-        let hi = voxel_key(&(p + nalgebra::Vector3::repeat(radius)), self.cell);
+        let half = nalgebra::Vector3::repeat(radius);
+        self.for_each_in_box(&(p - half), &(p + half), |i, q| {
+            if (q - p).norm_squared() <= r2 {
+                visit(i, q);
+            }
+        });
+    }
+
+    /// Calls `visit(index, point)` for every point of the axis-aligned box `lo..=hi`, in the
+    /// order of [`Self::for_each_within`]. A query shaped like its region (a flat disc, a
+    /// column) looks at far fewer points than the ball around it.
+    pub fn for_each_in_box(
+        &self,
+        lo: &Point3<f64>,
+        hi: &Point3<f64>,
+        mut visit: impl FnMut(usize, &Point3<f64>),
+    ) {
+        let inside = |q: &Point3<f64>| (0..3).all(|k| lo[k] <= q[k] && q[k] <= hi[k]);
+        if self.points.is_empty() || !(0..3).all(|k| lo[k] <= hi[k]) {
+            return;
+        }
+        let (lo_key, hi_key) = (voxel_key(lo, self.cell), voxel_key(hi, self.cell));
         let span = |a: i64, b: i64| (b.saturating_sub(a) as u128).saturating_add(1);
-        let n_cells = span(lo[0], hi[0])
-            .saturating_mul(span(lo[1], hi[1]))
-            .saturating_mul(span(lo[2], hi[2]));
+        let n_cells = span(lo_key[0], hi_key[0])
+            .saturating_mul(span(lo_key[1], hi_key[1]))
+            .saturating_mul(span(lo_key[2], hi_key[2]));
         if n_cells > self.cells.len() as u128 {
-            // A huge radius: scanning every point is cheaper than walking empty cells.
+            // A huge box: scanning every point is cheaper than walking empty cells.
             for (i, q) in self.points.iter().enumerate() {
-                if (q - p).norm_squared() <= r2 {
+                if inside(q) {
                     visit(self.original[i], q);
                 }
             }
             return;
         }
-        for x in lo[0]..=hi[0] {
-            for y in lo[1]..=hi[1] {
-                for z in lo[2]..=hi[2] {
+        for x in lo_key[0]..=hi_key[0] {
+            for y in lo_key[1]..=hi_key[1] {
+                for z in lo_key[2]..=hi_key[2] {
                     if let Some(&(s, e)) = self.cells.get(&[x, y, z]) {
                         for i in s..e {
-                            if (self.points[i] - p).norm_squared() <= r2 {
+                            if inside(&self.points[i]) {
                                 visit(self.original[i], &self.points[i]);
                             }
                         }
@@ -237,5 +257,31 @@ mod tests {
         let far = Point3::new(10.0, 10.0, 10.0);
         assert_eq!(grid.nearest(&far, 0.5), None);
         assert!(grid.nearest(&far, f64::INFINITY).is_some());
+    }
+
+    #[test]
+    fn box_queries_match_brute_force() {
+        let pts = cloud(500, 3);
+        let grid = PointGrid::new(&pts, 0.05);
+        let half = nalgebra::Vector3::new(0.03, 0.12, 0.02);
+        for q in cloud(50, 4) {
+            let (lo, hi) = (q - half, q + half);
+            let brute: Vec<usize> = (0..pts.len())
+                .filter(|&i| (0..3).all(|k| lo[k] <= pts[i][k] && pts[i][k] <= hi[k]))
+                .collect();
+            let mut got = Vec::new();
+            grid.for_each_in_box(&lo, &hi, |i, _| got.push(i));
+            got.sort_unstable();
+            assert_eq!(got, brute);
+        }
+        // An empty (inverted) box and one larger than the cloud.
+        let mut count = 0;
+        grid.for_each_in_box(&Point3::new(1.0, 1.0, 1.0), &Point3::origin(), |_, _| {
+            count += 1
+        });
+        assert_eq!(count, 0);
+        let all = Point3::new(-1e300, -1e300, -1e300);
+        grid.for_each_in_box(&all, &(-all), |_, _| count += 1);
+        assert_eq!(count, pts.len());
     }
 }

@@ -212,55 +212,27 @@ fn supports(
         all.extend_from_slice(&s.voxels);
         owner.resize(all.len(), i);
     }
-    let grid = PointGrid::new(&all, options.contact_distance);
     let window = BaseWindow {
         across: options.contact_distance,
         below: options.support_drop,
         level: options.voxel / 2.0,
         beside: 1.5 * options.contact_distance,
     };
-    // A support need not be touching by the contact distance: the underside of a round object
-    // is hidden in a single view. Candidates are pairs whose boxes come within the window.
-    let reach = window.across.hypot(window.below.max(window.beside));
-    let boxes: Vec<(Vector3<f64>, Vector3<f64>)> =
-        segments.iter().map(|s| bounds(&s.voxels)).collect();
-    // Only segments with a voxel within reach of the upper one's base can hold it (the window
-    // counts nothing farther): found on the grid, so the cost is linear in voxels, not
-    // quadratic in segments.
-    let pairs: Vec<(usize, usize)> = segments
+    // Cells as wide as the window: its box around a base voxel covers a few dozen of them.
+    let grid = PointGrid::new(&all, options.contact_distance);
+    // One grid query per base voxel finds every segment near it and how it lies there, so
+    // the cost is linear in voxels whatever the number of segments around (10^5 one-point
+    // segments once made a query per voxel per nearby segment).
+    let evidence: Vec<(usize, usize, Rest)> = segments
         .par_iter()
         .enumerate()
         .flat_map_iter(|(upper, segment)| {
-            let base_top = segment.height.0 + options.voxel;
-            let mut lowers: Vec<usize> = Vec::new();
-            for v in segment
-                .voxels
-                .iter()
-                .filter(|v| v.coords.dot(up) <= base_top)
-            {
-                grid.for_each_within(v, reach, |j, _| {
-                    if owner[j] != upper {
-                        lowers.push(owner[j]);
-                    }
-                });
-            }
-            lowers.sort_unstable();
-            lowers.dedup();
-            lowers
-                .into_iter()
-                .filter(|&lower| {
-                    segments[upper].centroid_height > segments[lower].centroid_height
-                        && boxes_gap(&boxes[upper], &boxes[lower]) <= reach
+            window
+                .rests(upper, segment, &grid, &owner, up, options, |lower| {
+                    segment.centroid_height > segments[lower].centroid_height
                 })
-                .map(move |lower| (upper, lower))
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    let evidence: Vec<(usize, usize, Rest)> = pairs
-        .par_iter()
-        .map(|&(upper, lower)| {
-            let rest = window.rests_on(&segments[upper], lower, &grid, &owner, up, options);
-            (upper, lower, rest)
+                .into_iter()
+                .map(move |(lower, rest)| (upper, lower, rest))
         })
         .collect();
     let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
@@ -312,24 +284,51 @@ struct BaseWindow {
 }
 
 impl BaseWindow {
-    /// How `upper`'s base rests on segment `lower`.
-    fn rests_on(
+    /// The axis-aligned box around the window of base voxel `v`: a cylinder of radius `across`
+    /// about `up` (a unit vector), from `below` under `v` to `beside` over it.
+    fn bounds(&self, v: &Point3<f64>, up: &Vector3<f64>) -> (Point3<f64>, Point3<f64>) {
+        let centre = v + up * ((self.beside - self.below) / 2.0);
+        let half_height = (self.beside + self.below) / 2.0;
+        // Along axis k the cylinder reaches its half height times |up_k| plus its radius
+        // times the axis's share perpendicular to up; a hair more keeps points on its rim.
+        let half = up.map(|u| {
+            let reach = half_height * u.abs() + self.across * (1.0 - u * u).max(0.0).sqrt();
+            reach * (1.0 + 1e-9) + 1e-12
+        });
+        (centre - half, centre + half)
+    }
+
+    /// How `upper`'s base rests on each segment `lower` that has a voxel in the window of one
+    /// of its base voxels and that `may_hold` accepts, in label order.
+    #[allow(clippy::too_many_arguments)]
+    fn rests(
         &self,
-        upper: &Segment,
-        lower: usize,
+        upper: usize,
+        segment: &Segment,
         grid: &PointGrid,
         owner: &[usize],
         up: &Vector3<f64>,
         options: &CloudOptions,
-    ) -> Rest {
-        let base_top = upper.height.0 + options.voxel;
-        let reach = self.across.hypot(self.below.max(self.beside));
-        let (mut rests, mut base, mut rise_sum) = (0, 0, 0.0);
-        for v in upper.voxels.iter().filter(|v| v.coords.dot(up) <= base_top) {
+        may_hold: impl Fn(usize) -> bool,
+    ) -> Vec<(usize, Rest)> {
+        let base_top = segment.height.0 + options.voxel;
+        // Per lower segment: base voxels resting on it and the sum of their mean rises.
+        let mut found: BTreeMap<usize, (usize, f64)> = BTreeMap::new();
+        let mut base = 0;
+        // What each voxel of the lower segments near one base voxel says: (lower, rise under
+        // the base voxel, or `None` beside it); kept in the grid's visiting order.
+        let mut seen: Vec<(usize, Option<f64>)> = Vec::new();
+        for v in segment
+            .voxels
+            .iter()
+            .filter(|v| v.coords.dot(up) <= base_top)
+        {
             base += 1;
-            let (mut under, mut beside, mut under_rise) = (0usize, 0usize, 0.0);
-            grid.for_each_within(v, reach, |j, q| {
-                if owner[j] != lower {
+            seen.clear();
+            let (lo, hi) = self.bounds(v, up);
+            grid.for_each_in_box(&lo, &hi, |j, q| {
+                let lower = owner[j];
+                if lower == upper || !may_hold(lower) {
                     return;
                 }
                 let d = q - v;
@@ -338,26 +337,42 @@ impl BaseWindow {
                     return;
                 }
                 if (-self.below..=self.level).contains(&rise) {
-                    under += 1;
-                    under_rise += rise;
+                    seen.push((lower, Some(rise)));
                 } else if rise > self.level && rise <= self.beside {
-                    beside += 1;
+                    seen.push((lower, None));
                 }
             });
-            if under > beside {
-                rests += 1;
-                rise_sum += under_rise / under as f64;
+            // Stable: each lower's rises are summed in the order the grid gave them.
+            seen.sort_by_key(|&(lower, _)| lower);
+            for group in seen.chunk_by(|a, b| a.0 == b.0) {
+                let (mut under, mut beside, mut under_rise) = (0usize, 0usize, 0.0);
+                for &(_, rise) in group {
+                    match rise {
+                        Some(rise) => {
+                            under += 1;
+                            under_rise += rise;
+                        }
+                        None => beside += 1,
+                    }
+                }
+                let entry = found.entry(group[0].0).or_insert((0, 0.0));
+                if under > beside {
+                    entry.0 += 1;
+                    entry.1 += under_rise / under as f64;
+                }
             }
         }
-        Rest {
-            rests,
-            base,
-            rise: if rests > 0 {
-                rise_sum / rests as f64
-            } else {
-                f64::NEG_INFINITY
-            },
-        }
+        found
+            .into_iter()
+            .map(|(lower, (rests, rise_sum))| {
+                let rise = if rests > 0 {
+                    rise_sum / rests as f64
+                } else {
+                    f64::NEG_INFINITY
+                };
+                (lower, Rest { rests, base, rise })
+            })
+            .collect()
     }
 }
 
@@ -600,7 +615,40 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
 
 #[cfg(test)]
 mod tests {
-    use super::Rest;
+    use super::{BaseWindow, Rest};
+    use crate::geometry::rng::SplitMix64;
+    use nalgebra::{Point3, Vector3};
+
+    #[test]
+    fn the_window_box_holds_the_whole_window_for_any_up() {
+        let window = BaseWindow {
+            across: 0.015,
+            below: 0.04,
+            level: 0.004,
+            beside: 0.0225,
+        };
+        let mut r = SplitMix64::new(9);
+        let unit = |r: &mut SplitMix64| {
+            Vector3::new(r.next_f64() - 0.5, r.next_f64() - 0.5, r.next_f64() - 0.5).normalize()
+        };
+        for _ in 0..200 {
+            let up = unit(&mut r);
+            let v = Point3::new(r.next_f64(), r.next_f64(), r.next_f64());
+            let (lo, hi) = window.bounds(&v, &up);
+            // Points on the window's rim and ends: across at full radius, rise at both ends.
+            for _ in 0..50 {
+                let side = unit(&mut r);
+                let across = (side - up * side.dot(&up)).normalize() * window.across;
+                for rise in [-window.below, 0.0, window.beside] {
+                    let q = v + up * rise + across;
+                    assert!(
+                        (0..3).all(|k| lo[k] <= q[k] && q[k] <= hi[k]),
+                        "{q:?} outside {lo:?}..{hi:?} for up {up:?}"
+                    );
+                }
+            }
+        }
+    }
 
     fn rest(rests: usize, rise: f64) -> Rest {
         Rest {
