@@ -469,3 +469,90 @@ fn a_hull_that_swallows_a_neighbour_is_a_clear_error_when_read_back() {
     let scene = Scene::from_cloud(&cloud, &names, &graph_only).unwrap_or_else(|e| panic!("{e}"));
     assert_round_trip(&scene, "arch without hulls");
 }
+
+/// The points of one label, as exact bit patterns (for set comparisons).
+fn points_of(cloud: &LabelledCloud, label: u32) -> std::collections::BTreeSet<[u64; 3]> {
+    cloud
+        .points
+        .iter()
+        .zip(&cloud.labels)
+        .filter(|&(_, &l)| l == label)
+        .map(|(p, _)| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+        .collect()
+}
+
+#[test]
+fn sampling_near_the_main_gives_the_full_samples_there() {
+    // Every kind of shape, turned, on a 3 m table; the main is the mug (a tilted cylinder).
+    let json = r#"{"name": "near", "objects": [
+        {"id": "table", "shape": {"box": [1.5, 1.5, 0.02]}, "pose": {"position": [0, 0, -0.02]}},
+        {"id": "mug", "shape": {"cylinder": {"radius": 0.04, "half_height": 0.05}},
+         "pose": {"position": [0.3, 0.2, 0.07], "orientation": [0.985, 0.1, 0.1, 0.1]}},
+        {"id": "ball", "shape": {"sphere": 0.05}, "pose": {"position": [0.42, 0.2, 0.05]}},
+        {"id": "drum", "shape": {"cylinder": {"radius": 0.6, "half_height": 0.1}},
+         "pose": {"position": [0.3, -0.5, 0.1]}},
+        {"id": "wedge", "shape": {"hull": [[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]},
+         "pose": {"position": [0.3, 0.3, 0.0], "orientation": [0.924, 0, 0, 0.383]}},
+        {"id": "far", "shape": {"box": [0.05, 0.05, 0.05]}, "pose": {"position": [-1.2, -1.2, 0.05]}}
+    ]}"#;
+    let scene = Scene::from_json_str(json, "near.json").unwrap_or_else(|e| panic!("{e}"));
+    let mug = scene.index("mug").expect("the mug");
+    let margin = 0.2;
+    let full = scene.sample_cloud(0.004, 3).expect("valid");
+    let near = scene
+        .sample_cloud_near(mug, margin, 0.004, 3)
+        .expect("valid");
+    let main_label = mug.0 + 1;
+    assert_eq!(points_of(&near, main_label), points_of(&full, main_label));
+    // The mug's box, from its points (inside its shape's box), grown by the margin.
+    let (lo, hi) = full
+        .points
+        .iter()
+        .zip(&full.labels)
+        .filter(|&(_, &l)| l == main_label)
+        .fold(
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), (p, _)| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+    let inside = |p: &[u64; 3]| {
+        (0..3).all(|k| {
+            let x = f64::from_bits(p[k]);
+            lo[k] - margin <= x && x <= hi[k] + margin
+        })
+    };
+    for o in scene.indices().filter(|&o| o != mug) {
+        let label = o.0 + 1;
+        let (all, kept) = (points_of(&full, label), points_of(&near, label));
+        assert!(
+            kept.is_subset(&all),
+            "{}: a point not in the full sample",
+            scene.id(o)
+        );
+        let expected: Vec<_> = all.iter().filter(|p| inside(p)).collect();
+        for p in &expected {
+            assert!(
+                kept.contains(*p),
+                "{}: a point near the mug is missing",
+                scene.id(o)
+            );
+        }
+        // Only what lies within the margin of the mug's box (a little more: its shape's box).
+        assert!(
+            kept.len() < expected.len() + expected.len() / 2 + 50,
+            "{}",
+            scene.id(o)
+        );
+        if scene.id(o) == "far" {
+            assert!(kept.is_empty());
+        }
+    }
+    let table = points_of(&full, scene.index("table").unwrap().0 + 1).len();
+    let table_near = points_of(&near, scene.index("table").unwrap().0 + 1).len();
+    assert!(
+        table_near * 20 < table,
+        "{table_near} of the table's {table} points"
+    );
+}

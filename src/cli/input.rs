@@ -529,10 +529,13 @@ pub type ObjectPoints = Vec<(String, Vec<nalgebra::Point3<f64>>)>;
 
 /// The points of every object: the segments of a cloud (named by `--labels` or by the
 /// segmenter, in label order), or points sampled from the shapes of a scene file (in file
-/// order); and the up direction (the cloud's in use, or the scene file's).
+/// order); and the up direction (the cloud's in use, or the scene file's). With `near` (an id
+/// and a margin), a scene file's other objects are sampled only within the margin of that
+/// object's box: all that a reasoner with that radius sees.
 pub fn object_points(
     path: &Path,
     args: &CloudArgs,
+    near: Option<(&str, f64)>,
 ) -> Result<(ObjectPoints, nalgebra::Unit<nalgebra::Vector3<f64>>), Exit> {
     if is_cloud(path) {
         let loaded = load_cloud(path, args)?;
@@ -557,7 +560,11 @@ pub fn object_points(
     }
     // 5 mm between samples: finer than the reasoner's 7.5 mm voxels; a fixed seed keeps it
     // deterministic.
-    let cloud = scene.sample_cloud(0.005, 1).map_err(|e| {
+    let sampled = match near.and_then(|(id, margin)| Some((scene.index(id)?, margin))) {
+        Some((main, margin)) => scene.sample_cloud_near(main, margin, 0.005, 1),
+        None => scene.sample_cloud(0.005, 1),
+    };
+    let cloud = sampled.map_err(|e| {
         report(&e);
         Exit::Usage
     })?;

@@ -52,7 +52,11 @@ pub fn run(args: &Args) -> Exit {
 fn reason_and_print(args: &Args) -> Result<(), Exit> {
     // The up direction: the best free direction is the free one closest to it, and the picture
     // is drawn with it up the page.
-    let (objects, up) = input::object_points(&args.input, &args.cloud)?;
+    // Nothing farther than the radius (and two voxels, so its voxels are whole) is reasoned on.
+    let margin = args.radius + 2.0 * ReasonerConfig::default().voxel;
+    let near =
+        (args.radius.is_finite() && args.radius >= 0.0).then_some((args.main.as_str(), margin));
+    let (objects, up) = input::object_points(&args.input, &args.cloud, near)?;
     let up = up.into_inner();
     let Some(main_index) = objects.iter().position(|(id, _)| *id == args.main) else {
         let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();

@@ -22,6 +22,14 @@ impl SplitMix64 {
         z ^ (z >> 31)
     }
 
+    /// Skips the next `n` draws of [`Self::next_u64`] (or [`Self::next_f64`]) in O(1): the
+    /// state only ever advances by a constant.
+    pub fn skip(&mut self, n: u64) {
+        self.state = self
+            .state
+            .wrapping_add(0x9E37_79B9_7F4A_7C15_u64.wrapping_mul(n));
+    }
+
     /// A uniform float in `[0, 1)` built from the top 53 bits.
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
@@ -38,6 +46,16 @@ impl SplitMix64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn skipping_draws_lands_where_drawing_them_does() {
+        let (mut drawn, mut skipped) = (super::SplitMix64::new(5), super::SplitMix64::new(5));
+        for _ in 0..1000 {
+            drawn.next_u64();
+        }
+        skipped.skip(1000);
+        assert_eq!(drawn.next_u64(), skipped.next_u64());
+    }
+
     use super::*;
 
     #[test]

@@ -119,25 +119,51 @@ impl DirectionSource for ContactCones {
 
 /// The paper's reasoner (§2.3, [`crate::geometry::reason`]) on the scene's surface cloud
 /// ([`Scene::sample_cloud`]: one point per `spacing` × `spacing` cell of every shape), split by
-/// object. The cloud is sampled once, from the scene's poses, which is where the planner asks.
-#[derive(Clone, Debug, PartialEq)]
+/// object. The cloud is sampled from the scene's poses, which is where the planner asks, and
+/// for each object asked about only as far around it as the reasoner looks
+/// ([`Scene::sample_cloud_near`]): a cup on a 23 m table costs the cup and a patch of table.
+#[derive(Clone, Debug)]
 pub struct CloudReasoner {
     /// The reasoner's configuration.
     pub config: ReasonerConfig,
-    /// The points of each object, by object index.
-    pub segments: Vec<Vec<Point3<f64>>>,
+    scene: Scene,
+    spacing: f64,
+    seed: u64,
 }
 
 impl CloudReasoner {
-    /// Samples the scene's surfaces (`spacing` metres apart, drawn from `seed`).
+    /// Samples the scene's surfaces (`spacing` metres apart, drawn from `seed`) when asked.
     pub fn from_scene(
         scene: &Scene,
         spacing: f64,
         seed: u64,
         config: ReasonerConfig,
     ) -> Result<CloudReasoner, PlanError> {
-        let cloud = scene.sample_cloud(spacing, seed)?;
-        let mut segments = vec![Vec::new(); scene.len()];
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(crate::scene::SceneError::BadSpacing {
+                spacing,
+                reason: "it is not a length > 0 in metres".into(),
+            }
+            .into());
+        }
+        config.validate()?;
+        Ok(CloudReasoner {
+            config,
+            scene: scene.clone(),
+            spacing,
+            seed,
+        })
+    }
+
+    /// The points of every object as the reasoner about `object` needs them, by object index:
+    /// `object` whole, the others within the reasoner's radius of it (and two voxels more, so
+    /// that every voxel the reasoner keeps is whole).
+    pub fn segments_near(&self, object: ObjectIndex) -> Result<Vec<Vec<Point3<f64>>>, PlanError> {
+        let margin = self.config.radius + 2.0 * self.config.voxel;
+        let cloud = self
+            .scene
+            .sample_cloud_near(object, margin, self.spacing, self.seed)?;
+        let mut segments = vec![Vec::new(); self.scene.len()];
         // Labels are object index + 1 (0 is "unsegmented").
         for (label, points) in cloud.segments() {
             if let Some(slot) = (label as usize)
@@ -147,7 +173,7 @@ impl CloudReasoner {
                 *slot = points;
             }
         }
-        Ok(CloudReasoner { config, segments })
+        Ok(segments)
     }
 }
 
@@ -158,12 +184,9 @@ impl DirectionSource for CloudReasoner {
         object: ObjectIndex,
         ignore: &[ObjectIndex],
     ) -> Result<Box<dyn FreeDirections>, PlanError> {
-        let main = self
-            .segments
-            .get(object.get())
-            .map_or(&[][..], Vec::as_slice);
-        let others: Vec<&[Point3<f64>]> = self
-            .segments
+        let segments = self.segments_near(object)?;
+        let main = segments.get(object.get()).map_or(&[][..], Vec::as_slice);
+        let others: Vec<&[Point3<f64>]> = segments
             .iter()
             .enumerate()
             .filter(|&(i, _)| i != object.get() && !ignore.contains(&ObjectIndex(i as u32)))

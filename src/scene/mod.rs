@@ -378,6 +378,20 @@ impl Scene {
         sample::sample_cloud(self, spacing, seed)
     }
 
+    /// [`Scene::sample_cloud`] for reasoning about `main`: `main` whole, every other object only
+    /// inside `main`'s bounding box grown by `margin` metres. Those points are exactly the ones
+    /// `sample_cloud` gives there, so a reasoner that looks no farther than `margin` from the
+    /// main sees the same cloud, however large the table under it.
+    pub fn sample_cloud_near(
+        &self,
+        main: ObjectIndex,
+        margin: f64,
+        spacing: f64,
+        seed: u64,
+    ) -> Result<crate::cloud::LabelledCloud, SceneError> {
+        sample::sample_cloud_near(self, main, margin, spacing, seed)
+    }
+
     /// The touch graph.
     pub fn graph(&self) -> &TouchGraph {
         &self.graph
