@@ -93,11 +93,10 @@ impl<'a> Near<'a> {
         match k {
             0 => Some(Segment::Objects(self.scene.neighbours(self.main))),
             1 => Some(Segment::Chain),
-            k if k - 2 < self.height => {
+            k => {
                 let s = self.supports.support_below(self.main, k - 2)?;
                 Some(Segment::Objects(self.scene.neighbours(s)))
             }
-            _ => None,
         }
     }
 
@@ -140,9 +139,7 @@ impl<'a> Near<'a> {
             let (seg, i) = at;
             let item = match self.segment(seg)? {
                 Segment::Objects(items) => items.get(i).copied(),
-                Segment::Chain => (i < self.height)
-                    .then(|| self.supports.support_below(self.main, i))
-                    .flatten(),
+                Segment::Chain => self.supports.support_below(self.main, i),
             };
             let Some(o) = item else {
                 at = (seg + 1, 0);
@@ -939,5 +936,113 @@ impl<'a> Search<'a> {
         }
         self.record(PERMITTED, progress, None);
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Near;
+    use crate::afford::supports::SupportForest;
+    use crate::scene::{ObjectIndex, Scene};
+
+    /// The neighbourhood as it is defined: neighbours of the main, its chain of supports
+    /// walked one by one, then the neighbours of each support; each object where it first
+    /// occurs, with its (segment, index).
+    fn by_definition(scene: &Scene, main: ObjectIndex) -> Vec<((usize, usize), ObjectIndex)> {
+        let chain: Vec<ObjectIndex> =
+            std::iter::successors(scene.support_of(main), |&s| scene.support_of(s)).collect();
+        let mut segments = vec![scene.neighbours(main).to_vec(), chain.clone()];
+        segments.extend(chain.iter().map(|&s| scene.neighbours(s).to_vec()));
+        let mut seen = std::collections::HashSet::new();
+        let mut out = Vec::new();
+        for (k, segment) in segments.iter().enumerate() {
+            for (i, &o) in segment.iter().enumerate() {
+                if o != main && seen.insert(o) {
+                    out.push(((k, i), o));
+                }
+            }
+        }
+        out
+    }
+
+    /// Towers up to 40 deep, crowded supports, side contacts between random objects (so some
+    /// objects touch more things than the main has supports, some fewer).
+    fn random_scene(seed: u64, n: usize) -> Scene {
+        let mut state = seed;
+        let mut next = move |below: usize| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 33) as usize) % below.max(1)
+        };
+        let mut on: Vec<Option<usize>> = vec![None];
+        for i in 1..n {
+            on.push(match next(10) {
+                0 => None,
+                1..=6 => Some(i - 1),
+                _ => Some(next(i)),
+            });
+        }
+        let objects: Vec<String> = on
+            .iter()
+            .enumerate()
+            .map(|(i, s)| match s {
+                Some(s) => format!(r#"{{"id": "o{i}", "on": "o{s}"}}"#),
+                None => format!(r#"{{"id": "o{i}"}}"#),
+            })
+            .collect();
+        let mut pairs = std::collections::BTreeSet::new();
+        for _ in 0..n / 2 {
+            let (a, b) = (next(n), next(n));
+            let (a, b) = (a.min(b), a.max(b));
+            if a != b && on[b] != Some(a) && on[a] != Some(b) {
+                pairs.insert((a, b));
+            }
+        }
+        // One object touching many: more neighbours than any chain is long.
+        for b in (2..n).step_by(3).take(60) {
+            if on[b] != Some(1) && on[1] != Some(b) {
+                pairs.insert((1, b));
+            }
+        }
+        let touches: Vec<String> = pairs
+            .iter()
+            .map(|(a, b)| format!(r#"["o{a}", "o{b}"]"#))
+            .collect();
+        let json = format!(
+            r#"{{"name": "near", "objects": [{}], "touches": [{}]}}"#,
+            objects.join(", "),
+            touches.join(", ")
+        );
+        Scene::from_json_str(&json, "near.json").unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn the_neighbourhood_walk_follows_its_definition() {
+        for seed in 1..=6 {
+            let scene = random_scene(seed, 300);
+            let supports = SupportForest::new(&scene);
+            for main in scene.indices() {
+                let near = Near::new(&scene, &supports, main);
+                let expected = by_definition(&scene, main);
+                let mut objects = Vec::new();
+                let mut at = (0, 0);
+                while let Some((next, o)) = near.next(at) {
+                    objects.push(o);
+                    at = next;
+                }
+                let defined: Vec<ObjectIndex> = expected.iter().map(|&(_, o)| o).collect();
+                assert_eq!(objects, defined, "seed {seed}, main {main:?}");
+                for &(place, o) in &expected {
+                    assert_eq!(near.position(o), Some(place), "{o:?} around {main:?}");
+                }
+                assert_eq!(near.position(main), None);
+                assert_eq!(near.position(ObjectIndex::WORLD), None);
+                let outside = scene.indices().find(|o| *o != main && !defined.contains(o));
+                if let Some(o) = outside {
+                    assert_eq!(near.position(o), None, "{o:?} is not around {main:?}");
+                }
+            }
+        }
     }
 }
