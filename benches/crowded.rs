@@ -5,6 +5,9 @@
 //! - a floor holding tables, each with 3–12 objects, some stacked, some touching sideways
 //!   (`floor_tables`, the shape of `../shared/peers/gen_scenes.py`, made here without Python);
 //! - a tower: each object resting on the one before, 10^3 and 10^4 deep (`tower`);
+//! - a cloud of 10^4 and 10^5 one-point segments to a touch graph (`one_point_segments`: each point
+//!   its own segment, scattered over a 3 m × 2 m slab 3 cm thick, so every segment has dozens
+//!   of others within the support window);
 //! - a user action with 5 or 7 free roles failing only on its last constraint, on a table of 60
 //!   objects (`user_roles`, one verdict).
 //!
@@ -13,7 +16,8 @@
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use secc::Ontology;
 use secc::afford::{Detail, Engine, Query, ReportJson};
-use secc::scene::Scene;
+use secc::cloud::{LabelNames, LabelledCloud};
+use secc::scene::{CloudOptions, Scene};
 
 #[path = "../tests/support/mod.rs"]
 mod support;
@@ -36,16 +40,21 @@ fn star(k: usize, row: bool) -> Scene {
     Scene::from_json_str(&json, "star.json").expect("a valid scene")
 }
 
-/// A floor `o0` holding tables of 3–12 objects; 30 % carry another on top, half touch the one
-/// before them in their row (a linear congruential generator seeded with `n`).
-fn floor_tables(n: usize) -> Scene {
-    let mut state = n as u64;
-    let mut next = move || {
+/// Uniform numbers in [0, 1) from a linear congruential generator started at `seed`.
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
         state = state
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
         (state >> 33) as f64 / (1u64 << 31) as f64
-    };
+    }
+}
+
+/// A floor `o0` holding tables of 3–12 objects; 30 % carry another on top, half touch the one
+/// before them in their row (a linear congruential generator seeded with `n`).
+fn floor_tables(n: usize) -> Scene {
+    let mut next = uniform(n as u64);
     let mut objects = vec![r#"{"id": "o0"}"#.to_string()];
     let mut touches = Vec::new();
     let mut i = 1;
@@ -88,6 +97,19 @@ fn tower(n: usize) -> Scene {
         objects.join(", ")
     );
     Scene::from_json_str(&json, "tower.json").expect("a valid scene")
+}
+
+/// `n` points, each its own label, scattered over a 3 m × 2 m × 3 cm slab (seeded with `n`).
+fn one_point_segments(n: usize) -> LabelledCloud {
+    let mut next = uniform(n as u64);
+    LabelledCloud {
+        points: (0..n)
+            .map(|_| nalgebra::Point3::new(3.0 * next(), 2.0 * next(), 0.03 * next()))
+            .collect(),
+        labels: (1..=n as u32).collect(),
+        labelled: true,
+        ..LabelledCloud::default()
+    }
 }
 
 /// Every object as main, each report serialised compactly: the bytes written.
@@ -163,5 +185,27 @@ fn user_roles(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, crowded, user_roles);
+fn segments(c: &mut Criterion) {
+    let mut group = c.benchmark_group("one_point_segments");
+    group.sample_size(10);
+    // The touch graph, as `graph`, `afford` and `reason` build it (no convex hulls).
+    let options = CloudOptions {
+        shapes: false,
+        ..CloudOptions::default()
+    };
+    for n in [10_000, 100_000] {
+        let cloud = one_point_segments(n);
+        group.throughput(Throughput::Elements(n as u64));
+        group.bench_with_input(BenchmarkId::from_parameter(n), &cloud, |b, cloud| {
+            b.iter(|| {
+                Scene::from_cloud(cloud, &LabelNames::default(), &options)
+                    .expect("a scene")
+                    .len()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, crowded, user_roles, segments);
 criterion_main!(benches);

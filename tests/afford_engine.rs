@@ -695,6 +695,58 @@ fn pour_needs_a_pourable_load_and_a_container_to_pour_into() {
 }
 
 #[test]
+fn a_fact_the_scene_states_against_the_main_denies_whatever_else_is_unknown() {
+    let ontology = Ontology::builtin().clone();
+    // The mug is described and is not a container; the tea in it and the bowl are not
+    // described. The spoon in the mug touches the tea, so binding it as the container fails at
+    // layer 1 while the tea's `pourable` is unknown: before, that failure was reported as the
+    // verdict, "unknown", though no fact could let the robot pour from the mug.
+    let mug = r#"{"name": "pour", "objects": [{"id": "table"},
+            {"id": "mug", "on": "table", "attributes": ATTRIBUTES},
+            {"id": "spoon", "on": "mug"}, {"id": "tea", "on": "mug"},
+            {"id": "bowl", "on": "table"}, {"id": "tray", "on": "table"}],
+            "touches": [["spoon", "tea"]]}"#;
+    let kitchen = scene(&mug.replace("ATTRIBUTES", r#"["breakable"]"#));
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("mug"), "pour");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert!(
+        reason.contains("needs `container` on `mug` (main), and the scene lists `mug` without it"),
+        "{reason}"
+    );
+    // A veto the scene states is as definite: an action that rules out breakable mains.
+    let source = format!(
+        "include \"{}/ontology.sec\"\n{}",
+        env!("CARGO_MANIFEST_DIR"),
+        r#"action pour_gently "pour gently" {
+    category load_and_container / unloading
+    roles hand main primary load container secondary
+    sec {
+        hand main       : N T T T T T N
+        main primary    : T T N N N N N
+        main load       : T T T T N N N
+        load container  : N N N T T T T
+        main secondary  : N N N N N T T
+    }
+    require primary == support(main), main == support(load)
+    topology main: single neighbour tower
+    needs pourable(load), container(container)
+    forbids breakable(main)
+    primitives { move(main, approach) grasp(main) move(main, lift) move(container, tilt)
+                 move(container, untilt) move(secondary, place_on_top) release(main)
+                 move(main, retreat) move(home) }
+}
+"#
+    );
+    let gentle = secc::compile_str(&source, "gentle.sec")
+        .unwrap_or_else(|r| panic!("{r}"))
+        .ontology;
+    let kitchen = scene(&mug.replace("ATTRIBUTES", r#"["breakable", "container"]"#));
+    let (kind, reason) = verdict_of(&gentle, &kitchen, &Query::main("mug"), "pour gently");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert!(reason.contains("breakable"), "{reason}");
+}
+
+#[test]
 fn tools_the_scene_lists_decide_tool_actions() {
     let ontology = Ontology::builtin().clone();
     // No `tools`: the paper's assumption, said in the reason.

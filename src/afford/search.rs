@@ -323,6 +323,7 @@ impl<'a> Search<'a> {
         let stated = &self.facts.stated;
         let mut unbound_needs = false;
         let mut unknown = false;
+        let mut known_false = false;
         let mut lost = 0;
         let mut class = PERMITTED;
         for need in &self.prepared.needs {
@@ -342,6 +343,7 @@ impl<'a> Search<'a> {
                 Some(true) => {}
                 Some(false) => {
                     lost += 1;
+                    known_false = true;
                     class = class.min(UNKNOWN);
                 }
                 None => {
@@ -353,7 +355,7 @@ impl<'a> Search<'a> {
         }
         if let Some(rule) = self.fixed_fails {
             // Layer 2 fails: unknown at best, and only while some need could be missing.
-            let missing = unbound_needs || unknown;
+            let missing = (unbound_needs || unknown) && !known_false;
             let class = if missing { UNKNOWN } else { DENIED };
             return (class, self.layer1 + rule);
         }
@@ -371,6 +373,11 @@ impl<'a> Search<'a> {
         }
         let full =
             self.layer1 + (self.prepared.topologies.len() + self.prepared.needs.len()) as u32;
+        // A need stated false (or a veto) denies every binding that keeps this object, whatever
+        // else is unknown or fails.
+        if known_false || vetoed {
+            return (DENIED, full - lost);
+        }
         (class, full - lost)
     }
 
@@ -623,14 +630,12 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// The bound slots that carry a need: what is unknown about them sets a failure's class.
+    /// The bound slots that carry a need or a veto: what is unknown or stated about them sets a
+    /// failure's class.
     fn bound_need_slots(&self) -> u16 {
-        self.prepared
-            .needs
-            .iter()
-            .map(|n| 1u16 << n.slot.index)
-            .fold(0, |m, b| m | b)
-            & self.bound_slots()
+        let needs = self.prepared.needs.iter().map(|n| n.slot.index);
+        let forbids = self.prepared.forbids.iter().map(|f| f.slot.index);
+        needs.chain(forbids).fold(0, |m, slot| m | (1u16 << slot)) & self.bound_slots()
     }
 
     /// The main's slot (what the neighbourhood is around).
@@ -841,6 +846,12 @@ impl<'a> Search<'a> {
         self.needs().any(|(_, known)| known.is_none())
     }
 
+    /// Whether the scene states something that denies the binding whatever else is unknown: a
+    /// need stated false, or a vetoed property stated true, on a bound object.
+    fn stated_against(&self) -> bool {
+        self.needs().any(|(_, known)| known == Some(false)) || self.veto().is_some()
+    }
+
     /// Keeps the current binding if it beats the best so far.
     fn record(&mut self, class: u8, progress: u32, denial: Option<Denial>) {
         if self
@@ -859,7 +870,11 @@ impl<'a> Search<'a> {
 
     /// Records a failed partial binding.
     fn fail(&mut self, progress: u32, denial: Denial) {
-        let class = if self.any_missing() { UNKNOWN } else { DENIED };
+        let class = if self.any_missing() && !self.stated_against() {
+            UNKNOWN
+        } else {
+            DENIED
+        };
         self.record(class, progress, Some(denial));
     }
 
@@ -885,7 +900,10 @@ impl<'a> Search<'a> {
                     rule: rule.index,
                 });
                 let fixed = |slot: Slot| self.fixed & (1 << slot.index) != 0;
-                doomed = fixed(rule.slot) && self.prepared.needs.iter().all(|n| fixed(n.slot));
+                // What sets the class (needs, vetoes) is the same in every binding too.
+                doomed = fixed(rule.slot)
+                    && self.prepared.needs.iter().all(|n| fixed(n.slot))
+                    && self.prepared.forbids.iter().all(|f| fixed(f.slot));
                 break;
             }
             progress += 1;
@@ -914,7 +932,7 @@ impl<'a> Search<'a> {
                 }
             }
         } else {
-            unknown = self.any_missing();
+            unknown = self.any_missing() && !self.stated_against();
         }
         // Needs are all required: one the scene states false decides, whatever else is unknown.
         if let Some(denial) = knowledge.take() {
