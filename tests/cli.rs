@@ -1221,3 +1221,89 @@ fn plan_json_carries_the_verification() {
     let value: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
     assert!(value.get("verification").is_none());
 }
+
+/// Every command that prints, with a scene small enough to run in a test.
+const PRINTING: [&[&str]; 6] = [
+    &[
+        "afford",
+        "examples/scenes/scene1.json",
+        "--all",
+        "--format",
+        "json",
+    ],
+    &["compile", "ontology.sec", "--emit", "rust"],
+    &["graph", "examples/scenes/scene1.json", "--format", "json"],
+    &["check", "ontology.sec", "--format", "json"],
+    &[
+        "reason",
+        "examples/scenes/scene1_shapes.json",
+        "--main",
+        "apple",
+    ],
+    &[
+        "plan",
+        "examples/scenes/scene1_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "pick_and_place",
+    ],
+];
+
+fn secc_with(args: &[&str], stdout: std::process::Stdio, stderr: std::process::Stdio) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_secc"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .stdout(stdout)
+        .stderr(stderr)
+        .output()
+        .expect("secc runs")
+}
+
+#[test]
+fn a_full_disk_is_an_error_with_exit_2_and_never_a_panic() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // not Linux
+    };
+    for args in PRINTING {
+        let o = secc_with(
+            args,
+            full.try_clone().unwrap().into(),
+            std::process::Stdio::piped(),
+        );
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(code(&o), 2, "{args:?}: {err}");
+        assert!(
+            err.contains("cannot write to standard output"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // Standard error full too: the messages are lost, the exit code is not.
+    let o = secc_with(
+        &["check", "tests/data/fail/bad_cell.sec"],
+        std::process::Stdio::null(),
+        full.into(),
+    );
+    assert_eq!(code(&o), 1);
+}
+
+#[test]
+fn a_reader_that_stops_early_ends_the_command_quietly() {
+    for args in PRINTING {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_secc"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("secc runs");
+        // Close the pipe before reading anything, as `| head -c 0` would.
+        drop(child.stdout.take());
+        let o = child.wait_with_output().expect("secc ends");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(code(&o), 0, "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -1,5 +1,6 @@
 //! `secc afford SCENE --main ID`: what the robot can do with the main object, and why not.
 
+use super::output;
 use super::{Exit, input};
 use secc::afford::{
     AffordReport, Detail, Engine, Query, ReportJson, SceneFacts, VerdictKind, table,
@@ -87,7 +88,7 @@ pub fn run(args: &Args) -> Exit {
                 return Exit::Usage;
             }
         };
-        return written(write_all_json(&engine, &scene, &facts, detail, up));
+        return output::written(write_all_json(&engine, &scene, &facts, detail, up));
     }
     let reports: Box<dyn Iterator<Item = AffordReport<'_>>> = if args.all {
         match engine.afford_all_mains(&scene) {
@@ -106,26 +107,13 @@ pub fn run(args: &Args) -> Exit {
             }
         }
     };
-    written(match args.format {
+    output::written(match args.format {
         Format::Json => write_json(reports, detail, up),
         Format::Table => {
             let reports: Vec<AffordReport<'_>> = reports.collect();
             write_table(&reports, args.explain)
         }
     })
-}
-
-/// The exit code after writing the output.
-fn written(result: std::io::Result<()>) -> Exit {
-    match result {
-        Ok(()) => Exit::Success,
-        // A reader that stops early (`| head`) is not an error of ours.
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Exit::Success,
-        Err(e) => {
-            eprintln!("error: cannot write the verdicts: {e}");
-            Exit::Usage
-        }
-    }
 }
 
 /// Every object as main, as a JSON array with one compact report a line. Blocks of mains are

@@ -1,6 +1,7 @@
 //! `secc check FILE...`: report every problem of each file.
 
 use super::Exit;
+use super::output;
 use secc::check::Report;
 use secc::check::render;
 use std::path::PathBuf;
@@ -50,14 +51,15 @@ pub fn run(args: &Args) -> Exit {
             .any(|d| d.code() == "unreadable_file");
         all.diagnostics.extend(report.diagnostics);
     }
+    let mut printed = Exit::Success;
     match args.format {
         Format::Human => {
-            eprint!("{}", render::human(&all));
+            output::print_err(&render::human(&all));
             let (errors, warnings) = (all.error_count(), all.warning_count());
             if errors + warnings == 0 {
-                eprintln!("checked {} file(s): no problems", args.files.len());
+                errln!("checked {} file(s): no problems", args.files.len());
             } else {
-                eprintln!(
+                errln!(
                     "checked {} file(s): {errors} error(s), {warnings} warning(s)",
                     args.files.len()
                 );
@@ -65,14 +67,12 @@ pub fn run(args: &Args) -> Exit {
         }
         Format::Json => {
             let list: Vec<_> = all.diagnostics.iter().map(render::json).collect();
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&list).unwrap_or_default()
-            );
+            let json = serde_json::to_string_pretty(&list).unwrap_or_default();
+            printed = output::print(&format!("{json}\n"));
         }
     }
     let deny_warnings = args.deny.contains(&Deny::Warnings);
-    if io_error {
+    if io_error || printed == Exit::Usage {
         Exit::Usage
     } else if all.error_count() > 0 || (deny_warnings && all.warning_count() > 0) {
         Exit::Failure

@@ -1,6 +1,7 @@
 //! `secc compile FILE --emit rust|json [-o OUT]`.
 
 use super::Exit;
+use super::output;
 use secc::check::render;
 use std::path::PathBuf;
 
@@ -31,7 +32,7 @@ pub fn run(args: &Args) -> Exit {
     let compiled = match secc::compile_path(&args.file) {
         Ok(c) => c,
         Err(report) => {
-            eprint!("{}", render::human(&report));
+            output::print_err(&render::human(&report));
             let io = report
                 .diagnostics
                 .iter()
@@ -39,7 +40,7 @@ pub fn run(args: &Args) -> Exit {
             return if io { Exit::Usage } else { Exit::Failure };
         }
     };
-    eprint!("{}", render::human(&compiled.warnings));
+    output::print_err(&render::human(&compiled.warnings));
     let text = match args.emit {
         Emit::Rust => {
             let command = format!(
@@ -55,14 +56,11 @@ pub fn run(args: &Args) -> Exit {
         Emit::Json => compiled.ontology.to_json_string(),
     };
     match &args.output {
-        None => {
-            print!("{text}");
-            Exit::Success
-        }
+        None => output::print(&text),
         Some(path) => match std::fs::write(path, text) {
             Ok(()) => Exit::Success,
             Err(e) => {
-                eprintln!("error: cannot write `{}`: {e}", path.display());
+                errln!("error: cannot write `{}`: {e}", path.display());
                 Exit::Usage
             }
         },

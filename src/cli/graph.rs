@@ -1,6 +1,7 @@
 //! `secc graph SCENE`: the touch graph as DOT, or the scene as a scene file (JSON) that can be
 //! saved, edited and read again.
 
+use super::output;
 use super::{Exit, input};
 use std::path::PathBuf;
 
@@ -35,13 +36,10 @@ pub fn run(args: &Args) -> Exit {
     // DOT shows no shapes, so hulls are computed only for JSON.
     let shapes = args.shapes && args.format == Format::Json;
     match input::scene_with(&args.scene, &args.cloud, shapes) {
-        Ok(scene) => {
-            match args.format {
-                Format::Dot => print!("{}", scene.to_dot()),
-                Format::Json => print!("{}", scene.to_scene_json()),
-            }
-            Exit::Success
-        }
+        Ok(scene) => output::print(&match args.format {
+            Format::Dot => scene.to_dot(),
+            Format::Json => scene.to_scene_json(),
+        }),
         Err(exit) => exit,
     }
 }

@@ -2,6 +2,7 @@
 //! their errors rendered and mapped to exit codes in one place.
 
 use super::Exit;
+use super::output;
 use secc::Ontology;
 use secc::scene::Scene;
 use std::path::Path;
@@ -13,7 +14,7 @@ pub fn report(error: &dyn miette::Diagnostic) {
     if handler.render_report(&mut out, error).is_err() {
         out = format!("error: {error}\n");
     }
-    eprint!("{out}");
+    output::print_err(&out);
 }
 
 fn theme() -> miette::GraphicalTheme {
@@ -75,7 +76,7 @@ fn cloud_scene(path: &Path, loaded: &LoadedCloud, shapes: bool) -> Result<Scene,
     })?;
     // With the wrong up nothing rests on anything, and every verdict says "rests on nothing".
     if scene.len() > 1 && scene.indices().all(|o| scene.support_of(o).is_none()) {
-        eprintln!(
+        errln!(
             "warning: `{}`: no object rests on another along up {}: is that the cloud's up? \
              (give it with `--up`)",
             path.display(),
@@ -122,12 +123,12 @@ pub fn load_cloud(path: &Path, args: &CloudArgs) -> Result<LoadedCloud, Exit> {
         let segmentation = segment_read(&cloud, args, &file)?;
         let up = match given_up {
             Some(up) => {
-                eprintln!("note: up is {} (given by `--up`)", text_direction(&up));
+                errln!("note: up is {} (given by `--up`)", text_direction(&up));
                 up
             }
             None => {
                 let up = snap_to_axis(segmentation.up());
-                eprintln!(
+                errln!(
                     "note: up is {}, the normal of the table plane {} (`--up` overrides it)",
                     text_direction(&up),
                     facing(&segmentation.plane.facing)
@@ -148,7 +149,7 @@ pub fn load_cloud(path: &Path, args: &CloudArgs) -> Result<LoadedCloud, Exit> {
     names.check_segments(&cloud, &file).map_err(|e| fail(&e))?;
     let up = match given_up {
         Some(up) => {
-            eprintln!("note: up is {} (given by `--up`)", text_direction(&up));
+            errln!("note: up is {} (given by `--up`)", text_direction(&up));
             up
         }
         None => estimated_up(&cloud, &file),
@@ -177,10 +178,10 @@ pub fn segment_cloud(
 
 fn say_read_warnings(cloud: &secc::cloud::LabelledCloud, file: &str) {
     for warning in &cloud.warnings {
-        eprintln!("warning: {warning}");
+        errln!("warning: {warning}");
     }
     if cloud.skipped_non_finite > 0 {
-        eprintln!(
+        errln!(
             "note: `{file}`: skipped {} point(s) with NaN or infinite coordinates (no depth)",
             cloud.skipped_non_finite
         );
@@ -193,16 +194,16 @@ fn segment_read(
     file: &str,
 ) -> Result<secc::segment::Segmentation, Exit> {
     if cloud.labelled {
-        eprintln!("note: `{file}`: its labels are ignored: it is segmented anew");
+        errln!("note: `{file}`: its labels are ignored: it is segmented anew");
     }
     let segmentation =
         secc::segment::segment(cloud, &args.segmentation.options(), file).map_err(|e| {
             report(&e);
             Exit::Usage
         })?;
-    eprintln!("note: `{file}`: {}", segmentation_summary(&segmentation));
+    errln!("note: `{file}`: {}", segmentation_summary(&segmentation));
     for warning in &segmentation.warnings {
-        eprintln!("warning: `{file}`: {warning}");
+        errln!("warning: `{file}`: {warning}");
     }
     Ok(segmentation)
 }
@@ -217,7 +218,7 @@ fn estimated_up(
     match estimate.source {
         UpSource::Plane(fit) => {
             let up = snap_to_axis(estimate.up);
-            eprintln!(
+            errln!(
                 "note: up is {}, the normal of the dominant plane ({} of {} points within 1 cm) \
                  {} (`--up` overrides it)",
                 text_direction(&up),
@@ -239,7 +240,7 @@ fn estimated_up(
                     "the best plane holds {best} of {points} points, a support plane needs {needed}"
                 ),
             };
-            eprintln!(
+            errln!(
                 "warning: `{file}`: no plane to take up from ({detail}): up is +z; give the \
                  cloud's up with `--up` if that is wrong"
             );
@@ -360,8 +361,8 @@ pub fn ontology(path: Option<&Path>) -> Result<std::borrow::Cow<'static, Ontolog
     match secc::compile_path(path) {
         Ok(compiled) => Ok(std::borrow::Cow::Owned(compiled.ontology)),
         Err(diagnostics) => {
-            eprint!("{}", secc::check::render::human(&diagnostics));
-            eprintln!(
+            output::print_err(&secc::check::render::human(&diagnostics));
+            errln!(
                 "error: the ontology `{}` does not pass `secc check` ({} error(s))",
                 path.display(),
                 diagnostics.error_count()
@@ -466,8 +467,8 @@ impl CloudArgs {
     fn check_segment_options(&self) -> Result<(), Exit> {
         match self.segmentation.given() {
             Some(flag) if !self.segment => {
-                eprintln!("error: `{flag}` is a segmentation tolerance: it needs `--segment`");
-                eprintln!("  help: add `--segment` to segment the cloud, or drop `{flag}`");
+                errln!("error: `{flag}` is a segmentation tolerance: it needs `--segment`");
+                errln!("  help: add `--segment` to segment the cloud, or drop `{flag}`");
                 Err(Exit::Usage)
             }
             _ => Ok(()),
@@ -488,11 +489,11 @@ impl CloudArgs {
         ];
         match given.iter().find(|(g, _)| *g) {
             Some((_, flag)) => {
-                eprintln!(
+                errln!(
                     "error: {flag} applies to point clouds, but `{}` is a scene file",
                     path.display()
                 );
-                eprintln!(
+                errln!(
                     "  help: drop {flag}; a scene file says which way is up with its `up` field"
                 );
                 Err(Exit::Usage)
@@ -549,11 +550,11 @@ pub fn object_points(
     }
     let scene = scene(path, args)?;
     if !scene.has_geometry() {
-        eprintln!(
+        errln!(
             "error: `{}` gives no shapes, so there are no points to reason about",
             path.display()
         );
-        eprintln!(
+        errln!(
             "  help: give every object a `shape` and a `pose` (docs/scenes.md), or a labelled `.pcd`/`.ply` cloud"
         );
         return Err(Exit::Usage);

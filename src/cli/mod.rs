@@ -1,6 +1,8 @@
 //! The `secc` command line: one file per subcommand, each with its clap `Args` and a `run`.
 //! Everything here is a thin layer over the library.
 
+#[macro_use]
+mod output;
 pub mod afford;
 pub mod check;
 pub mod compile;

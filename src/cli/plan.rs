@@ -1,6 +1,7 @@
 //! `secc plan SCENE --main ID --action ACTION`: a permitted action as a robot program, optionally
 //! verified by simulated execution.
 
+use super::output;
 use super::{Exit, input};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use secc::afford::{Engine, Query, VerdictKind};
@@ -106,8 +107,8 @@ fn parse_base(text: &str) -> Result<Isometry3<f64>, Exit> {
         .map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
         .collect();
     let fail = || {
-        eprintln!("error: `--base {text}` is not a transform");
-        eprintln!("  help: give `x,y,z` in metres, or `x,y,z,qw,qx,qy,qz` with a unit quaternion");
+        errln!("error: `--base {text}` is not a transform");
+        errln!("  help: give `x,y,z` in metres, or `x,y,z,qw,qx,qy,qz` with a unit quaternion");
         Exit::Usage
     };
     let numbers: Option<Vec<f64>> = numbers.into_iter().collect();
@@ -146,8 +147,8 @@ fn parse_frame(option: &str, text: &str) -> Result<CellFrame, Exit> {
     match numbers.as_deref() {
         Some(&[x, y, z, a, b, c]) => Ok(CellFrame::Explicit([x, y, z, a, b, c])),
         _ => {
-            eprintln!("error: `--{option} {text}` is not a frame");
-            eprintln!(
+            errln!("error: `--{option} {text}` is not a frame");
+            errln!(
                 "  help: give `null`, a frame number `N` (TOOL_DATA[N] / BASE_DATA[N]), or \
                  `x,y,z,a,b,c` in mm and degrees"
             );
@@ -208,8 +209,8 @@ pub fn run(args: &Args) -> Exit {
     };
     let Some(action) = ontology.action_named(&args.action) else {
         let names: Vec<&str> = ontology.actions.iter().map(|a| a.ident.as_ref()).collect();
-        eprintln!("error: the ontology has no action `{}`", args.action);
-        eprintln!(
+        errln!("error: the ontology has no action `{}`", args.action);
+        errln!(
             "  help: {}",
             input::did_you_mean(&args.action, &names).replace("the objects are", "the actions are")
         );
@@ -250,7 +251,7 @@ pub fn run(args: &Args) -> Exit {
         }
     };
     if verdict.kind() != VerdictKind::Permitted {
-        eprintln!("{}", verdict.reason());
+        errln!("{}", verdict.reason());
         return Exit::Failure;
     }
     // `--base` takes the cloud's frame to the robot's; the plan's poses are in the level frame.
@@ -313,8 +314,9 @@ pub fn run(args: &Args) -> Exit {
     }
     match &args.output {
         None => {
-            for (_, text) in &rendered.files {
-                print!("{text}");
+            let text: String = rendered.files.iter().map(|(_, t)| t.as_str()).collect();
+            if output::print(&text) == Exit::Usage {
+                return Exit::Usage;
             }
         }
         Some(path) => {
@@ -326,15 +328,15 @@ pub fn run(args: &Args) -> Exit {
                     (_, None) => PathBuf::from(name),
                 };
                 if let Err(e) = std::fs::write(&target, text) {
-                    eprintln!("error: cannot write `{}`: {e}", target.display());
+                    errln!("error: cannot write `{}`: {e}", target.display());
                     return Exit::Usage;
                 }
-                eprintln!("wrote {}", target.display());
+                errln!("wrote {}", target.display());
             }
         }
     }
     if let Some(v) = &verification {
-        eprint!("{}", v.render());
+        output::print_err(&v.render());
         if !v.passed() {
             return Exit::Failure;
         }

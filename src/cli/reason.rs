@@ -1,6 +1,7 @@
 //! `secc reason SCENE_OR_CLOUD --main ID`: the directions in which the main can be approached or
 //! moved, and what blocks the others (the paper's §2.3).
 
+use super::output;
 use super::{Exit, input};
 use nalgebra::{Point3, Vector3};
 use secc::geometry::{ReasonerConfig, Reasoning, reason, render_svg};
@@ -60,22 +61,22 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
     let up = up.into_inner();
     let Some(main_index) = objects.iter().position(|(id, _)| *id == args.main) else {
         let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
-        eprintln!(
+        errln!(
             "error: `{}` has no object `{}`",
             args.input.display(),
             args.main
         );
-        eprintln!("  help: {}", input::did_you_mean(&args.main, &ids));
+        errln!("  help: {}", input::did_you_mean(&args.main, &ids));
         return Err(Exit::Usage);
     };
     for other in &args.others {
         if !objects.iter().any(|(id, _)| id == other) {
             let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
-            eprintln!(
+            errln!(
                 "error: `{}` has no object `{other}` (given as --other)",
                 args.input.display()
             );
-            eprintln!("  help: {}", input::did_you_mean(other, &ids));
+            errln!("  help: {}", input::did_you_mean(other, &ids));
             return Err(Exit::Usage);
         }
     }
@@ -100,20 +101,25 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
     if let Some(path) = &args.svg {
         let svg = render_svg(main, &others, &reasoning, &args.main, &up);
         std::fs::write(path, svg).map_err(|e| {
-            eprintln!("error: cannot write `{}`: {e}", path.display());
+            errln!("error: cannot write `{}`: {e}", path.display());
             Exit::Usage
         })?;
     }
     let names: Vec<&str> = others.iter().map(|(id, _)| *id).collect();
-    match args.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&to_json(&args.main, &names, &reasoning, &up))
-                .unwrap_or_default()
-        ),
-        Format::Text => print!("{}", to_text(&args.main, &names, &reasoning, &up)),
+    let text = match args.format {
+        Format::Json => {
+            let json = to_json(&args.main, &names, &reasoning, &up);
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&json).unwrap_or_default()
+            )
+        }
+        Format::Text => to_text(&args.main, &names, &reasoning, &up),
+    };
+    match output::print(&text) {
+        Exit::Success => Ok(()),
+        exit => Err(exit),
     }
-    Ok(())
 }
 
 /// Rounds to 4 decimals (0.1 mm, 0.0001 of a unit vector): stable, readable output.

@@ -2,6 +2,7 @@
 //! (the dominant plane is `table`, Euclidean clusters above it `object_1`, `object_2`, ...),
 //! written as a labelled PCD and a label-name file ready for hand-renaming.
 
+use super::output;
 use super::{Exit, input};
 use secc::cloud::{PcdData, write_pcd};
 use std::path::{Path, PathBuf};
@@ -44,30 +45,30 @@ pub fn run(args: &Args) -> Exit {
 
 fn segment(args: &Args) -> Result<(), Exit> {
     if !input::is_cloud(&args.cloud) {
-        eprintln!(
+        errln!(
             "error: `{}` is not a point cloud (`.pcd` or `.ply`)",
             args.cloud.display()
         );
-        eprintln!("  help: a scene file is segmented already: its objects are listed in it");
+        errln!("  help: a scene file is segmented already: its objects are listed in it");
         return Err(Exit::Usage);
     }
     if !has_extension(&args.output, "pcd") {
-        eprintln!(
+        errln!(
             "error: `{}`: the segmented cloud is written as PCD",
             args.output.display()
         );
-        eprintln!("  help: name the output `….pcd`");
+        errln!("  help: name the output `….pcd`");
         return Err(Exit::Usage);
     }
     let same = |a: &Path, b: &Path| {
         a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
     };
     if same(&args.output, &args.cloud) {
-        eprintln!(
+        errln!(
             "error: `{}` is the input: writing the segmented cloud there would destroy it",
             args.output.display()
         );
-        eprintln!("  help: write it to another file with `-o`");
+        errln!("  help: write it to another file with `-o`");
         return Err(Exit::Usage);
     }
     let labels_out = args.labels_out.clone().unwrap_or_else(|| {
@@ -87,14 +88,20 @@ fn segment(args: &Args) -> Result<(), Exit> {
     let pcd = write_pcd(&segmentation.cloud, PcdData::BinaryCompressed);
     write(&args.output, &pcd)?;
     write(&labels_out, segmentation.names.to_json().as_bytes())?;
-    match args.format {
-        Format::Text => print!("{}", summary_text(&segmentation)),
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&summary_json(&segmentation, &file)).unwrap_or_default()
-        ),
+    let summary = match args.format {
+        Format::Text => summary_text(&segmentation),
+        Format::Json => {
+            let json = summary_json(&segmentation, &file);
+            format!(
+                "{}\n",
+                serde_json::to_string_pretty(&json).unwrap_or_default()
+            )
+        }
+    };
+    if output::print(&summary) == Exit::Usage {
+        return Err(Exit::Usage);
     }
-    eprintln!(
+    errln!(
         "wrote {} and {}",
         args.output.display(),
         labels_out.display()
@@ -110,7 +117,7 @@ fn has_extension(path: &Path, ext: &str) -> bool {
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), Exit> {
     std::fs::write(path, bytes).map_err(|e| {
-        eprintln!("error: cannot write `{}`: {e}", path.display());
+        errln!("error: cannot write `{}`: {e}", path.display());
         Exit::Usage
     })
 }
