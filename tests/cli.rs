@@ -1240,14 +1240,17 @@ const PRINTING: [&[&str]; 6] = [
         "--main",
         "apple",
     ],
-    &[
-        "plan",
-        "examples/scenes/scene1_shapes.json",
-        "--main",
-        "apple",
-        "--action",
-        "pick_and_place",
-    ],
+    PLAN_APPLE,
+];
+
+/// Plans picking and placing the apple of the shaped scene 1.
+const PLAN_APPLE: &[&str] = &[
+    "plan",
+    "examples/scenes/scene1_shapes.json",
+    "--main",
+    "apple",
+    "--action",
+    "pick_and_place",
 ];
 
 fn secc_with(args: &[&str], stdout: std::process::Stdio, stderr: std::process::Stdio) -> Output {
@@ -1306,4 +1309,57 @@ fn a_reader_that_stops_early_ends_the_command_quietly() {
         assert_eq!(code(&o), 0, "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn an_output_never_replaces_an_input_and_a_krl_pair_is_written_whole_or_not_at_all() {
+    let dir = temp_dir("outputs");
+    // `-o` naming the input: refused, the ontology kept.
+    let own = dir.join("own.sec");
+    let shipped = std::fs::read_to_string("ontology.sec").expect("the shipped ontology");
+    std::fs::write(&own, &shipped).unwrap();
+    let own_arg = own.display().to_string();
+    let o = secc(&["compile", &own_arg, "--emit", "json", "-o", &own_arg]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is an input of this command"));
+    assert_eq!(std::fs::read_to_string(&own).unwrap(), shipped);
+    // An existing output is replaced, and no temporary file is left beside it.
+    let json = dir.join("out.json");
+    std::fs::write(&json, "old").unwrap();
+    let o = secc(&[
+        "compile",
+        &own_arg,
+        "--emit",
+        "json",
+        "-o",
+        &json.display().to_string(),
+    ]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read_to_string(&json).unwrap().starts_with('{'));
+    // The `.dat` cannot be written (a folder has its name): neither file is.
+    let krl = dir.join("krl");
+    let _ = std::fs::remove_dir_all(&krl);
+    std::fs::create_dir_all(krl.join("prog.dat")).unwrap();
+    let src = krl.join("prog.src").display().to_string();
+    let plan: Vec<&str> = PLAN_APPLE
+        .iter()
+        .copied()
+        .chain(["--format", "krl", "-o", &src])
+        .collect();
+    let o = secc(&plan);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("it is a folder"));
+    assert!(!krl.join("prog.src").exists());
+    std::fs::remove_dir(krl.join("prog.dat")).unwrap();
+    let o = secc(&plan);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(krl.join("prog.src").is_file() && krl.join("prog.dat").is_file());
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .chain(std::fs::read_dir(&krl).unwrap())
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -57,12 +57,9 @@ pub fn run(args: &Args) -> Exit {
     };
     match &args.output {
         None => output::print(&text),
-        Some(path) => match std::fs::write(path, text) {
+        Some(path) => match output::write_files(&[(path, text.as_bytes())], &[&args.file]) {
             Ok(()) => Exit::Success,
-            Err(e) => {
-                errln!("error: cannot write `{}`: {e}", path.display());
-                Exit::Usage
-            }
+            Err(exit) => exit,
         },
     }
 }

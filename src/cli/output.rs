@@ -40,3 +40,68 @@ pub fn written(result: std::io::Result<()>) -> Exit {
         }
     }
 }
+
+/// Writes each `(path, bytes)` as a set: every file goes to a temporary file in its own folder
+/// first, and only when all of them are written are they renamed into place, so an interrupted
+/// or failed write (a full disk, `ulimit -f`) leaves every existing file as it was and a KRL
+/// `.src` never without its `.dat`. An existing output is replaced; an input of the command
+/// (`inputs`) never is, nor is a folder.
+pub fn write_files(
+    files: &[(&std::path::Path, &[u8])],
+    inputs: &[&std::path::Path],
+) -> Result<(), Exit> {
+    let same_file =
+        |a: &std::path::Path, b: &std::path::Path| match (a.canonicalize(), b.canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        };
+    for (path, _) in files {
+        if let Some(input) = inputs.iter().find(|input| same_file(path, input)) {
+            errln!(
+                "error: `{}` is an input of this command (`{}`); it is not overwritten",
+                path.display(),
+                input.display()
+            );
+            errln!("  help: write the output to another file");
+            return Err(Exit::Usage);
+        }
+        if path.is_dir() {
+            errln!("error: cannot write `{}`: it is a folder", path.display());
+            errln!("  help: give a file name for the output");
+            return Err(Exit::Usage);
+        }
+    }
+    let mut written: Vec<(std::path::PathBuf, &std::path::Path)> = Vec::new();
+    let discard = |written: &[(std::path::PathBuf, &std::path::Path)]| {
+        for (temporary, _) in written {
+            let _ = std::fs::remove_file(temporary);
+        }
+    };
+    for (path, bytes) in files {
+        let temporary = temporary_beside(path);
+        if let Err(e) = std::fs::write(&temporary, bytes) {
+            let _ = std::fs::remove_file(&temporary);
+            discard(&written);
+            errln!("error: cannot write `{}`: {e}", path.display());
+            errln!("  help: check the folder exists and is writable, and that the disk has room");
+            return Err(Exit::Usage);
+        }
+        written.push((temporary, path));
+    }
+    for (i, (temporary, path)) in written.iter().enumerate() {
+        if let Err(e) = std::fs::rename(temporary, path) {
+            discard(&written[i..]);
+            errln!("error: cannot write `{}`: {e}", path.display());
+            return Err(Exit::Usage);
+        }
+    }
+    Ok(())
+}
+
+/// A file name beside `path` that no other secc run uses: `.NAME.secc-PID.tmp`.
+fn temporary_beside(path: &std::path::Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.secc-{}.tmp", std::process::id()))
+}

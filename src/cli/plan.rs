@@ -6,7 +6,7 @@ use super::{Exit, input};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use secc::afford::{Engine, Query, VerdictKind};
 use secc::plan::{CellFrame, Format as PlanFormat, KrlOptions, PlanError, PlanOptions};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `secc plan`.
 #[derive(clap::Args, Debug)]
@@ -321,16 +321,27 @@ pub fn run(args: &Args) -> Exit {
         }
         Some(path) => {
             let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
-            for (name, text) in &rendered.files {
-                let target = match (rendered.files.len(), dir) {
+            let targets: Vec<PathBuf> = rendered
+                .files
+                .iter()
+                .map(|(name, _)| match (rendered.files.len(), dir) {
                     (1, _) => path.clone(),
                     (_, Some(d)) => d.join(name),
                     (_, None) => PathBuf::from(name),
-                };
-                if let Err(e) = std::fs::write(&target, text) {
-                    errln!("error: cannot write `{}`: {e}", target.display());
-                    return Exit::Usage;
-                }
+                })
+                .collect();
+            let files: Vec<(&Path, &[u8])> = targets
+                .iter()
+                .zip(&rendered.files)
+                .map(|(target, (_, text))| (target.as_path(), text.as_bytes()))
+                .collect();
+            let mut inputs: Vec<&Path> = vec![&args.scene];
+            inputs.extend(args.ontology.as_deref());
+            inputs.extend(args.cloud.labels.as_deref());
+            if let Err(exit) = output::write_files(&files, &inputs) {
+                return exit;
+            }
+            for target in &targets {
                 errln!("wrote {}", target.display());
             }
         }

@@ -100,10 +100,7 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
     })?;
     if let Some(path) = &args.svg {
         let svg = render_svg(main, &others, &reasoning, &args.main, &up);
-        std::fs::write(path, svg).map_err(|e| {
-            errln!("error: cannot write `{}`: {e}", path.display());
-            Exit::Usage
-        })?;
+        output::write_files(&[(path, svg.as_bytes())], &[&args.input])?;
     }
     let names: Vec<&str> = others.iter().map(|(id, _)| *id).collect();
     let text = match args.format {

@@ -86,8 +86,11 @@ fn segment(args: &Args) -> Result<(), Exit> {
     };
     let (segmentation, file) = input::segment_cloud(&args.cloud, &cloud_args)?;
     let pcd = write_pcd(&segmentation.cloud, PcdData::BinaryCompressed);
-    write(&args.output, &pcd)?;
-    write(&labels_out, segmentation.names.to_json().as_bytes())?;
+    let names = segmentation.names.to_json();
+    output::write_files(
+        &[(&args.output, &pcd), (&labels_out, names.as_bytes())],
+        &[&args.cloud],
+    )?;
     let summary = match args.format {
         Format::Text => summary_text(&segmentation),
         Format::Json => {
@@ -113,13 +116,6 @@ fn has_extension(path: &Path, ext: &str) -> bool {
     path.extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case(ext))
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<(), Exit> {
-    std::fs::write(path, bytes).map_err(|e| {
-        errln!("error: cannot write `{}`: {e}", path.display());
-        Exit::Usage
-    })
 }
 
 /// Millimetres, rounded.
