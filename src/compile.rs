@@ -39,7 +39,7 @@ pub fn compile_str(source: &str, file_name: &str) -> Result<Compiled, Report> {
 /// Compiles an ontology file.
 pub fn compile_path(path: &Path) -> Result<Compiled, Report> {
     let name = path.display().to_string();
-    match std::fs::read_to_string(path) {
+    match crate::limits::read_text(path, crate::limits::ONTOLOGY) {
         Ok(text) => compile_str(&text, &name),
         Err(e) => {
             let file = SourceFile::new(name.clone(), String::new());
@@ -116,7 +116,7 @@ fn load(
         if reached.contains(&target) {
             continue;
         }
-        match std::fs::read_to_string(&path) {
+        match crate::limits::read_text(&path, crate::limits::ONTOLOGY) {
             Ok(text) => {
                 // Only a file that was read counts as reached: each include of an unreadable
                 // one is reported where it stands.

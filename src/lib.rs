@@ -19,6 +19,7 @@ pub mod cloud;
 mod compile;
 pub mod generated;
 pub mod geometry;
+pub mod limits;
 pub mod ontology;
 pub mod plan;
 pub mod scene;

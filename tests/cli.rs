@@ -1363,3 +1363,57 @@ fn an_output_never_replaces_an_input_and_a_krl_pair_is_written_whole_or_not_at_a
     assert!(leftovers.is_empty(), "{leftovers:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn reads_are_capped_and_text_is_located() {
+    let dir = temp_dir("reads");
+    // A stream that never ends, under every reader's name: refused from its first bytes.
+    if std::path::Path::new("/dev/zero").exists() {
+        for (name, needle) in [
+            ("zero.pcd", "does not start like a .pcd file"),
+            ("zero.ply", "does not start like a .ply file"),
+            ("zero.json", "it is not JSON"),
+        ] {
+            let link = dir.join(name);
+            let _ = std::fs::remove_file(&link);
+            std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+            let o = secc(&["graph", &link.display().to_string()]);
+            assert_eq!(code(&o), 2);
+            assert!(
+                String::from_utf8_lossy(&o.stderr).contains(needle),
+                "{name}"
+            );
+        }
+        let include = dir.join("zero.sec");
+        std::fs::write(&include, "include \"/dev/zero\"\n").unwrap();
+        let o = secc(&["check", &include.display().to_string()]);
+        assert_eq!(code(&o), 1);
+        assert!(String::from_utf8_lossy(&o.stderr).contains("most secc reads of a ontology file"));
+    }
+    // The cap can be lowered (or raised) for every kind at once.
+    let o = Command::new(env!("CARGO_BIN_EXE_secc"))
+        .args(["graph", "examples/scenes/scene1.json"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("SECC_MAX_INPUT_BYTES", "100")
+        .output()
+        .expect("secc runs");
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("larger than 100 bytes"));
+    // Not UTF-8: the first bad byte by line and column; a byte-order mark is fine.
+    let bad = dir.join("bad.sec");
+    std::fs::write(&bad, b"// ok\naction \xFF\n").unwrap();
+    let o = secc(&["check", &bad.display().to_string(), "--format", "json"]);
+    assert_eq!(code(&o), 2);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("byte 0xFF at line 2, column 8 (byte offset 13)"),
+        "{out}"
+    );
+    let bom = dir.join("bom.sec");
+    let mut text = b"\xEF\xBB\xBF".to_vec();
+    text.extend(std::fs::read("ontology.sec").unwrap());
+    std::fs::write(&bom, text).unwrap();
+    let o = secc(&["check", &bom.display().to_string()]);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}

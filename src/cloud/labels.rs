@@ -127,9 +127,11 @@ impl LabelNames {
     /// Reads a label-name JSON file.
     pub fn from_path(path: &Path) -> Result<Self, CloudError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| CloudError::Io {
-            file: file.clone(),
-            source,
+        let text = crate::limits::read_json(path, crate::limits::LABELS).map_err(|source| {
+            CloudError::Io {
+                file: file.clone(),
+                source,
+            }
         })?;
         Self::from_json_str(&text, &file)
     }

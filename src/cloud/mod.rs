@@ -176,6 +176,30 @@ pub fn read_path(path: &Path, label_field: Option<&str>) -> Result<LabelledCloud
     read_path_with(path, &options)
 }
 
+/// Whether the first bytes of a file can start a cloud of its extension: a PCD header line (a
+/// comment or a keyword), or PLY's `ply`. Refuses `/dev/zero` and other non-clouds before they
+/// are read whole.
+fn looks_like(extension: &str, start: &[u8]) -> std::io::Result<()> {
+    let first = start.iter().find(|b| !b.is_ascii_whitespace());
+    let fits = match extension {
+        "pcd" => first.is_none_or(|&b| b == b'#' || b.is_ascii_alphabetic()),
+        "ply" => start.is_empty() || start.starts_with(b"ply"),
+        _ => true,
+    };
+    if fits {
+        return Ok(());
+    }
+    let expected = if extension == "ply" {
+        "`ply` on its first line"
+    } else {
+        "a header line (`# .PCD v0.7`, `VERSION`, `FIELDS`, ...)"
+    };
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidData,
+        format!("it does not start like a .{extension} file, which starts with {expected}"),
+    ))
+}
+
 /// Reads a `.pcd` or `.ply` file (chosen by extension, case-insensitively) with `options`.
 pub fn read_path_with(path: &Path, options: &ReadOptions) -> Result<LabelledCloud, CloudError> {
     let file = path.display().to_string();
@@ -184,7 +208,10 @@ pub fn read_path_with(path: &Path, options: &ReadOptions) -> Result<LabelledClou
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
     let read = |file: &str| {
-        std::fs::read(path).map_err(|source| CloudError::Io {
+        crate::limits::read_checked(path, crate::limits::CLOUD, |start| {
+            looks_like(&extension, start)
+        })
+        .map_err(|source| CloudError::Io {
             file: file.to_owned(),
             source,
         })

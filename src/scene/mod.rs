@@ -132,9 +132,11 @@ impl Scene {
     /// Reads and validates a scene file.
     pub fn from_path(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            file: file.clone(),
-            source,
+        let text = crate::limits::read_json(path, crate::limits::SCENE).map_err(|source| {
+            SceneError::Io {
+                file: file.clone(),
+                source,
+            }
         })?;
         Scene::from_json_str(&text, &file)
     }
