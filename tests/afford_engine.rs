@@ -747,6 +747,25 @@ fn a_fact_the_scene_states_against_the_main_denies_whatever_else_is_unknown() {
 }
 
 #[test]
+fn a_failure_whose_class_depends_on_an_earlier_role_is_not_jumped_over() {
+    let ontology = Ontology::builtin().clone();
+    // Every pour from the mug fails at its secondary (all that is left touches the mug). With
+    // the stone as the load, pourable is stated false: denied. With the tea, it is unknown: the
+    // verdict is unknown. The secondary's failure does not depend on the load, but its class
+    // does, so the search must not jump back over the load after the stone.
+    let kitchen = scene(
+        r#"{"name": "pour", "objects": [{"id": "table"},
+            {"id": "mug", "on": "table", "attributes": ["container"]},
+            {"id": "stone", "on": "mug", "attributes": []},
+            {"id": "tea", "on": "mug"},
+            {"id": "bowl", "on": "table", "attributes": ["container"]}]}"#,
+    );
+    let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("mug"), "pour");
+    assert_eq!(kind, VerdictKind::Unknown, "{reason}");
+    assert!(reason.contains("`pourable` on `tea` (load)"), "{reason}");
+}
+
+#[test]
 fn tools_the_scene_lists_decide_tool_actions() {
     let ontology = Ontology::builtin().clone();
     // No `tools`: the paper's assumption, said in the reason.
