@@ -1451,3 +1451,21 @@ fn errors_carry_codes_and_help() {
         "write the line in the form `DATA ascii|binary|binary_compressed`"
     );
 }
+
+#[test]
+fn a_cloud_declaring_more_points_than_secc_reads_is_refused_before_it_is_read() {
+    // 60 million points in a few bytes: refused from the header, nothing allocated for them.
+    let n = secc::cloud::MAX_POINTS + 1;
+    let pcd = xyzl_with("WIDTH", &format!("WIDTH {n}")).replace("POINTS 2", &format!("POINTS {n}"))
+        + "DATA binary_compressed\n";
+    assert_eq!(
+        pcd_error(pcd.as_bytes()),
+        format!("t.pcd:9:1: the cloud declares {n} points, more than secc reads (50000000)")
+    );
+    let ply = format!(
+        "ply\nformat binary_little_endian 1.0\nelement vertex {n}\nproperty float x\n\
+         property float y\nproperty float z\nproperty uint label\nend_header\n"
+    );
+    let err = ply_error(ply.as_bytes(), None);
+    assert!(err.contains("more than secc reads (50000000)"), "{err}");
+}

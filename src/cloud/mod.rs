@@ -176,6 +176,12 @@ pub fn read_path(path: &Path, label_field: Option<&str>) -> Result<LabelledCloud
     read_path_with(path, &options)
 }
 
+/// The most points a cloud file may declare: 160 Kinect frames, or a dense room scan. Every
+/// point costs about 60 bytes while a scene is built (position, label, voxel key), so this keeps
+/// a forged or degenerate file (67 million copies of one point in 12 MB of LZF) under 3 GB
+/// rather than exhausting memory before voxelling.
+pub const MAX_POINTS: usize = 50_000_000;
+
 /// Whether the first bytes of a file can start a cloud of its extension: a PCD header line (a
 /// comment or a keyword), or PLY's `ply`. Refuses `/dev/zero` and other non-clouds before they
 /// are read whole.
@@ -480,6 +486,28 @@ pub enum CloudError {
         found: usize,
         /// Entries on the `FIELDS` line.
         fields: usize,
+    },
+
+    /// The header declares more points than secc reads ([`MAX_POINTS`]).
+    #[error("{file}:{at}: the cloud declares {points} points, more than secc reads ({max})")]
+    #[cfg_attr(
+        feature = "compiler",
+        diagnostic(
+            code(secc::cloud::too_many_points),
+            help(
+                "downsample the cloud first (a 5 mm voxel grid keeps what secc needs; PCL's `pcl_voxel_grid`), or split it"
+            )
+        )
+    )]
+    TooManyPoints {
+        /// The file.
+        file: String,
+        /// The line (or element) that declares the count.
+        at: Location,
+        /// The declared count.
+        points: usize,
+        /// [`MAX_POINTS`].
+        max: usize,
     },
 
     /// PCD `WIDTH` × `HEIGHT` differs from `POINTS`.

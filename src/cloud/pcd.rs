@@ -15,7 +15,8 @@ use nalgebra::Point3;
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, ReadOptions, list_fields, lzf,
+    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, MAX_POINTS, ReadOptions,
+    list_fields, lzf,
 };
 
 /// How a PCD file stores its points.
@@ -380,6 +381,15 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
             points
         }
     };
+    if points > MAX_POINTS {
+        let at = raw.points.as_ref().map_or(width_line.at(1), |l| l.at(1));
+        return Err(CloudError::TooManyPoints {
+            file: file.to_owned(),
+            at,
+            points,
+            max: MAX_POINTS,
+        });
+    }
     // Every field's bytes per point must fit too, or the layout arithmetic below could overflow.
     let mut record = 0usize;
     for (i, field) in fields.iter().enumerate() {

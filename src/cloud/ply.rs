@@ -12,8 +12,8 @@
 use super::scalar::Scalar;
 use super::text::{Line, Lines, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, ReadOptions, color_channel,
-    list_fields,
+    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, MAX_POINTS, ReadOptions,
+    color_channel, list_fields,
 };
 
 /// How a PLY file stores its elements.
@@ -419,6 +419,14 @@ pub fn read_ply_with(
                 file: file.to_owned(),
                 key: "element vertex",
             })?;
+    if vertex.count > MAX_POINTS {
+        return Err(CloudError::TooManyPoints {
+            file: file.to_owned(),
+            at: vertex.at,
+            points: vertex.count,
+            max: MAX_POINTS,
+        });
+    }
     let roles = roles(vertex, file, options)?;
     let has_color = roles.contains(&Role::Red);
     let labelled = roles.contains(&Role::Label);
