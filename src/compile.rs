@@ -22,6 +22,15 @@ pub fn compile_str(source: &str, file_name: &str) -> Result<Compiled, Report> {
     let parsed_ok = diagnostics.is_empty();
     let (ontology, mut checked) = check::check(&files);
     diagnostics.append(&mut checked);
+    // An empty file (or `/dev/null`) would otherwise pass as "no problems".
+    let empty = ontology
+        .as_ref()
+        .is_some_and(|o| o.roles.is_empty() && o.actions.is_empty());
+    if parsed_ok && empty {
+        let root = SourceFile::new(file_name, source);
+        let span = (0, 0).into();
+        diagnostics.push(Diagnostic::new(&root, CheckError::EmptyOntology { span }));
+    }
     // A large syntax tree is millions of small allocations: free it on a pool thread rather
     // than make the caller wait for it (a small one is quicker to free here).
     if source.len() >= 1 << 20 {

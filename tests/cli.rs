@@ -1417,3 +1417,23 @@ fn reads_are_capped_and_text_is_located() {
     assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn options_that_make_no_sense_are_refused() {
+    let o = secc(&[
+        "reason",
+        "examples/scenes/scene1_shapes.json",
+        "--main",
+        "apple",
+        "--other",
+        "apple",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is the main object"));
+    // An empty ontology is not "no problems".
+    let o = secc(&["check", "/dev/null"]);
+    assert_eq!(code(&o), 0);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("empty_ontology"));
+    let o = secc(&["check", "/dev/null", "--deny", "warnings"]);
+    assert_eq!(code(&o), 1);
+}

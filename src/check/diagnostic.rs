@@ -340,6 +340,22 @@ pub enum CheckError {
         span: SourceSpan,
     },
 
+    /// The file, with what it includes, declares nothing: no role, no action.
+    #[error("the ontology is empty: it declares no role and no action")]
+    #[diagnostic(
+        code(empty_ontology),
+        severity(Warning),
+        help(
+            "declare roles and actions (docs/language.md), or include the shipped ontology and add \
+             your actions to it"
+        )
+    )]
+    EmptyOntology {
+        /// The start of the file.
+        #[label("nothing declared")]
+        span: SourceSpan,
+    },
+
     /// A role the action binds but never uses.
     #[error("role `{role}` is bound but never used")]
     #[diagnostic(

@@ -70,6 +70,13 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
         return Err(Exit::Usage);
     };
     for other in &args.others {
+        if *other == args.main {
+            errln!(
+                "error: `{other}` is the main object; --other names the neighbours to reason about"
+            );
+            errln!("  help: drop `--other {other}`, or name another object");
+            return Err(Exit::Usage);
+        }
         if !objects.iter().any(|(id, _)| id == other) {
             let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
             errln!(
