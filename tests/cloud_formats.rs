@@ -505,6 +505,10 @@ fn pcd_header_errors() {
             "t.pcd:8:1: malformed header line `VIEWPOINT 0 0 0 1 0 0`: expected VIEWPOINT tx ty tz qw qx qy qz",
         ),
         (
+            xyzl_with("VERSION", "VERSION 99") + "DATA ascii\n",
+            "t.pcd:1:9: bad `VERSION` value `99`: expected 0.7 (or 0.6, 0.5: the versions PCL writes)",
+        ),
+        (
             xyzl_with("FIELDS", "FIELDS x y x label") + "DATA ascii\n",
             "t.pcd:2:12: field `x` is declared twice",
         ),

@@ -180,7 +180,17 @@ fn split_header<'a>(bytes: &'a [u8], file: &str) -> Result<RawHeader<'a>, CloudE
                 }
                 *seen = Some(line.number);
                 if key == "VERSION" {
-                    key_line.single(file, "VERSION 0.7")?;
+                    let (column, version) = key_line.single(file, "VERSION 0.7")?;
+                    // The versions PCL writes; the layout secc reads is theirs.
+                    if !matches!(version, "0.7" | ".7" | "0.6" | ".6" | "0.5" | ".5") {
+                        return Err(CloudError::BadHeaderValue {
+                            file: file.to_owned(),
+                            at: line.at(column),
+                            key: "VERSION".to_owned(),
+                            value: version.to_owned(),
+                            expected: "0.7 (or 0.6, 0.5: the versions PCL writes)",
+                        });
+                    }
                 } else {
                     raw.viewpoint = Some(parse_viewpoint(file, &key_line)?);
                 }
