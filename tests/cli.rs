@@ -1437,3 +1437,29 @@ fn options_that_make_no_sense_are_refused() {
     let o = secc(&["check", "/dev/null", "--deny", "warnings"]);
     assert_eq!(code(&o), 1);
 }
+
+#[test]
+fn a_compressed_block_is_checked_against_the_cap_before_it_is_decoded() {
+    let dir = temp_dir("lzf-cap");
+    let pcd = dir.join("bomb.pcd");
+    // 100 points of 16 bytes declared: 1,600 bytes to decode from 10.
+    let mut bytes = b"VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n\
+        WIDTH 100\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100\nDATA binary_compressed\n"
+        .to_vec();
+    bytes.extend(10u32.to_le_bytes());
+    bytes.extend(1600u32.to_le_bytes());
+    bytes.extend([0u8; 10]);
+    std::fs::write(&pcd, bytes).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_secc"))
+        .args(["graph", &pcd.display().to_string()])
+        .env("SECC_MAX_INPUT_BYTES", "1000")
+        .output()
+        .expect("secc runs");
+    assert_eq!(code(&o), 2);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("more than secc reads of a point cloud"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1324,10 +1324,14 @@ fn read_without_panic(bytes: &[u8], is_pcd: bool, what: &str) -> Result<Labelled
 fn every_truncation_is_handled() {
     for (name, bytes, is_pcd) in valid_files() {
         let full = read_without_panic(&bytes, is_pcd, &name);
-        assert!(
-            full.as_ref().is_ok_and(|c| c.warnings.is_empty()),
-            "{name}: {full:?}"
-        );
+        // The only warning a valid file may give: labels carried by NaN points alone (PCL's
+        // organized clouds label missing depth too).
+        let only_nan_labels = |c: &LabelledCloud| {
+            c.warnings
+                .iter()
+                .all(|w| matches!(w, CloudWarning::OnlyNonFinite { .. }))
+        };
+        assert!(full.as_ref().is_ok_and(only_nan_labels), "{name}: {full:?}");
         let is_binary =
             !name.contains("Ascii") && !name.ends_with("pcl.pcd") && name != "faces.ply";
         for len in 0..bytes.len() {
@@ -1472,4 +1476,24 @@ fn a_cloud_declaring_more_points_than_secc_reads_is_refused_before_it_is_read() 
     );
     let err = ply_error(ply.as_bytes(), None);
     assert!(err.contains("more than secc reads (50000000)"), "{err}");
+}
+
+#[test]
+fn a_label_whose_every_point_is_nan_is_named_in_a_warning() {
+    let pcd = xyzl_with("WIDTH", "WIDTH 4").replace("POINTS 2", "POINTS 4")
+        + "DATA ascii\nnan 0 0 1\n0 nan 0 1\n0 0 0 2\n0.1 0 0 2\n";
+    let cloud = read_pcd(pcd.as_bytes(), "t.pcd", None).expect("a readable cloud");
+    assert_eq!(cloud.skipped_non_finite, 2);
+    let warnings: Vec<String> = cloud.warnings.iter().map(|w| w.to_string()).collect();
+    assert_eq!(
+        warnings,
+        [
+            "`t.pcd`: every point of label(s) 1 has a NaN or infinite coordinate: no object is made for them"
+        ]
+    );
+    // A label with some finite points is kept without a word.
+    let pcd = xyzl_with("WIDTH", "WIDTH 3").replace("POINTS 2", "POINTS 3")
+        + "DATA ascii\nnan 0 0 2\n0 0 0 2\n0.1 0 0 2\n";
+    let cloud = read_pcd(pcd.as_bytes(), "t.pcd", None).expect("a readable cloud");
+    assert!(cloud.warnings.is_empty());
 }

@@ -145,6 +145,13 @@ pub enum CloudWarning {
         /// How many non-blank lines were ignored.
         lines: usize,
     },
+    /// Labels whose every point has a NaN or infinite coordinate: no object is made for them.
+    OnlyNonFinite {
+        /// The file.
+        file: String,
+        /// The labels, ascending.
+        labels: Vec<u32>,
+    },
 }
 
 impl fmt::Display for CloudWarning {
@@ -160,6 +167,15 @@ impl fmt::Display for CloudWarning {
                 "`{file}`: {at}: ignored {} after the declared data (PCL reads only the points the header declares)",
                 count(*lines, "line")
             ),
+            Self::OnlyNonFinite { file, labels } => {
+                let list: Vec<String> = labels.iter().map(u32::to_string).collect();
+                write!(
+                    f,
+                    "`{file}`: every point of label(s) {} has a NaN or infinite coordinate: no \
+                     object is made for them",
+                    list.join(", ")
+                )
+            }
         }
     }
 }
@@ -981,6 +997,8 @@ pub enum CloudError {
 /// non-finite points.
 pub(crate) struct CloudBuilder {
     cloud: LabelledCloud,
+    /// The labels of skipped (non-finite) points, to name those that have no other point.
+    skipped_labels: std::collections::BTreeSet<u32>,
 }
 
 impl CloudBuilder {
@@ -995,6 +1013,7 @@ impl CloudBuilder {
                 labelled,
                 ..LabelledCloud::default()
             },
+            skipped_labels: std::collections::BTreeSet::new(),
         }
     }
 
@@ -1015,6 +1034,9 @@ impl CloudBuilder {
     ) -> Result<(), CloudError> {
         if !xyz.iter().all(|c| c.is_finite()) {
             self.cloud.skipped_non_finite += 1;
+            if let Some(label) = label_from(label) {
+                self.skipped_labels.insert(label);
+            }
             return Ok(());
         }
         let Some(label) = label_from(label) else {
@@ -1033,7 +1055,24 @@ impl CloudBuilder {
     }
 
     /// The finished cloud.
-    pub(crate) fn finish(self) -> LabelledCloud {
+    /// The cloud, with a warning naming the labels whose every point was skipped (a segment
+    /// that vanishes should say so).
+    pub(crate) fn finish(mut self, file: &str) -> LabelledCloud {
+        if self.cloud.labelled && !self.skipped_labels.is_empty() {
+            let kept: std::collections::HashSet<u32> = self.cloud.labels.iter().copied().collect();
+            let labels: Vec<u32> = self
+                .skipped_labels
+                .iter()
+                .copied()
+                .filter(|l| !kept.contains(l))
+                .collect();
+            if !labels.is_empty() {
+                self.cloud.warnings.push(CloudWarning::OnlyNonFinite {
+                    file: file.to_owned(),
+                    labels,
+                });
+            }
+        }
         self.cloud
     }
 }

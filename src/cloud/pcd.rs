@@ -727,7 +727,7 @@ fn read_binary(
         file,
         |i, column| Location::Byte(header.data_start + column.offset(i)),
     )?;
-    Ok(cloud.finish())
+    Ok(cloud.finish(file))
 }
 
 fn read_compressed(
@@ -762,6 +762,18 @@ fn read_compressed(
             ),
         });
     }
+    // The decoded block is held whole: no more of it than of a whole file.
+    let cap = crate::limits::CLOUD.bytes();
+    if decoded_size as u64 > cap {
+        return Err(CloudError::BadLzf {
+            file: file.to_owned(),
+            at: Location::Byte(start + 4),
+            reason: format!(
+                "the block decodes to {decoded_size} bytes, more than secc reads of a point cloud \
+                 ({cap} bytes; SECC_MAX_INPUT_BYTES raises it)"
+            ),
+        });
+    }
     let stream = &body[8..];
     // PCL pads the file after the stream, so the size word may be less than what follows.
     let trailing = check_length(stream, compressed_size, start + 8, file, "compressed block")?;
@@ -785,7 +797,7 @@ fn read_compressed(
     read_columns(&mut cloud, &data, header.points, &columns, file, |i, _| {
         Location::Point(i)
     })?;
-    Ok(cloud.finish())
+    Ok(cloud.finish(file))
 }
 
 fn read_ascii(
@@ -871,7 +883,7 @@ fn read_ascii(
             found: rows,
         });
     }
-    Ok(cloud.finish())
+    Ok(cloud.finish(file))
 }
 
 fn token_count(file: &str, line: &Line<'_>, expected: usize, found: usize) -> CloudError {

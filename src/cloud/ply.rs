@@ -446,7 +446,7 @@ pub fn read_ply_with(
         PlyFormat::BinaryLittleEndian => reader.binary(&header, bytes, false, &mut cloud)?,
         PlyFormat::BinaryBigEndian => reader.binary(&header, bytes, true, &mut cloud)?,
     }
-    Ok(cloud.finish())
+    Ok(cloud.finish(file))
 }
 
 /// What the body readers share.
