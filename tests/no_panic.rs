@@ -1,5 +1,8 @@
-//! No input makes the front end panic: every line-prefix of `ontology.sec` and a few thousand
-//! seeded byte mutations of it give a clean result or diagnostics.
+//! No input makes a reader panic: every line-prefix of `ontology.sec` and a few thousand seeded
+//! byte mutations of it give a clean result or diagnostics; seeded mutations of shipped scene
+//! files, label files and clouds (PCD in all three layouts, PLY ascii and binary) give a
+//! result or an error, and the scenes built from the clouds that still read build or fail
+//! cleanly. The seeds are fixed, so CI runs the same bounded budget every time.
 
 fn compile(text: &str) {
     // Every outcome is fine except a panic, which fails the test by itself; the report must
@@ -53,9 +56,17 @@ fn every_line_prefix() {
 fn seeded_byte_mutations() {
     let text = source().into_bytes();
     let alphabet = b"TNA{}()/,:=!*\"\n #xX_";
-    let mut rng = Rng(0x5EC_C0DE);
-    for _ in 0..3000 {
-        let mut bytes = text.clone();
+    mutate(&text, alphabet, 0x5EC_C0DE, 3000, |bytes| {
+        compile(&String::from_utf8_lossy(bytes));
+    });
+}
+
+/// `count` seeded mutations of `original` (1 to 4 bytes replaced from `alphabet`, deleted or
+/// inserted each), passed to `read`; a panic fails the test by itself.
+fn mutate(original: &[u8], alphabet: &[u8], seed: u64, count: usize, mut read: impl FnMut(&[u8])) {
+    let mut rng = Rng(seed);
+    for _ in 0..count {
+        let mut bytes = original.to_vec();
         for _ in 0..1 + rng.below(4) {
             let at = rng.below(bytes.len());
             match rng.below(3) {
@@ -66,6 +77,97 @@ fn seeded_byte_mutations() {
                 _ => bytes.insert(at, alphabet[rng.below(alphabet.len())]),
             }
         }
-        compile(&String::from_utf8_lossy(&bytes));
+        read(&bytes);
+    }
+}
+
+fn example(path: &str) -> Vec<u8> {
+    std::fs::read(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).expect("a shipped example")
+}
+
+#[test]
+fn mutated_scene_files_give_a_scene_or_an_error() {
+    let alphabet = b"{}[]\":,.-0123456789eE \ntruefalsnul\\";
+    for (i, path) in [
+        "examples/scenes/kitchen_table.json",
+        "examples/scenes/scene1_shapes.json",
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        mutate(&example(path), alphabet, 0x5CE + i as u64, 1500, |bytes| {
+            let text = String::from_utf8_lossy(bytes);
+            if let Ok(scene) = secc::scene::Scene::from_json_str(&text, "mutant.json") {
+                // What a valid mutant leads to must not panic either.
+                let _ = scene.to_scene_json();
+            }
+        });
+    }
+}
+
+#[test]
+fn mutated_label_files_give_names_or_an_error() {
+    let alphabet = b"{}\":,0123456789 \n\\u";
+    mutate(
+        &example("examples/clouds/scene2.labels.json"),
+        alphabet,
+        0x1AB,
+        1500,
+        |bytes| {
+            let _ = secc::cloud::LabelNames::from_json_str(&String::from_utf8_lossy(bytes), "m");
+        },
+    );
+}
+
+#[test]
+fn mutated_clouds_give_a_cloud_or_an_error() {
+    use secc::cloud::{LabelNames, PcdData, read_pcd, read_ply, write_pcd, write_ply};
+    use secc::scene::{CloudOptions, Scene};
+    let shaped = Scene::from_json_str(
+        &String::from_utf8_lossy(&example("examples/scenes/two_cubes_shapes.json")),
+        "two_cubes.json",
+    )
+    .expect("the example");
+    let cloud = shaped.sample_cloud(0.02, 1).expect("a spacing");
+    let options = CloudOptions::default();
+    let from = |c: &secc::cloud::LabelledCloud| {
+        let _ = Scene::from_cloud(c, &LabelNames::default(), &options);
+    };
+    // Every layout: header bytes and data bytes are both mutated.
+    let alphabet = b"0123456789 .-\nFIELDSxyzlabePOINTSWIDTH\x00\xFF";
+    for (i, data) in [PcdData::Ascii, PcdData::Binary, PcdData::BinaryCompressed]
+        .into_iter()
+        .enumerate()
+    {
+        mutate(
+            &write_pcd(&cloud, data),
+            alphabet,
+            0xC0 + i as u64,
+            400,
+            |bytes| {
+                if let Ok(c) = read_pcd(bytes, "m.pcd", None) {
+                    from(&c);
+                }
+            },
+        );
+    }
+    for (i, format) in [
+        secc::cloud::PlyFormat::Ascii,
+        secc::cloud::PlyFormat::BinaryLittleEndian,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        mutate(
+            &write_ply(&cloud, format),
+            alphabet,
+            0x91 + i as u64,
+            400,
+            |bytes| {
+                if let Ok(c) = read_ply(bytes, "m.ply", None) {
+                    from(&c);
+                }
+            },
+        );
     }
 }
