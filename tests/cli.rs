@@ -1463,3 +1463,99 @@ fn a_compressed_block_is_checked_against_the_cap_before_it_is_decoded() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn every_command_exits_as_the_table_says() {
+    // The table in docs/architecture.md, "Errors and exit codes", row by row.
+    let seg = temp_dir("exit-table").join("seg.pcd").display().to_string();
+    let cases: &[(&[&str], i32)] = &[
+        (&["check", "ontology.sec"], 0),
+        (&["check", "tests/data/fail/bad_cell.sec"], 1),
+        (
+            &[
+                "check",
+                "tests/data/fail/unused_role.sec",
+                "--deny",
+                "warnings",
+            ],
+            1,
+        ),
+        (&["check", "no_such.sec"], 2),
+        (&["compile", "ontology.sec", "--emit", "json"], 0),
+        (
+            &["compile", "tests/data/fail/bad_cell.sec", "--emit", "json"],
+            1,
+        ),
+        (&["compile", "no_such.sec", "--emit", "json"], 2),
+        (
+            &["afford", "examples/scenes/scene2.json", "--main", "apple"],
+            0,
+        ),
+        (
+            &["afford", "examples/scenes/scene2.json", "--main", "appel"],
+            2,
+        ),
+        (&["afford", "no_such.json", "--main", "apple"], 2),
+        (
+            &[
+                "afford",
+                "examples/scenes/scene2.json",
+                "--main",
+                "apple",
+                "--ontology",
+                "tests/data/fail/bad_cell.sec",
+            ],
+            2,
+        ),
+        (&["graph", "examples/scenes/scene2.json"], 0),
+        (&["graph", "no_such.pcd"], 2),
+        (
+            &[
+                "reason",
+                "examples/scenes/scene1_shapes.json",
+                "--main",
+                "apple",
+            ],
+            0,
+        ),
+        (
+            &["reason", "examples/scenes/scene1.json", "--main", "apple"],
+            2,
+        ),
+        (PLAN_APPLE, 0),
+        (
+            &[
+                "plan",
+                "examples/scenes/scene1_shapes.json",
+                "--main",
+                "table",
+                "--action",
+                "push",
+            ],
+            1,
+        ),
+        (
+            &[
+                "plan",
+                "examples/scenes/scene1_shapes.json",
+                "--main",
+                "apple",
+                "--action",
+                "no_such_action",
+            ],
+            2,
+        ),
+        (&["segment", "tests/data/real/mug_raw.pcd", "-o", &seg], 0),
+        (&["segment", "no_such.pcd", "-o", &seg], 2),
+        (&["no_such_command"], 2),
+    ];
+    for (args, expected) in cases {
+        let o = secc(args);
+        assert_eq!(
+            code(&o),
+            *expected,
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
