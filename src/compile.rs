@@ -55,6 +55,7 @@ pub fn compile_path(path: &Path) -> Result<Compiled, Report> {
             let error = CheckError::Unreadable {
                 path: name,
                 reason: e.to_string(),
+                hint: crate::limits::hint(&e),
             };
             Err(Report {
                 diagnostics: vec![Diagnostic::new(&file, error)],

@@ -52,6 +52,23 @@ impl Limit {
     }
 }
 
+/// What to do about a failed read, by its kind: the help of the read errors.
+pub fn hint(error: &std::io::Error) -> &'static str {
+    use std::io::ErrorKind;
+    match error.kind() {
+        ErrorKind::NotFound => "check that the path exists",
+        ErrorKind::PermissionDenied => "check the file's permissions",
+        ErrorKind::IsADirectory => "give a file, not a folder",
+        ErrorKind::FileTooLarge => {
+            "give a smaller file, or raise the cap with SECC_MAX_INPUT_BYTES (a number of bytes)"
+        }
+        ErrorKind::InvalidData => {
+            "check that the file is what its name says, saved as UTF-8 text if it is text"
+        }
+        _ => "check that the path exists and is readable",
+    }
+}
+
 /// `bytes` as `64 MiB`.
 fn human(bytes: u64) -> String {
     match bytes {

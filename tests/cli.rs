@@ -1409,6 +1409,10 @@ fn reads_are_capped_and_text_is_located() {
         out.contains("byte 0xFF at line 2, column 8 (byte offset 13)"),
         "{out}"
     );
+    // The help fits the failure, not always "check the path".
+    assert!(out.contains("saved as UTF-8 text"), "{out}");
+    let o = secc(&["check", "no_such.sec", "--format", "json"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("check that the path exists"));
     let bom = dir.join("bom.sec");
     let mut text = b"\xEF\xBB\xBF".to_vec();
     text.extend(std::fs::read("ontology.sec").unwrap());

@@ -40,12 +40,15 @@ pub enum CheckError {
 
     /// A file given to secc that cannot be read.
     #[error("cannot read `{path}`: {reason}")]
-    #[diagnostic(code(unreadable_file), help("check the path and its permissions"))]
+    #[diagnostic(code(unreadable_file), help("{hint}"))]
     Unreadable {
         /// The path.
         path: String,
         /// Why.
         reason: String,
+        /// What to do about it (from the kind of failure: a missing file, a folder, too large,
+        /// not UTF-8, ...).
+        hint: &'static str,
     },
 
     /// A name that is not declared.

@@ -279,7 +279,7 @@ pub enum CloudError {
     #[error("cannot read `{file}`: {source}")]
     #[cfg_attr(
         feature = "compiler",
-        diagnostic(code(secc::cloud::io), help("check the path and its permissions"))
+        diagnostic(code(secc::cloud::io), help("{}", crate::limits::hint(.source)))
     )]
     Io {
         /// The file.

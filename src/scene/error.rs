@@ -16,7 +16,7 @@ pub enum SceneError {
         feature = "compiler",
         diagnostic(
             code(secc::scene::io),
-            help("check that the path exists and is readable")
+            help("{}", crate::limits::hint(.source))
         )
     )]
     Io {
