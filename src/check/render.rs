@@ -6,12 +6,26 @@ use std::io::IsTerminal;
 
 /// Renders diagnostics the way a person reads them; colour only on a terminal.
 pub fn human(report: &Report) -> String {
+    let mut out = String::new();
+    human_each(report, |text| out.push_str(text));
+    out
+}
+
+/// [`human`], one diagnostic at a time: `emit` gets each rendered diagnostic, so a report of
+/// thousands is never held whole (`secc check` writes each to standard error as it comes).
+pub fn human_each(report: &Report, emit: impl FnMut(&str)) {
     let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
-    human_with(report, color, 100)
+    render_each(report, color, 100, emit);
 }
 
 /// Renders diagnostics with or without colour at a fixed width (snapshots use no colour).
 pub fn human_with(report: &Report, color: bool, width: usize) -> String {
+    let mut out = String::new();
+    render_each(report, color, width, |text| out.push_str(text));
+    out
+}
+
+fn render_each(report: &Report, color: bool, width: usize, mut emit: impl FnMut(&str)) {
     let theme = if color {
         miette::GraphicalTheme::unicode()
     } else {
@@ -20,10 +34,11 @@ pub fn human_with(report: &Report, color: bool, width: usize) -> String {
     let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(width);
     let mut out = String::new();
     for d in &report.diagnostics {
+        out.clear();
         // Writing to a String cannot fail.
         let _ = handler.render_report(&mut out, d);
+        emit(&out);
     }
-    out
 }
 
 /// One diagnostic as a JSON object for editors and CI.

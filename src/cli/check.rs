@@ -54,7 +54,7 @@ pub fn run(args: &Args) -> Exit {
     let mut printed = Exit::Success;
     match args.format {
         Format::Human => {
-            output::print_err(&render::human(&all));
+            render::human_each(&all, output::print_err);
             let (errors, warnings) = (all.error_count(), all.warning_count());
             if errors + warnings == 0 {
                 errln!("checked {} file(s): no problems", args.files.len());

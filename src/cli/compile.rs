@@ -32,7 +32,7 @@ pub fn run(args: &Args) -> Exit {
     let compiled = match secc::compile_path(&args.file) {
         Ok(c) => c,
         Err(report) => {
-            output::print_err(&render::human(&report));
+            render::human_each(&report, output::print_err);
             let io = report
                 .diagnostics
                 .iter()
@@ -40,7 +40,7 @@ pub fn run(args: &Args) -> Exit {
             return if io { Exit::Usage } else { Exit::Failure };
         }
     };
-    output::print_err(&render::human(&compiled.warnings));
+    render::human_each(&compiled.warnings, output::print_err);
     let text = match args.emit {
         Emit::Rust => {
             let command = format!(

@@ -361,7 +361,7 @@ pub fn ontology(path: Option<&Path>) -> Result<std::borrow::Cow<'static, Ontolog
     match secc::compile_path(path) {
         Ok(compiled) => Ok(std::borrow::Cow::Owned(compiled.ontology)),
         Err(diagnostics) => {
-            output::print_err(&secc::check::render::human(&diagnostics));
+            secc::check::render::human_each(&diagnostics, output::print_err);
             errln!(
                 "error: the ontology `{}` does not pass `secc check` ({} error(s))",
                 path.display(),
