@@ -58,6 +58,9 @@ impl LabelNames {
             }
         })?;
         let mut names: BTreeMap<u32, String> = BTreeMap::new();
+        // Which label each name went to: a map, not a scan of `names`, for 10^5 labels.
+        let mut labels_of: std::collections::HashMap<String, u32> =
+            std::collections::HashMap::new();
         for (key, value) in entries {
             let label = key
                 .parse::<u32>()
@@ -83,7 +86,7 @@ impl LabelNames {
                     key,
                 });
             }
-            if let Some((&first, _)) = names.iter().find(|(_, n)| **n == name) {
+            if let Some(&first) = labels_of.get(&name) {
                 return Err(CloudError::DuplicateLabelName {
                     file: file.to_owned(),
                     name,
@@ -91,6 +94,7 @@ impl LabelNames {
                     second: label,
                 });
             }
+            labels_of.insert(name.clone(), label);
             names.insert(label, name);
         }
         Ok(Self {
