@@ -21,7 +21,8 @@ pub(super) fn sample_cloud(
 }
 
 /// [`sample_cloud`] with every object but `main` sampled only inside `main`'s bounding box
-/// grown by `margin`: the points there are those [`sample_cloud`] gives, bit for bit.
+/// grown by `margin`: the points there are those [`sample_cloud`] gives, bit for bit. A
+/// margin that is not a finite length >= 0 samples every object whole.
 pub(super) fn sample_cloud_near(
     scene: &Scene,
     main: ObjectIndex,
@@ -29,14 +30,11 @@ pub(super) fn sample_cloud_near(
     spacing: f64,
     seed: u64,
 ) -> Result<LabelledCloud, SceneError> {
-    if !(margin.is_finite() && margin >= 0.0) {
-        return Err(SceneError::BadSpacing {
-            spacing: margin,
-            reason: "the margin around the main is not a length >= 0 in metres".into(),
-        });
-    }
+    // A margin that is no finite length >= 0 (an infinite reasoner radius) bounds nothing:
+    // every object is sampled whole, which is never less than the reasoner needs.
     let region = scene
         .geometry(main)
+        .filter(|_| margin.is_finite() && margin >= 0.0)
         .map(|(shape, pose)| Region::around(shape, pose).grown(margin));
     sample(scene, spacing, seed, region.map(|r| (main, r)))
 }
