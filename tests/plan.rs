@@ -1104,3 +1104,72 @@ fn an_object_the_hand_carries_into_an_obstacle_fails_verification() {
         verification.render()
     );
 }
+
+/// The rows a verification compares, as `roles (objects)`.
+fn observed_rows(v: &plan::Verification) -> Vec<String> {
+    v.rows
+        .iter()
+        .map(|r| format!("{} ({})", r.roles, r.objects))
+        .collect()
+}
+
+/// Verification pins its agreement and compares every row it can observe: support rows (the
+/// primary's support, which the scene names, not the binding) included, rows of robot roles
+/// other than the hand left out with the reason.
+#[test]
+fn verification_observes_support_rows_and_skips_only_robot_roles() {
+    let scene2 = example("scene2_shapes");
+    let engine = Engine::new(&ONTOLOGY).expect("prepares");
+    let v = verdict(&engine, &scene2, &scene2_pick_and_place(), "pick and place");
+    let plan = plan::plan(&scene2, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let check = plan::verify(&scene2, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert_eq!(check.agreement, Agreement::Exact, "{}", check.render());
+    assert_eq!(
+        observed_rows(&check),
+        [
+            "hand main (hand apple)",
+            "main primary (apple green_plate)",
+            "main secondary (apple blue_plate)",
+            "primary support(primary) (green_plate table)",
+        ]
+    );
+    assert!(check.skipped.is_empty(), "{:?}", check.skipped);
+
+    // take down: the main's new support is the primary's support, seen one change at a time.
+    let scene1 = example("scene1_shapes");
+    let v = verdict(
+        &engine,
+        &scene1,
+        &Query::main("apple").with_primary("red_pedestal"),
+        "take down",
+    );
+    let plan = plan::plan(&scene1, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let check = plan::verify(&scene1, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert_eq!(check.agreement, Agreement::Refined, "{}", check.render());
+    assert_eq!(
+        observed_rows(&check),
+        [
+            "hand main (hand apple)",
+            "main primary (apple red_pedestal)",
+            "main support(primary) (apple table)",
+        ]
+    );
+    assert!(check.passed());
+
+    // cut: the tool is the robot's, so its rows are not observed; the hand is not the tool.
+    let v = verdict(&engine, &scene1, &Query::main("apple"), "cut");
+    let plan = plan::plan(&scene1, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let check = plan::verify(&scene1, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert_eq!(
+        observed_rows(&check),
+        ["main support(main) (apple red_pedestal)"]
+    );
+    assert_eq!(
+        check.skipped,
+        [
+            "hand tool: `tool` is brought by the robot",
+            "tool main: `tool` is brought by the robot",
+        ]
+    );
+    assert_eq!(check.agreement, Agreement::Exact);
+}

@@ -323,7 +323,7 @@ impl<'o> Engine<'o> {
         let action = &self.ontology.actions[index];
         let prepared = &self.actions[index];
         let steps = &prepared.plans[resolved.mask];
-        let outcome = Search::new(
+        let (outcome, tried) = Search::new(
             self.ontology,
             scene,
             action,
@@ -334,7 +334,7 @@ impl<'o> Engine<'o> {
         )
         .pruning(self.prune)
         .run();
-        ActionVerdict::new(self.ontology, scene, action, outcome)
+        ActionVerdict::new(self.ontology, scene, action, outcome, tried)
     }
 
     fn resolve(&self, scene: &Scene, query: &Query) -> Result<Resolved, AffordError> {
@@ -521,5 +521,73 @@ mod tests {
             }
         }
         assert!(verdicts > 100_000, "{verdicts}");
+    }
+
+    /// A table of `n` objects beside the main, which carries a cup (a tower).
+    fn crowded_tower(n: usize) -> Scene {
+        let mut objects = vec![
+            r#"{"id": "table"}"#.to_string(),
+            r#"{"id": "main", "on": "table", "attributes": []}"#.to_string(),
+            r#"{"id": "cup", "on": "main"}"#.to_string(),
+        ];
+        objects.extend((0..n).map(|i| format!(r#"{{"id": "s{i}", "on": "table"}}"#)));
+        let json = format!(
+            r#"{{"name": "tower", "objects": [{}]}}"#,
+            objects.join(", ")
+        );
+        Scene::from_json_str(&json, "tower.json").expect("a valid scene")
+    }
+
+    #[test]
+    fn a_given_main_that_fails_layer_2_stops_the_search_at_its_first_binding() {
+        // put on top: the main may not be a tower, and its only `forbids` is on the main, so
+        // every binding of primary and secondary gets the same verdict: the first decides.
+        let scene = crowded_tower(200);
+        let put_on_top = ONTOLOGY.action_named("put_on_top").expect("shipped").id;
+        let mut full = Engine::new(&ONTOLOGY).expect("prepares");
+        for prune in [true, false] {
+            full.prune = prune;
+            let v = full
+                .afford_one(&scene, &Query::main("main"), put_on_top)
+                .expect("valid");
+            assert_eq!(v.kind(), super::VerdictKind::Denied, "{}", v.reason());
+            assert!(v.reason().contains("layer 2"), "{}", v.reason());
+            // About one candidate per role, however many objects could be the secondary.
+            assert!(
+                v.bindings_tried() <= 4,
+                "pruning {prune}: {}",
+                v.bindings_tried()
+            );
+        }
+    }
+
+    #[test]
+    fn pruning_skips_secondaries_that_cannot_beat_the_best() {
+        // Every object beside the main carries a cup: as the secondary of put on top each
+        // fails layer 2 the same way, so once one has, pruning tries no other.
+        let mut objects = vec![
+            r#"{"id": "table"}"#.to_string(),
+            r#"{"id": "main", "on": "table"}"#.to_string(),
+        ];
+        for i in 0..100 {
+            objects.push(format!(r#"{{"id": "s{i}", "on": "table"}}"#));
+            objects.push(format!(r#"{{"id": "cup{i}", "on": "s{i}"}}"#));
+        }
+        let json = format!(r#"{{"name": "cups", "objects": [{}]}}"#, objects.join(", "));
+        let scene = Scene::from_json_str(&json, "cups.json").expect("valid");
+        let put_on_top = ONTOLOGY.action_named("put_on_top").expect("shipped").id;
+        let mut engine = Engine::new(&ONTOLOGY).expect("prepares");
+        let mut run = |prune| {
+            engine.prune = prune;
+            let v = engine
+                .afford_one(&scene, &Query::main("main"), put_on_top)
+                .expect("valid");
+            (v.reason(), v.bindings_tried())
+        };
+        let (pruned, full) = (run(true), run(false));
+        assert_eq!(pruned.0, full.0);
+        assert!(pruned.0.contains("(secondary)"), "{}", pruned.0);
+        assert!(full.1 >= 100, "every object beside the main: {}", full.1);
+        assert!(pruned.1 <= 5, "{} tried", pruned.1);
     }
 }

@@ -466,8 +466,13 @@ impl<'a> Search<'a> {
         self.object(slot)
     }
 
-    /// Runs the search and returns the verdict's outcome.
-    pub fn run(mut self) -> Outcome {
+    /// Runs the search: the verdict's outcome, and how many candidates it tried.
+    pub fn run(mut self) -> (Outcome, u64) {
+        let outcome = self.decide();
+        (outcome, self.tried)
+    }
+
+    fn decide(&mut self) -> Outcome {
         // A scene that lists the robot's tools decides whether it has the one the action uses;
         // one that lists none leaves the paper's assumption: it does.
         if let (Some(tool), Some(tools)) = (self.action.tool, self.scene.tools()) {

@@ -307,6 +307,7 @@ pub struct ActionVerdict<'a> {
     scene: &'a Scene,
     action: &'a Action,
     outcome: Outcome,
+    tried: u64,
 }
 
 impl<'a> ActionVerdict<'a> {
@@ -315,13 +316,22 @@ impl<'a> ActionVerdict<'a> {
         scene: &'a Scene,
         action: &'a Action,
         outcome: Outcome,
+        tried: u64,
     ) -> Self {
         ActionVerdict {
             ontology,
             scene,
             action,
             outcome,
+            tried,
         }
+    }
+
+    /// How many candidate objects the binding search tried for this verdict: its work. Pruning
+    /// and the early stops keep it far below the number of bindings (see `docs/afford.md`); it
+    /// is not part of the verdict's text or JSON.
+    pub fn bindings_tried(&self) -> u64 {
+        self.tried
     }
 
     /// The action.

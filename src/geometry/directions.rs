@@ -181,6 +181,164 @@ mod tests {
         }
     }
 
+    fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+        (a.dot(b) / (a.norm() * b.norm()))
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+    }
+
+    /// Fraction of the sphere within `half_angle_deg` of an axis, for one cone.
+    fn cap(half_angle_deg: f64) -> f64 {
+        (1.0 - half_angle_deg.to_radians().cos()) / 2.0
+    }
+
+    #[test]
+    fn the_lattice_is_a_golden_angle_spiral_of_unit_directions() {
+        let n = 64;
+        let points: Vec<_> = fibonacci_lattice(n).collect();
+        assert_eq!(points.len(), n);
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        for (i, p) in points.iter().enumerate() {
+            assert!((p.norm() - 1.0).abs() < 1e-12, "{i}: |{p:?}| != 1");
+            // Equal-area bands: z steps down by 2/n from 1 - 1/n.
+            let z = 1.0 - (2 * i + 1) as f64 / n as f64;
+            assert!((p.z - z).abs() < 1e-12, "{i}: z {} != {z}", p.z);
+            // Each point turns by the golden angle about z from the one before.
+            if i > 0 {
+                let q = points[i - 1];
+                let turn = (q.x * p.y - q.y * p.x).atan2(q.x * p.x + q.y * p.y);
+                let want = (golden + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                assert!((turn - want).abs() < 1e-9, "{i}: turn {turn} != {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn free_fraction_of_disjoint_cones_is_one_minus_their_caps() {
+        // Three cones of different sizes, far enough apart not to overlap, none symmetric
+        // about the others: the free fraction is exact up to the lattice's error.
+        let axes = [u(1.0, 0.0, 0.0), u(0.0, 0.0, 1.0), u(-1.0, -1.0, -1.0)];
+        for half in [10.0, 25.0, 40.0] {
+            let cones = Cones {
+                axes: axes.to_vec(),
+                half_angle_deg: half,
+            };
+            let exact = 1.0 - 3.0 * cap(half);
+            let got = cones.free_fraction();
+            assert!((got - exact).abs() < 1e-3, "{half}°: {got} != {exact}");
+        }
+        // One cone off every lattice symmetry.
+        let one = Cones {
+            axes: vec![u(0.3, -0.5, 0.8)],
+            half_angle_deg: 60.0,
+        };
+        assert!((one.free_fraction() - (1.0 - cap(60.0))).abs() < 1e-3);
+    }
+
+    #[test]
+    fn best_free_lies_where_two_cone_boundaries_cross() {
+        // `preferred` (up) is inside both cones, 20° from each axis; the nearest rim point of
+        // each cone is inside the other, so the optimum is where the rims cross, off to ±y,
+        // acos(cos 30° / cos 20°) = 22.838° from up. The lattice alone is ~0.5° off.
+        let tilt = 20f64.to_radians();
+        let cones = Cones {
+            axes: vec![
+                u(tilt.sin(), 0.0, tilt.cos()),
+                u(-tilt.sin(), 0.0, tilt.cos()),
+            ],
+            half_angle_deg: 30.0,
+        };
+        let best = cones.best_free(&Vector3::z()).unwrap();
+        assert!(cones.is_free(&best));
+        let want = (30f64.to_radians().cos() / tilt.cos()).acos().to_degrees();
+        assert!(
+            (angle_deg(&best, &Vector3::z()) - want).abs() < 1e-6,
+            "{best:?}"
+        );
+        assert!(best.x.abs() < 1e-9 && best.y.abs() > 0.3, "{best:?}");
+    }
+
+    #[test]
+    fn best_free_is_the_closest_candidate_not_the_first() {
+        // The first cone's rim point nearest `preferred` is free but 150° away; the second
+        // cone, which blocks `preferred`, has its rim 5° away.
+        let cones = Cones {
+            axes: vec![
+                u(0.0, 0.0, -1.0),
+                u(5f64.to_radians().sin(), 0.0, 5f64.to_radians().cos()),
+            ],
+            half_angle_deg: 10.0,
+        };
+        let best = cones.best_free(&Vector3::z()).unwrap();
+        assert!(
+            (angle_deg(&best, &Vector3::z()) - 5.0).abs() < 1e-6,
+            "{best:?}"
+        );
+    }
+
+    #[test]
+    fn best_free_from_a_cone_axis_steps_out_by_the_half_angle() {
+        // Preferred exactly on an axis: every rim point is as near, and one must be found
+        // however the axis lies (x, y, z, and one where |x| is exactly 0.9).
+        for axis in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            Vector3::new(0.9, (1.0f64 - 0.81).sqrt(), 0.0),
+        ] {
+            let cones = Cones {
+                axes: vec![Unit::new_normalize(axis)],
+                half_angle_deg: 30.0,
+            };
+            let best = cones.best_free(&axis).unwrap();
+            assert!(cones.is_free(&best));
+            assert!(
+                (angle_deg(&best, &axis) - 30.0).abs() < 1e-6,
+                "{axis:?}: {best:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn crossings_lie_on_both_boundaries() {
+        let a = u(1.0, 0.2, 0.0);
+        let b = u(0.1, 1.0, 0.3);
+        let angle = 70f64.to_radians();
+        let crossings = boundary_crossings(&a, &b, angle);
+        assert_eq!(crossings.len(), 2);
+        assert!(
+            (crossings[0] - crossings[1]).norm() > 0.1,
+            "two distinct points"
+        );
+        for c in &crossings {
+            assert!((c.norm() - 1.0).abs() < 1e-12);
+            assert!((c.dot(&a) - angle.cos()).abs() < 1e-12);
+            assert!((c.dot(&b) - angle.cos()).abs() < 1e-12);
+        }
+        // Rims that do not meet (axes 90° apart, 30° cones) and parallel axes cross nowhere.
+        assert!(boundary_crossings(&u(1.0, 0.0, 0.0), &u(0.0, 1.0, 0.0), 0.5).is_empty());
+        assert!(boundary_crossings(&a, &a, angle).is_empty());
+    }
+
+    #[test]
+    fn non_finite_directions_are_no_direction() {
+        let cones = Cones {
+            axes: vec![u(0.0, 0.0, -1.0)],
+            half_angle_deg: 10.0,
+        };
+        for bad in [
+            Vector3::new(f64::NAN, 0.0, 1.0),
+            Vector3::new(f64::INFINITY, 0.0, 0.0),
+        ] {
+            assert!(!cones.is_free(&bad));
+            assert!(cones.best_free(&bad).is_none());
+        }
+        assert!(cones.is_free(&Vector3::new(0.0, 0.0, 3.0)), "any length");
+    }
+
     #[test]
     fn fully_blocked_has_no_best() {
         let axes = [u(0.0, 0.0, 1.0), u(0.0, 0.0, -1.0)];

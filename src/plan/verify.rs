@@ -408,6 +408,8 @@ fn changes(row: &[Cell]) -> (Option<Cell>, Vec<(usize, Cell)>) {
     (row.iter().copied().find(|&c| c != Cell::A), out)
 }
 
+/// Compares SECs given as rows of collapsed columns. `A` (absent) cells of the expected SEC are
+/// not observable and match anything.
 fn compare(expected: &[Vec<Cell>], observed: &[Vec<Cell>]) -> Agreement {
     let same_shape = expected.len() == observed.len()
         && expected
@@ -429,6 +431,10 @@ fn compare(expected: &[Vec<Cell>], observed: &[Vec<Cell>]) -> Agreement {
     let mut events = Vec::new();
     for (e, o) in expected.iter().zip(observed) {
         let (e_start, e_changes) = changes(e);
+        if e_start.is_none() {
+            // Absent throughout: as in the exact comparison, any observed row matches.
+            continue;
+        }
         let (o_start, o_changes) = changes(o);
         let values = |c: &[(usize, Cell)]| c.iter().map(|x| x.1).collect::<Vec<_>>();
         if e_start != o_start || values(&e_changes) != values(&o_changes) {
@@ -766,5 +772,121 @@ impl<'a> Sim<'a> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A SEC from rows written as the DSL writes them: `"N T T"`.
+    fn sec(rows: &[&str]) -> Vec<Vec<Cell>> {
+        rows.iter()
+            .map(|r| {
+                r.split_whitespace()
+                    .map(|c| match c {
+                        "T" => Cell::T,
+                        "N" => Cell::N,
+                        "A" => Cell::A,
+                        _ => panic!("not a cell: {c}"),
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn agreement(expected: &[&str], observed: &[&str]) -> Agreement {
+        compare(&sec(expected), &sec(observed))
+    }
+
+    #[test]
+    fn the_same_sec_is_exact_and_absent_cells_match_anything() {
+        assert_eq!(
+            agreement(&["N T N", "T T N"], &["N T N", "T T N"]),
+            Agreement::Exact
+        );
+        assert_eq!(agreement(&["A T N"], &["N T N"]), Agreement::Exact);
+        assert_eq!(agreement(&["A T N"], &["T T N"]), Agreement::Exact);
+    }
+
+    #[test]
+    fn same_shape_but_a_wrong_cell_differs() {
+        assert_eq!(agreement(&["N T N"], &["N N N"]), Agreement::Differs);
+        assert_eq!(
+            agreement(&["N T", "T T"], &["N T", "T N"]),
+            Agreement::Differs
+        );
+        assert_eq!(agreement(&["N T"], &["T N"]), Agreement::Differs);
+    }
+
+    #[test]
+    fn extra_keyframes_are_never_exact() {
+        // The expected SEC is a prefix of the observed one: the observed row goes on changing.
+        assert_eq!(agreement(&["N T"], &["N T N"]), Agreement::Differs);
+        assert_eq!(
+            agreement(&["N T", "T T"], &["N T N", "T T T"]),
+            Agreement::Differs
+        );
+        // Fewer rows observed than expected.
+        assert_eq!(agreement(&["N T", "T N"], &["N T"]), Agreement::Differs);
+    }
+
+    #[test]
+    fn simultaneous_changes_seen_one_after_another_are_refined() {
+        // Both rows change in keyframe 1; the simulation sees the first change, then the second.
+        assert_eq!(
+            agreement(&["N T", "T N"], &["N T T", "T T N"]),
+            Agreement::Refined
+        );
+        // A run of unchanged columns in between is still the same order.
+        assert_eq!(
+            agreement(&["N T T", "T T N"], &["N T T T", "T T T N"]),
+            Agreement::Refined
+        );
+    }
+
+    #[test]
+    fn changes_in_the_other_order_differ() {
+        // The ontology has row 0 change before row 1; the simulation saw row 1 first.
+        assert_eq!(
+            agreement(&["N T T", "T T N"], &["N N T", "T N N"]),
+            Agreement::Differs
+        );
+    }
+
+    #[test]
+    fn a_row_that_starts_the_same_but_changes_through_other_values_differs() {
+        // Same start, same first change, then a change the ontology does not have.
+        assert_eq!(
+            agreement(&["N T", "T T"], &["N T N T", "T T T T"]),
+            Agreement::Differs
+        );
+        // Same changes, another start.
+        assert_eq!(
+            agreement(&["N T N", "T T T"], &["T N T N", "T T T T"]),
+            Agreement::Differs
+        );
+    }
+
+    #[test]
+    fn changes_skip_absent_cells() {
+        assert_eq!(
+            changes(&sec(&["A N A T T N"])[0]),
+            (Some(Cell::N), vec![(3, Cell::T), (5, Cell::N)])
+        );
+        assert_eq!(changes(&sec(&["A A"])[0]), (None, vec![]));
+        // An absent row refines nothing away: it matches any observed row with one value.
+        assert_eq!(
+            agreement(&["N T", "A A"], &["N T T", "N N N"]),
+            Agreement::Refined
+        );
+    }
+
+    #[test]
+    fn collapse_drops_repeated_columns_only() {
+        let columns = sec(&["N T", "N T", "T T", "N T"]);
+        assert_eq!(collapse(&columns), sec(&["N T", "T T", "N T"]));
+        assert_eq!(transpose(&sec(&["N T", "T T"])), sec(&["N T", "T T"]));
+        assert_eq!(transpose(&sec(&["N T N"])), sec(&["N", "T", "N"]));
     }
 }
