@@ -1124,6 +1124,12 @@ fn verification_observes_support_rows_and_skips_only_robot_roles() {
     let plan = plan::plan(&scene2, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
     let check = plan::verify(&scene2, &ONTOLOGY, v.action(), &plan).expect("replays");
     assert_eq!(check.agreement, Agreement::Exact, "{}", check.render());
+    assert!(
+        check.render().contains("\nSEC: matches\n"),
+        "{}",
+        check.render()
+    );
+    assert_eq!(check.to_json_value()["agreement"], "exact");
     assert_eq!(
         observed_rows(&check),
         [
@@ -1146,6 +1152,12 @@ fn verification_observes_support_rows_and_skips_only_robot_roles() {
     let plan = plan::plan(&scene1, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
     let check = plan::verify(&scene1, &ONTOLOGY, v.action(), &plan).expect("replays");
     assert_eq!(check.agreement, Agreement::Refined, "{}", check.render());
+    let text = check.render();
+    assert!(
+        text.contains("\nSEC: matches (simultaneous changes observed one after another)\n"),
+        "{text}"
+    );
+    assert_eq!(check.to_json_value()["agreement"], "refined");
     assert_eq!(
         observed_rows(&check),
         [
@@ -1155,6 +1167,16 @@ fn verification_observes_support_rows_and_skips_only_robot_roles() {
         ]
     );
     assert!(check.passed());
+    // A plan that names only the roles (an lwr script written by hand) still has the support
+    // row checked: the support is what the scene puts under the primary.
+    let mut roles_only = plan.clone();
+    roles_only
+        .binding
+        .retain(|b| !b.role.starts_with("support("));
+    assert_eq!(roles_only.binding.len(), 2);
+    let again = plan::verify(&scene1, &ONTOLOGY, v.action(), &roles_only).expect("replays");
+    assert_eq!(observed_rows(&again), observed_rows(&check));
+    assert_eq!(again.agreement, Agreement::Refined);
 
     // cut: the tool is the robot's, so its rows are not observed; the hand is not the tool.
     let v = verdict(&engine, &scene1, &Query::main("apple"), "cut");
@@ -1172,4 +1194,47 @@ fn verification_observes_support_rows_and_skips_only_robot_roles() {
         ]
     );
     assert_eq!(check.agreement, Agreement::Exact);
+}
+
+/// The replay sees touching as the scene does: a cube resting 4 mm above a table touches it
+/// under the scene's 5 mm tolerance, so the push's `main support(main)` row starts T in the
+/// replay too (at the 2 mm default it would read N, and the plan would fail).
+#[test]
+fn verification_touches_within_the_scenes_tolerance() {
+    let json = r#"{"name": "gap", "objects": [
+      {"id": "table", "shape": {"box": [0.3, 0.3, 0.02]}, "pose": {"position": [0, 0, 0.73]}},
+      {"id": "cube", "shape": {"box": [0.03, 0.03, 0.03]}, "pose": {"position": [0.1, 0, 0.784]}}
+    ]}"#;
+    let scene = Scene::from_json_str(json, "gap.json").expect("valid");
+    assert_eq!(scene.tolerance(), 0.005);
+    let v = permitted(&scene, &Query::main("cube"), "push");
+    let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let check = plan::verify(&scene, &ONTOLOGY, v.action(), &plan).expect("replays");
+    assert!(check.passed(), "{}", check.render());
+    let strict = plan::VerifyOptions::default();
+    assert_eq!(strict.tolerance, 0.002);
+    let world = plan::World::from_scene(&scene);
+    let at_2mm =
+        plan::verify_in(&world, &scene, &ONTOLOGY, v.action(), &plan, &strict).expect("replays");
+    assert!(!at_2mm.passed(), "{}", at_2mm.render());
+    assert!(
+        at_2mm.render().contains("\nSEC: differs\n"),
+        "{}",
+        at_2mm.render()
+    );
+
+    // The replay allows what the planner allowed.
+    let options = PlanOptions {
+        penetration: 0.004,
+        ..PlanOptions::default()
+    };
+    let replay = plan::VerifyOptions::for_plan(&scene, &options);
+    assert_eq!(
+        replay,
+        plan::VerifyOptions {
+            tolerance: 0.005,
+            step: 0.01,
+            penetration: 0.004,
+        }
+    );
 }
