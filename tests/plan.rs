@@ -1124,10 +1124,17 @@ fn verification_observes_support_rows_and_skips_only_robot_roles() {
     let plan = plan::plan(&scene2, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
     let check = plan::verify(&scene2, &ONTOLOGY, v.action(), &plan).expect("replays");
     assert_eq!(check.agreement, Agreement::Exact, "{}", check.render());
-    assert!(
-        check.render().contains("\nSEC: matches\n"),
-        "{}",
-        check.render()
+    // The two SECs side by side, each column as wide as its longest entry.
+    assert_eq!(
+        check.render(),
+        "verification of `pick and place`: passed
+SEC: matches
+row                                           expected         observed
+hand main (hand apple)                        N  T  T  T  N    N  T  T  T  N
+main primary (apple green_plate)              T  T  N  N  N    T  T  N  N  N
+main secondary (apple blue_plate)             N  N  N  T  T    N  N  N  T  T
+primary support(primary) (green_plate table)  T  T  T  T  T    T  T  T  T  T
+"
     );
     assert_eq!(check.to_json_value()["agreement"], "exact");
     assert_eq!(
