@@ -1159,10 +1159,16 @@ primary support(primary) (green_plate table)  T  T  T  T  T    T  T  T  T  T
     let plan = plan::plan(&scene1, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
     let check = plan::verify(&scene1, &ONTOLOGY, v.action(), &plan).expect("replays");
     assert_eq!(check.agreement, Agreement::Refined, "{}", check.render());
-    let text = check.render();
-    assert!(
-        text.contains("\nSEC: matches (simultaneous changes observed one after another)\n"),
-        "{text}"
+    assert_eq!(
+        check.render(),
+        "verification of `take down`: passed
+SEC: matches (simultaneous changes observed one after another)
+row                                  expected      observed
+hand main (hand apple)               N  T  T  N    N  T  T  T  N
+main primary (apple red_pedestal)    T  T  N  N    T  T  N  N  N
+main support(primary) (apple table)  N  N  T  T    N  N  N  T  T
+expected 4 keyframes, observed 5
+"
     );
     assert_eq!(check.to_json_value()["agreement"], "refined");
     assert_eq!(
@@ -1224,10 +1230,18 @@ fn verification_touches_within_the_scenes_tolerance() {
     let at_2mm =
         plan::verify_in(&world, &scene, &ONTOLOGY, v.action(), &plan, &strict).expect("replays");
     assert!(!at_2mm.passed(), "{}", at_2mm.render());
-    assert!(
-        at_2mm.render().contains("\nSEC: differs\n"),
-        "{}",
-        at_2mm.render()
+    // Cells that differ are starred; the legend says so.
+    assert_eq!(
+        at_2mm.render(),
+        "verification of `push`: FAILED
+SEC: differs
+row                              expected   observed
+hand main (hand cube)            N  T  N    N  T  T* N*
+main support(main) (cube table)  T  T  T    N* N* T  T*
+hand support(main) (hand table)  N  N  N    N  N  N  N*
+expected 3 keyframes, observed 4
+* observed cell differs from the expected one
+"
     );
 
     // The replay allows what the planner allowed.
