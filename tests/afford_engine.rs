@@ -875,3 +875,107 @@ fn a_search_with_many_free_roles_stops_at_its_limit_with_a_clear_verdict() {
             .is_some_and(|n| n > secc::afford::SEARCH_LIMIT)
     );
 }
+
+/// A table with the main (carrying a cup when `tower`), a neighbour of the main, `s` (carrying
+/// a cup) and `n` free objects.
+fn crowded_table(tower: bool, n: usize) -> Scene {
+    let mut objects = vec![
+        r#"{"id": "table"}"#.to_string(),
+        r#"{"id": "m", "on": "table"}"#.to_string(),
+        r#"{"id": "beside", "on": "table"}"#.to_string(),
+        r#"{"id": "s", "on": "table"}"#.to_string(),
+        r#"{"id": "cup_on_s", "on": "s"}"#.to_string(),
+    ];
+    if tower {
+        objects.push(r#"{"id": "cup_on_m", "on": "m"}"#.to_string());
+    }
+    objects.extend((0..n).map(|i| format!(r#"{{"id": "o{i}", "on": "table"}}"#)));
+    scene(&format!(
+        r#"{{"name": "crowded", "objects": [{}], "touches": [["m", "beside"]]}}"#,
+        objects.join(", ")
+    ))
+}
+
+#[test]
+fn a_given_secondary_is_kept_when_it_fails_though_others_would_pass() {
+    // put on top with `s` as the secondary: `s` carries a cup, which put on top does not
+    // permit. The verdict is about `s`, for either primary the main touches, never another
+    // object the search could have put in its place.
+    let ontology = Ontology::builtin().clone();
+    let scene = crowded_table(false, 5);
+    let query = Query::main("m").with_secondary("s");
+    let action = ontology.action_named("put on top").expect("shipped").id;
+    let v = afford_one(&ontology, &scene, &query, action).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Denied, "{}", v.reason());
+    assert_eq!(
+        v.binding().get(ROLE_SECONDARY).map(|o| scene.id(o)),
+        Some("s")
+    );
+    assert!(v.reason().contains("`s` (secondary)"), "{}", v.reason());
+    // Without the cup `s` is taken.
+    let free = Query::main("m").with_secondary("o0");
+    let v = afford_one(&ontology, &scene, &free, action).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    assert_eq!(
+        v.binding().get(ROLE_SECONDARY).map(|o| scene.id(o)),
+        Some("o0")
+    );
+}
+
+#[test]
+fn a_given_main_failing_layer_2_is_not_paired_with_every_secondary() {
+    // The main carries a cup, which the action does not permit, and the secondary has a need
+    // no object states: every binding is "unknown, and layer 2 fails" at best. Once one binding
+    // has recorded that, no other can do better, so the search tries next to nothing more
+    // however many objects could be the secondary.
+    let o = ontology(vec![
+        spec("set beside")
+            .roles(&[HAND, MAIN, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T N"),
+                (r(MAIN), r(SECONDARY), "N N T"),
+            ])
+            .topology(r(MAIN), "S")
+            .need("hollow", r(SECONDARY)),
+    ]);
+    let tried: Vec<u64> = [10, 200]
+        .into_iter()
+        .map(|n| {
+            let scene = crowded_table(true, n);
+            let v = afford_one(&o, &scene, &Query::main("m"), ActionId(0)).expect("valid");
+            assert_eq!(v.kind(), VerdictKind::Unknown, "{}", v.reason());
+            assert!(v.reason().contains("`m` (main)"), "{}", v.reason());
+            v.bindings_tried()
+        })
+        .collect();
+    assert_eq!(tried[0], tried[1], "tried {tried:?}");
+    assert!(tried[0] <= 8, "tried {tried:?}");
+}
+
+#[test]
+fn a_role_fixed_by_equality_is_never_replaced_by_a_candidate_that_would_pass() {
+    // The primary is the secondary's support (`primary == support(secondary)`) and may have
+    // nothing beside it. `s1` stands on `b1`, which has a neighbour; `s2` on `b2`, which has none. After
+    // `s1` fails, the search may narrow the candidates for the primary, but only to `b2`.
+    let o = ontology(vec![
+        spec("lean on")
+            .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T N"),
+                (r(MAIN), r(SECONDARY), "T T T"),
+            ])
+            .require(Relation::Same, r(PRIMARY), sup(SECONDARY), true)
+            .topology(r(PRIMARY), "ST"),
+    ]);
+    let scene = scene(
+        r#"{"name": "boards", "objects": [{"id": "table"}, {"id": "b1", "on": "table"},
+            {"id": "x", "on": "table"}, {"id": "b2", "on": "table"}, {"id": "m", "on": "table"},
+            {"id": "s1", "on": "b1"}, {"id": "s2", "on": "b2"}],
+            "touches": [["b1", "x"], ["m", "s1"], ["m", "s2"]]}"#,
+    );
+    let v = afford_one(&o, &scene, &Query::main("m"), ActionId(0)).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    let bound = |role| v.binding().get(role).map(|o| scene.id(o));
+    assert_eq!(bound(SECONDARY), Some("s2"));
+    assert_eq!(bound(PRIMARY), Some("b2"));
+}

@@ -754,6 +754,14 @@ fn pick_and_place_from_the_table_checks_the_table_on_the_world() {
         "{}",
         verification.render()
     );
+    // The same from a plan that names only the roles: support(primary) is found as the world.
+    let mut roles_only = plan.clone();
+    roles_only
+        .binding
+        .retain(|b| !b.role.starts_with("support("));
+    let again = plan::verify(&scene, &ONTOLOGY, v.action(), &roles_only).expect("verifies");
+    assert_eq!(again.rows, verification.rows);
+    assert!(again.passed(), "{}", again.render());
 }
 
 /// A tall block on a table, `walls` walls 1.5 cm from it (as high as the block): the hand

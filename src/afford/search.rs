@@ -175,8 +175,6 @@ enum Candidates<'a> {
     One(ObjectIndex),
     Slice(&'a [ObjectIndex]),
     Near(Near<'a>),
-    /// Only these (the candidates stated to have what the role needs), in candidate order.
-    Listed(Vec<ObjectIndex>),
 }
 
 impl Candidates<'_> {
@@ -185,7 +183,6 @@ impl Candidates<'_> {
         match self {
             Candidates::One(o) => (at.1 == 0).then_some(((0, 1), *o)),
             Candidates::Slice(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
-            Candidates::Listed(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
             Candidates::Near(near) => near.next(at),
         }
     }
@@ -195,17 +192,28 @@ impl Candidates<'_> {
         match self {
             Candidates::One(x) => (*x == o).then_some((0, 0)),
             Candidates::Slice(s) => s.binary_search(&o).ok().map(|i| (0, i)),
-            Candidates::Listed(s) => s.iter().position(|&x| x == o).map(|i| (0, i)),
             Candidates::Near(near) => near.position(o),
         }
     }
 
     fn contains(&self, o: ObjectIndex) -> bool {
+        self.position(o).is_some()
+    }
+}
+
+/// What a step walks: all its candidates, or only those listed as able to beat the best so
+/// far (in candidate order).
+enum Walk<'a> {
+    All(Candidates<'a>),
+    Listed(Vec<ObjectIndex>),
+}
+
+impl Walk<'_> {
+    /// The candidate after cursor `at` (0 to start), and the next cursor.
+    fn next(&self, at: (usize, usize)) -> Option<((usize, usize), ObjectIndex)> {
         match self {
-            Candidates::One(x) => *x == o,
-            Candidates::Slice(s) => s.binary_search(&o).is_ok(),
-            Candidates::Listed(s) => s.contains(&o),
-            Candidates::Near(near) => near.position(o).is_some(),
+            Walk::All(all) => all.next(at),
+            Walk::Listed(s) => s.get(at.1).map(|&o| ((0, at.1 + 1), o)),
         }
     }
 }
@@ -301,11 +309,11 @@ impl<'a> Search<'a> {
             .topologies
             .iter()
             .position(|rule| {
-                self.fixed & (1 << rule.slot.index) != 0
-                    && given_object(rule.slot).is_some_and(|o| {
-                        let action_rule = &self.action.topologies[rule.index];
-                        subgraphs(self.scene, o).any(|g| !action_rule.permits(g.topology))
-                    })
+                // Only a fixed slot has a given object.
+                given_object(rule.slot).is_some_and(|o| {
+                    let action_rule = &self.action.topologies[rule.index];
+                    subgraphs(self.scene, o).any(|g| !action_rule.permits(g.topology))
+                })
             })
             .map(|i| i as u32)
     }
@@ -551,8 +559,8 @@ impl<'a> Search<'a> {
             conflict |= self.bound_slots();
         }
         let mut candidates = match first {
-            Some(list) => Candidates::Listed(list),
-            None => all.clone(),
+            Some(list) => Walk::Listed(list),
+            None => Walk::All(all.clone()),
         };
         // The best when the candidates were last narrowed: a better one may narrow them more.
         let mut narrowed_at = self.best.as_ref().map(|b| (b.class, b.progress));
@@ -595,7 +603,7 @@ impl<'a> Search<'a> {
                         .into_iter()
                         .filter(|&o| all.position(o) > after)
                         .collect();
-                    candidates = Candidates::Listed(rest);
+                    candidates = Walk::Listed(rest);
                     at = (0, 0);
                     listed = true;
                     conflict |= self.bound_slots();
