@@ -1267,3 +1267,56 @@ expected 3 keyframes, observed 4
         }
     );
 }
+
+/// The replay's trace (what `secc report` draws on the path): every change of an observed row,
+/// in order, each where the TCP was when it happened.
+#[test]
+fn the_trace_lists_each_sec_change_where_it_happened() {
+    let scene = example("scene2_shapes");
+    let v = permitted(&scene, &scene2_pick_and_place(), "pick and place");
+    let plan = plan::plan(&scene, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
+    let world = plan::World::from_scene(&scene);
+    let options = plan::VerifyOptions::for_plan(&scene, &PlanOptions::default());
+    let (check, changes) =
+        plan::verify_traced(&world, &scene, &ONTOLOGY, v.action(), &plan, &options)
+            .expect("replays");
+    assert!(check.passed(), "{}", check.render());
+    // Rows: 0 hand–main, 1 main–primary, 2 main–secondary; the grasp, the lift, the landing
+    // and the release, in that order (row 3, the primary on the table, never changes).
+    let seen: Vec<(usize, String, String)> = changes
+        .iter()
+        .map(|c| (c.row, c.from.to_string(), c.to.to_string()))
+        .collect();
+    let want = [(0, "N", "T"), (1, "T", "N"), (2, "N", "T"), (0, "T", "N")];
+    let want: Vec<(usize, String, String)> = want
+        .iter()
+        .map(|&(r, a, b)| (r, a.to_string(), b.to_string()))
+        .collect();
+    assert_eq!(seen, want);
+    // Positions are in the plan's base frame, here the scene's. The hand touches the apple at
+    // the apple, and lets go of it over the blue plate.
+    let at = |id: &str| {
+        let o = scene.index(id).expect("in the scene");
+        scene.object(o).pose.expect("a pose").translation.vector
+    };
+    let grasp = Vector3::from(changes[0].at);
+    let release = Vector3::from(changes[3].at);
+    assert!((grasp - at("apple")).xy().norm() < 0.05, "{grasp:?}");
+    assert!(
+        (release - at("blue_plate")).xy().norm() < 0.05,
+        "{release:?}"
+    );
+    // The apple leaves the green plate above it, and lands on the blue one.
+    assert!(
+        (Vector3::from(changes[1].at) - at("green_plate"))
+            .xy()
+            .norm()
+            < 0.05
+    );
+    assert!(
+        (Vector3::from(changes[2].at) - at("blue_plate"))
+            .xy()
+            .norm()
+            < 0.05
+    );
+}

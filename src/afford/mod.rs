@@ -418,6 +418,8 @@ pub fn afford_all_mains<'a>(
 
 #[cfg(test)]
 mod tests {
+    use std::fmt::Write as _;
+
     use super::{Engine, Query};
     use crate::generated::ONTOLOGY;
     use crate::scene::Scene;
@@ -489,6 +491,7 @@ mod tests {
         let mut full = Engine::new(&ONTOLOGY).expect("prepares");
         full.prune = false;
         let mut verdicts = 0;
+        let mut work = String::new();
         for seed in 0..150 {
             let json = random_scene(seed);
             let scene = Scene::from_json_str(&json, "random.json").expect("a valid scene");
@@ -509,9 +512,12 @@ mod tests {
                         .with_secondary(third.clone()),
                 );
             }
+            let (mut pruned_tried, mut full_tried) = (0, 0);
             for q in &queries {
                 let a = pruned.report(&scene, q).expect("valid query");
                 let b = full.report(&scene, q).expect("valid query");
+                pruned_tried += a.verdicts.iter().map(|v| v.bindings_tried()).sum::<u64>();
+                full_tried += b.verdicts.iter().map(|v| v.bindings_tried()).sum::<u64>();
                 let (a, b) = (
                     serde_json::to_string(&a).expect("json"),
                     serde_json::to_string(&b).expect("json"),
@@ -519,8 +525,16 @@ mod tests {
                 assert_eq!(a, b, "seed {seed}, {q:?}");
                 verdicts += ONTOLOGY.actions.len();
             }
+            assert!(pruned_tried <= full_tried, "seed {seed}");
+            let _ = writeln!(
+                work,
+                "seed {seed:3}: {pruned_tried:6} pruned, {full_tried:6} full"
+            );
         }
         assert!(verdicts > 100_000, "{verdicts}");
+        // The work of the search, pinned: a change that makes pruning or an early stop weaker
+        // (or stronger) shows here as a reviewed snapshot diff, though no verdict changes.
+        insta::assert_snapshot!("binding_search_work", work);
     }
 
     /// A table of `n` objects beside the main, which carries a cup (a tower).
