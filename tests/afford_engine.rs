@@ -957,23 +957,30 @@ fn a_role_fixed_by_equality_is_never_replaced_by_a_candidate_that_would_pass() {
     // The primary is the secondary's support (`primary == support(secondary)`) and may have
     // nothing beside it. `s1` stands on `b1`, which has a neighbour; `s2` on `b2`, which has none. After
     // `s1` fails, the search may narrow the candidates for the primary, but only to `b2`.
-    let o = ontology(vec![
-        spec("lean on")
-            .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
-            .rows(&[
-                (r(HAND), r(MAIN), "N T N"),
-                (r(MAIN), r(SECONDARY), "T T T"),
-            ])
-            .require(Relation::Same, r(PRIMARY), sup(SECONDARY), true)
-            .topology(r(PRIMARY), "ST"),
-    ]);
+    // A case listed twice (`single tower tower`) means the same.
+    for cases in ["ST", "STT"] {
+        let o = ontology(vec![
+            spec("lean on")
+                .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+                .rows(&[
+                    (r(HAND), r(MAIN), "N T N"),
+                    (r(MAIN), r(SECONDARY), "T T T"),
+                ])
+                .require(Relation::Same, r(PRIMARY), sup(SECONDARY), true)
+                .topology(r(PRIMARY), cases),
+        ]);
+        lean_on_boards(&o);
+    }
+}
+
+fn lean_on_boards(o: &Ontology) {
     let scene = scene(
         r#"{"name": "boards", "objects": [{"id": "table"}, {"id": "b1", "on": "table"},
             {"id": "x", "on": "table"}, {"id": "b2", "on": "table"}, {"id": "m", "on": "table"},
             {"id": "s1", "on": "b1"}, {"id": "s2", "on": "b2"}],
             "touches": [["b1", "x"], ["m", "s1"], ["m", "s2"]]}"#,
     );
-    let v = afford_one(&o, &scene, &Query::main("m"), ActionId(0)).expect("valid");
+    let v = afford_one(o, &scene, &Query::main("m"), ActionId(0)).expect("valid");
     assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
     let bound = |role| v.binding().get(role).map(|o| scene.id(o));
     assert_eq!(bound(SECONDARY), Some("s2"));

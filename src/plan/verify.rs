@@ -548,7 +548,7 @@ impl<'a> Sim<'a> {
             lowest.is_some_and(|z| z <= self.floor + self.options.tolerance)
         };
         match (a, b) {
-            (End::World, End::World) => return Ok(false),
+            // The world is not on the floor it is (`on_floor(World)` is false).
             (End::World, e) | (e, End::World) => return Ok(on_floor(e)),
             _ => {}
         }
