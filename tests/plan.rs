@@ -1041,6 +1041,13 @@ fn a_push_that_would_graze_a_flat_knife_is_refused_and_fails_verification() {
     let plan = plan::plan(&thick, &ONTOLOGY, &v, &PlanOptions::default()).expect("plans");
     let verification = plan::verify(&thick, &ONTOLOGY, v.action(), &plan).expect("replays");
     assert!(verification.passed(), "{}", verification.render());
+    // ... a face covering half the bite (2.5 mm) pushes, less only grazes ...
+    for (height, pushes) in [(0.0135, true), (0.012, false)] {
+        let knife = flat_knife(height);
+        let v = permitted(&knife, &Query::main("knife"), "push");
+        let check = plan::verify(&knife, &ONTOLOGY, v.action(), &plan).expect("replays");
+        assert_eq!(check.passed(), pushes, "{height}: {}", check.render());
+    }
     // ... and replayed on the 1 cm knife only grazes it: the knife does not move.
     let v = permitted(&thin, &Query::main("knife"), "push");
     let verification = plan::verify(&thin, &ONTOLOGY, v.action(), &plan).expect("replays");
