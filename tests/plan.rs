@@ -1080,6 +1080,8 @@ fn an_obstacle_the_transit_cannot_avoid_is_named() {
     let PlanError::Collision {
         ref obstacle,
         ref moving,
+        segment,
+        depth_mm,
         ..
     } = err
     else {
@@ -1088,6 +1090,15 @@ fn an_obstacle_the_transit_cannot_avoid_is_named() {
     assert_eq!(
         (obstacle.as_str(), moving.as_str()),
         ("roof", "hand"),
+        "{err}"
+    );
+    // The approach's second segment (the descent; the first goes to above the cube), found
+    // at the first sample deeper than the 1 mm allowance: at most one 1 cm step deeper.
+    assert_eq!(segment, 2, "{err}");
+    assert!(depth_mm > 1.0 && depth_mm <= 11.0, "{err}");
+    assert!(
+        err.to_string()
+            .starts_with("step 1 `move(main, approach)`, segment 2: the hand runs "),
         "{err}"
     );
     assert!(!err.is_invalid_input());
