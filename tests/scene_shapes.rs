@@ -553,3 +553,46 @@ fn mutated_shaped_scenes_never_panic() {
         "{accepted} accepted, {rejected} rejected"
     );
 }
+
+#[test]
+fn supports_do_not_depend_on_the_order_of_the_objects() {
+    // The stack of `a_stack_rests_level_by_level`, top first and the table last: the contact
+    // normals are flipped for pairs given upper-first, and the same supports result.
+    let objects = [
+        obj("c", r#"{"sphere": 0.03}"#, [0.0, 0.0, 0.23]),
+        obj("b", CUBE, [0.01, 0.0, 0.15]),
+        obj("a", CUBE, [0.0, 0.0, 0.05]),
+        TABLE.to_string(),
+    ];
+    let s = scene(&format!(
+        r#"{{"name": "s", "objects": [{}]}}"#,
+        objects.join(", ")
+    ));
+    assert_eq!(support(&s, "table"), None);
+    assert_eq!(support(&s, "a").as_deref(), Some("table"));
+    assert_eq!(support(&s, "b").as_deref(), Some("a"));
+    assert_eq!(support(&s, "c").as_deref(), Some("b"));
+}
+
+#[test]
+fn an_object_reaching_below_the_middle_of_what_it_touches_is_not_on_it() {
+    // A 1 m ball touching the top edge of a 10 cm cube, its contact 25° from up: its lowest
+    // point is 6 mm over the table, below the cube's middle, so the cube is no support.
+    let tilt = 25f64.to_radians();
+    let ball = obj(
+        "ball",
+        r#"{"sphere": 1.0}"#,
+        [0.05 + tilt.sin(), 0.0, 0.1 + tilt.cos()],
+    );
+    let cube = obj("cube", CUBE, [0.0, 0.0, 0.05]);
+    let s = scene(&with_table(&[cube.clone(), ball.clone()]));
+    assert!(touch(&s, "ball", "cube"));
+    assert_eq!(support(&s, "ball"), None);
+    assert_eq!(support(&s, "cube").as_deref(), Some("table"));
+    let said = ball.replace(r#""id": "ball","#, r#""id": "ball", "on": "cube","#);
+    let message = error(&with_table(&[cube, said]));
+    assert!(
+        message.contains("`ball` is `on` `cube`, but its lowest point (0.006 m) is below the middle of the support (0.050 m)"),
+        "{message}"
+    );
+}
