@@ -986,3 +986,29 @@ fn lean_on_boards(o: &Ontology) {
     assert_eq!(bound(SECONDARY), Some("s2"));
     assert_eq!(bound(PRIMARY), Some("b2"));
 }
+
+#[test]
+fn a_fixed_main_failing_its_rule_is_reported_though_another_rule_comes_first() {
+    // The secondary's rule comes before the main's. The main (given) carries a cup, so every
+    // binding fails the main's rule; `s1` also fails the secondary's, `s2` does not. The
+    // binding that got furthest is the one with `s2`, and its denial names the main.
+    let o = ontology(vec![
+        spec("set beside")
+            .roles(&[HAND, MAIN, SECONDARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T N"),
+                (r(MAIN), r(SECONDARY), "N N T"),
+            ])
+            .topology(r(SECONDARY), "S")
+            .topology(r(MAIN), "S"),
+    ]);
+    let scene = scene(
+        r#"{"name": "cups", "objects": [{"id": "table"}, {"id": "m", "on": "table"},
+            {"id": "cup", "on": "m"}, {"id": "s1", "on": "table"}, {"id": "cup1", "on": "s1"},
+            {"id": "s2", "on": "table"}]}"#,
+    );
+    let v = afford_one(&o, &scene, &Query::main("m"), ActionId(0)).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Denied, "{}", v.reason());
+    assert!(v.reason().contains("`m` (main)"), "{}", v.reason());
+    assert_eq!(v.binding().get(SECONDARY).map(|o| scene.id(o)), Some("s2"));
+}
