@@ -922,6 +922,14 @@ fn a_given_secondary_is_kept_when_it_fails_though_others_would_pass() {
     );
 }
 
+/// The hand brings the main next to the secondary.
+fn set_beside() -> ActionSpec {
+    spec("set beside").roles(&[HAND, MAIN, SECONDARY]).rows(&[
+        (r(HAND), r(MAIN), "N T N"),
+        (r(MAIN), r(SECONDARY), "N N T"),
+    ])
+}
+
 #[test]
 fn a_given_main_failing_layer_2_is_not_paired_with_every_secondary() {
     // The main carries a cup, which the action does not permit, and the secondary has a need
@@ -929,12 +937,7 @@ fn a_given_main_failing_layer_2_is_not_paired_with_every_secondary() {
     // has recorded that, no other can do better, so the search tries next to nothing more
     // however many objects could be the secondary.
     let o = ontology(vec![
-        spec("set beside")
-            .roles(&[HAND, MAIN, SECONDARY])
-            .rows(&[
-                (r(HAND), r(MAIN), "N T N"),
-                (r(MAIN), r(SECONDARY), "N N T"),
-            ])
+        set_beside()
             .topology(r(MAIN), "S")
             .need("hollow", r(SECONDARY)),
     ]);
@@ -955,8 +958,8 @@ fn a_given_main_failing_layer_2_is_not_paired_with_every_secondary() {
 #[test]
 fn a_role_fixed_by_equality_is_never_replaced_by_a_candidate_that_would_pass() {
     // The primary is the secondary's support (`primary == support(secondary)`) and may have
-    // nothing beside it. `s1` stands on `b1`, which has a neighbour; `s2` on `b2`, which has none. After
-    // `s1` fails, the search may narrow the candidates for the primary, but only to `b2`.
+    // nothing beside it. `s1` stands on `b1`, which has a neighbour; `s2` on `b2`, which has
+    // none. After `s1` fails, the search may narrow the primary's candidates, but only to `b2`.
     // A case listed twice (`single tower tower`) means the same.
     for cases in ["ST", "STT"] {
         let o = ontology(vec![
@@ -993,12 +996,7 @@ fn a_fixed_main_failing_its_rule_is_reported_though_another_rule_comes_first() {
     // binding fails the main's rule; `s1` also fails the secondary's, `s2` does not. The
     // binding that got furthest is the one with `s2`, and its denial names the main.
     let o = ontology(vec![
-        spec("set beside")
-            .roles(&[HAND, MAIN, SECONDARY])
-            .rows(&[
-                (r(HAND), r(MAIN), "N T N"),
-                (r(MAIN), r(SECONDARY), "N N T"),
-            ])
+        set_beside()
             .topology(r(SECONDARY), "S")
             .topology(r(MAIN), "S"),
     ]);
