@@ -6,7 +6,6 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use secc::Ontology;
 use secc::afford::{Engine, Query};
 use secc::scene::generate;
 
@@ -14,7 +13,7 @@ use secc::scene::generate;
 mod support;
 
 fn all_mains(c: &mut Criterion) {
-    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
+    let engine = Engine::new(secc::shipped()).expect("the shipped ontology prepares");
     let mut group = c.benchmark_group("afford_all_mains");
     for objects in [100, 1_000, 10_000, 100_000] {
         let scene = generate::scene(objects).expect("generated scenes are valid");
@@ -33,7 +32,7 @@ fn all_mains(c: &mut Criterion) {
 }
 
 fn single_query(c: &mut Criterion) {
-    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
+    let engine = Engine::new(secc::shipped()).expect("the shipped ontology prepares");
     let scene2 = support::example_scene("scene2");
     let given = Query::main("apple")
         .with_primary("yellow_pedestal")
@@ -58,7 +57,7 @@ fn single_query(c: &mut Criterion) {
     });
     group.bench_function("prepare_engine", |b| {
         b.iter(|| {
-            Engine::new(black_box(Ontology::builtin()))
+            Engine::new(black_box(secc::shipped()))
                 .expect("prepares")
                 .ontology()
                 .actions

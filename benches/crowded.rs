@@ -14,7 +14,6 @@
 //! Run: `cargo bench --bench crowded` (figures in `docs/afford.md`, "Cost").
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use secc::Ontology;
 use secc::afford::{Detail, Engine, Query, ReportJson};
 use secc::cloud::{LabelNames, LabelledCloud};
 use secc::scene::{CloudOptions, Scene};
@@ -130,7 +129,7 @@ fn afford_all(engine: &Engine<'_>, scene: &Scene) -> usize {
 }
 
 fn crowded(c: &mut Criterion) {
-    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
+    let engine = Engine::new(secc::shipped()).expect("the shipped ontology prepares");
     for (name, row) in [("one_support", false), ("one_support_row", true)] {
         let mut group = c.benchmark_group(name);
         group.sample_size(10);

@@ -7,9 +7,9 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use secc::afford::{Engine, Query};
-use secc::generated::ONTOLOGY;
 use secc::plan::{self, ContactCones, PlanOptions, Reasoner, World};
 use secc::scene::Scene;
+use secc::tables::ONTOLOGY;
 
 fn pick_and_place(c: &mut Criterion) {
     let path = concat!(

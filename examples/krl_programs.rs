@@ -5,9 +5,9 @@
 //! holds them).
 
 use secc::afford::{Engine, VerdictKind};
-use secc::generated::ONTOLOGY;
 use secc::plan::{self, KrlOptions, PlanOptions};
 use secc::scene::Scene;
+use secc::tables::ONTOLOGY;
 
 const SCENES: [&str; 7] = [
     "scene1_shapes",

@@ -6,9 +6,9 @@ mod support;
 use secc::afford::{
     AffordError, Denial, Engine, Outcome, Query, Stage, VerdictKind, afford, afford_one,
 };
-use secc::generated::{ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY};
 use secc::ontology::{ActionId, Ontology, Primitive, Relation, RoleRef, Topology, Transform};
 use secc::scene::Scene;
+use secc::tables::{ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY};
 use support::*;
 
 fn scene(json: &str) -> Scene {
@@ -32,7 +32,7 @@ fn verdict_of(
 
 #[test]
 fn cut_is_denied_at_layer_2_when_the_apple_has_a_neighbour() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let query = Query::main("apple").with_primary("green_plate");
     let (kind, reason) = verdict_of(&ontology, &scene2, &query, "cut");
@@ -46,7 +46,7 @@ fn cut_is_denied_at_layer_2_when_the_apple_has_a_neighbour() {
 
 #[test]
 fn cut_binds_the_board_itself_when_no_primary_is_given() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene3 = example_scene("scene3");
     let action = ontology
         .action_named("scissor_cut")
@@ -64,7 +64,7 @@ fn cut_binds_the_board_itself_when_no_primary_is_given() {
 
 #[test]
 fn a_given_primary_is_used_even_when_the_action_wants_another() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene1 = example_scene("scene1");
     let (kind, reason) = verdict_of(
         &ontology,
@@ -81,7 +81,7 @@ fn a_given_primary_is_used_even_when_the_action_wants_another() {
 
 #[test]
 fn push_is_denied_for_a_tower_and_says_which_object_is_on_top() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let (kind, reason) = verdict_of(&ontology, &scene2, &Query::main("yellow_pedestal"), "push");
     assert_eq!(kind, VerdictKind::Denied);
@@ -94,7 +94,7 @@ fn push_is_denied_for_a_tower_and_says_which_object_is_on_top() {
 
 #[test]
 fn the_table_stands_on_the_world_and_is_not_moved() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let empty = scene(r#"{"name": "empty", "objects": [{"id": "table"}]}"#);
     let action = ontology.action_named("push").expect("push").id;
     let v = afford_one(&ontology, &empty, &Query::main("table"), action).expect("a valid query");
@@ -108,7 +108,7 @@ fn the_table_stands_on_the_world_and_is_not_moved() {
 
 #[test]
 fn an_empty_table_has_no_primary_to_offer() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let table =
         scene(r#"{"name": "t", "objects": [{"id": "table"}, {"id": "apple", "on": "table"}]}"#);
     let (kind, reason) = verdict_of(&ontology, &table, &Query::main("apple"), "push apart");
@@ -134,7 +134,7 @@ fn an_empty_table_has_no_primary_to_offer() {
 
 #[test]
 fn a_stack_of_three_blocks() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let stack = scene(
         r#"{"name": "stack", "objects": [{"id": "table"}, {"id": "b1", "on": "table"},
             {"id": "b2", "on": "b1"}, {"id": "b3", "on": "b2"}]}"#,
@@ -166,7 +166,7 @@ fn a_stack_of_three_blocks() {
 
 #[test]
 fn an_object_boxed_in_by_neighbours() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let boxed = scene(
         r#"{"name": "boxed", "objects": [{"id": "table"}, {"id": "left", "on": "table"},
             {"id": "middle", "on": "table"}, {"id": "right", "on": "table"}, {"id": "far", "on": "table"}],
@@ -204,7 +204,7 @@ const KITCHEN: &str = r#"{"name": "kitchen", "objects": [
 
 #[test]
 fn stir_is_decided_once_the_scene_says_what_is_liquid() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let kitchen = scene(KITCHEN);
     let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("water"), "stir");
     assert_eq!(kind, VerdictKind::Permitted, "{reason}");
@@ -233,7 +233,7 @@ fn stir_is_decided_once_the_scene_says_what_is_liquid() {
 
 #[test]
 fn unknown_wins_over_layer_denials_as_table_2_prints_it() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene3 = example_scene("scene3");
     // The orange is single, stir permits only neighbour, yet Table 2 prints n.
     let (kind, reason) = verdict_of(&ontology, &scene3, &Query::main("orange"), "stir");
@@ -246,7 +246,7 @@ fn unknown_wins_over_layer_denials_as_table_2_prints_it() {
 
 #[test]
 fn layer_3_binds_every_primitive_to_an_object() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let query = Query::main("apple")
         .with_primary("yellow_pedestal")
@@ -301,7 +301,7 @@ fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
     // No primary or secondary given: the primary comes from what touches the jar (its pedestal);
     // the secondary from the jar's neighbourhood in a fixed order: the green plate carries a
     // tower (the apple does not touch the table), then the table, a root and so single, passes.
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let action = ontology.action_named("put on top").expect("put on top").id;
     let v = afford_one(&ontology, &scene2, &Query::main("jar"), action).expect("a valid query");
@@ -314,7 +314,7 @@ fn put_on_top_searches_the_neighbourhood_for_a_secondary() {
 
 #[test]
 fn pour_binds_the_load_resting_in_the_main() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let kitchen = scene(
         r#"{"name": "pour", "objects": [{"id": "table"},
             {"id": "jug", "on": "table", "attributes": ["container"]},
@@ -334,7 +334,7 @@ fn pour_binds_the_load_resting_in_the_main() {
 
 #[test]
 fn engine_errors_name_the_problem() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene1 = example_scene("scene1");
     let err = afford(&ontology, &scene1, &Query::main("cupp")).expect_err("an unknown id");
     assert!(
@@ -413,7 +413,7 @@ fn a_role_absent_at_the_start_is_not_bound() {
 
 #[test]
 fn all_mains_answers_every_object() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let engine = Engine::new(&ontology).expect("prepares");
     let reports: Vec<_> = engine.afford_all_mains(&scene2).expect("valid").collect();
@@ -434,7 +434,7 @@ fn all_mains_answers_every_object() {
 #[test]
 fn generated_scenes_are_answered_the_same_for_every_table() {
     // Every table of a generated scene has the same layout, so each main's verdicts repeat.
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let engine = Engine::new(&ontology).expect("prepares");
     let per_table = secc::scene::generate::OBJECTS_PER_TABLE;
     let scene = secc::scene::generate::scene(3 * per_table).expect("generated scenes are valid");
@@ -460,7 +460,7 @@ fn generated_scenes_are_answered_the_same_for_every_table() {
 
 #[test]
 fn report_json_snapshot() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let engine = Engine::new(&ontology).expect("prepares");
     let query = Query::main("apple")
@@ -498,7 +498,7 @@ fn topologies_of_the_paper_scenes() {
 
 #[test]
 fn outcome_is_structured_data() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene2 = example_scene("scene2");
     let action = ontology.action_named("cut").expect("cut").id;
     let v = afford_one(
@@ -575,7 +575,7 @@ fn roles_joined_by_equality_may_share_an_object() {
 
 #[test]
 fn verdicts_and_json_are_deterministic() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene = secc::scene::generate::scene(200).expect("valid");
     let json = || {
         let engine = Engine::new(&ontology).expect("prepares");
@@ -590,7 +590,7 @@ fn verdicts_and_json_are_deterministic() {
 #[test]
 fn table_2_as_text() {
     // The rendering the CLI prints; the cells are checked against table2.tsv above.
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let engine = Engine::new(&ontology).expect("prepares");
     let (columns, _) = table2();
     let scenes: Vec<Scene> = columns.iter().map(|c| example_scene(&c.scene)).collect();
@@ -655,7 +655,7 @@ fn kitchen_table(tools: Option<&str>) -> secc::scene::Scene {
 
 #[test]
 fn a_liquid_is_not_grasped_pushed_or_picked_up() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let kitchen = kitchen_table(None);
     for action in ["grasp", "push", "take down", "pick and place", "cut"] {
         let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("soup"), action);
@@ -675,7 +675,7 @@ fn a_liquid_is_not_grasped_pushed_or_picked_up() {
 
 #[test]
 fn pour_needs_a_pourable_load_and_a_container_to_pour_into() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let kitchen = kitchen_table(None);
     // The cup holds a spoon, which does not pour: no pour from the cup.
     let (kind, reason) = verdict_of(&ontology, &kitchen, &Query::main("cup"), "pour");
@@ -696,7 +696,7 @@ fn pour_needs_a_pourable_load_and_a_container_to_pour_into() {
 
 #[test]
 fn a_fact_the_scene_states_against_the_main_denies_whatever_else_is_unknown() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     // The mug is described and is not a container; the tea in it and the bowl are not
     // described. The spoon in the mug touches the tea, so binding it as the container fails at
     // layer 1 while the tea's `pourable` is unknown: before, that failure was reported as the
@@ -748,7 +748,7 @@ fn a_fact_the_scene_states_against_the_main_denies_whatever_else_is_unknown() {
 
 #[test]
 fn a_failure_whose_class_depends_on_an_earlier_role_is_not_jumped_over() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     // Every pour from the mug fails at its secondary (all that is left touches the mug). With
     // the stone as the load, pourable is stated false: denied. With the tea, it is unknown: the
     // verdict is unknown. The secondary's failure does not depend on the load, but its class
@@ -767,7 +767,7 @@ fn a_failure_whose_class_depends_on_an_earlier_role_is_not_jumped_over() {
 
 #[test]
 fn tools_the_scene_lists_decide_tool_actions() {
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     // No `tools`: the paper's assumption, said in the reason.
     let (kind, reason) = verdict_of(
         &ontology,
@@ -807,7 +807,7 @@ fn tools_the_scene_lists_decide_tool_actions() {
 #[test]
 fn no_root_plays_a_role_the_action_moves() {
     // Pipetting from the table: the table cannot be the load (it is part of the world).
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let kitchen = kitchen_table(None);
     let engine = Engine::new(&ontology).expect("prepares");
     for report in engine.afford_all_mains(&kitchen).expect("valid") {
@@ -901,7 +901,7 @@ fn a_given_secondary_is_kept_when_it_fails_though_others_would_pass() {
     // put on top with `s` as the secondary: `s` carries a cup, which put on top does not
     // permit. The verdict is about `s`, for either primary the main touches, never another
     // object the search could have put in its place.
-    let ontology = Ontology::builtin().clone();
+    let ontology = secc::shipped().clone();
     let scene = crowded_table(false, 5);
     let query = Query::main("m").with_secondary("s");
     let action = ontology.action_named("put on top").expect("shipped").id;

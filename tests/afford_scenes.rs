@@ -3,13 +3,12 @@
 //! on an empty table. The snapshots hold the table and every reason, so a change to the ontology
 //! or the engine shows as a reviewable diff of verdicts.
 
-use secc::Ontology;
 use secc::afford::{Engine, table};
 use secc::scene::Scene;
 
 fn all_verdicts(json: &str) -> String {
     let scene = Scene::from_json_str(json, "test.json").expect("a valid scene");
-    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
+    let engine = Engine::new(secc::shipped()).expect("the shipped ontology prepares");
     let reports: Vec<_> = engine.afford_all_mains(&scene).expect("valid").collect();
     let mut out = table(&reports);
     for report in &reports {
@@ -61,7 +60,7 @@ fn every_action_on_a_kitchen_table() {
 #[test]
 fn bindings_are_audited_on_every_example_scene() {
     use secc::ontology::{Relation, RoleRef};
-    let ontology = Ontology::builtin();
+    let ontology = secc::shipped();
     let engine = Engine::new(ontology).expect("the shipped ontology prepares");
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
     let mut files: Vec<_> = std::fs::read_dir(&dir)

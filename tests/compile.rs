@@ -1,11 +1,10 @@
-//! The compiled shipped ontology: its checked-in tables are fresh, its outputs deterministic,
+//! The compiled shipped ontology: its checked-in tables equal a fresh compile (their freshness
+//! as text is `xtask/tests/tables.rs`), its outputs deterministic,
 //! and its JSON is snapshot-tested the way `docs/snapshot-testing.md` tells users to.
 
-use secc::Ontology;
 use std::path::Path;
 
-const REGENERATE: &str =
-    "cargo run -- compile ontology.sec --emit rust -o src/generated/ontology.rs";
+const REGENERATE: &str = "cargo xtask tables";
 
 fn shipped() -> secc::Compiled {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -28,25 +27,8 @@ fn shipped_ontology_is_clean() {
 }
 
 #[test]
-fn generated_tables_are_fresh() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/generated/ontology.rs");
-    let expected = shipped().ontology.to_rust(REGENERATE);
-    let actual = std::fs::read_to_string(&path).unwrap_or_default();
-    if actual != expected {
-        if std::env::var_os("SECC_BLESS").is_some() {
-            std::fs::write(&path, &expected).expect("can write the generated tables");
-            return;
-        }
-        panic!(
-            "src/generated/ontology.rs is stale: ontology.sec changed since it was generated.\n\
-             Regenerate it with\n\n    {REGENERATE}\n\n(or run this test with SECC_BLESS=1), then rebuild."
-        );
-    }
-}
-
-#[test]
 fn builtin_tables_equal_a_fresh_compile() {
-    assert_eq!(*Ontology::builtin(), shipped().ontology);
+    assert_eq!(*secc::shipped(), shipped().ontology);
 }
 
 #[test]
@@ -66,7 +48,7 @@ fn outputs_are_deterministic() {
 
 #[test]
 fn action_lookup_by_identifier_and_display_name() {
-    let o = Ontology::builtin();
+    let o = secc::shipped();
     assert_eq!(
         o.action_named("take_down").map(|a| a.name.as_ref()),
         Some("take down")

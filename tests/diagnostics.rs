@@ -2,7 +2,7 @@
 //! at least one, among them the code its name starts with. Snapshots show the input and the
 //! rendered diagnostics (no colour, fixed width).
 
-use secc::check::render::human_with;
+use secc::check::render::{Style, human};
 use std::path::Path;
 
 /// Compiles a fixture by its path relative to the crate, so includes and names are stable.
@@ -25,12 +25,12 @@ fn ok_fixtures_give_no_diagnostics() {
                 compiled.warnings.diagnostics.is_empty(),
                 "{}: unexpected warnings:\n{}",
                 path.display(),
-                human_with(&compiled.warnings, false, 100)
+                human(&compiled.warnings, Style::PLAIN)
             ),
             Err(report) => panic!(
                 "{}: unexpected errors:\n{}",
                 path.display(),
-                human_with(&report, false, 100)
+                human(&report, Style::PLAIN)
             ),
         }
     });
@@ -64,7 +64,7 @@ fn fail_fixtures_report_their_code() {
         let source = String::from_utf8_lossy(&std::fs::read(path).unwrap_or_default()).into_owned();
         insta::assert_snapshot!(format!(
             "----- SOURCE -----\n{source}\n----- DIAGNOSTICS -----\n{}",
-            human_with(&report, false, 100)
+            human(&report, Style::PLAIN)
         ));
     });
 }
@@ -74,7 +74,7 @@ fn a_diagnostic_past_column_65535_renders_with_its_location() {
     // miette cannot pad to a column past u16::MAX: the renderer shows a window of the line.
     let text = " ".repeat(70_000) + "}\n";
     let report = secc::compile_str(&text, "far.sec").expect_err("a stray brace");
-    let shown = human_with(&report, false, 100);
+    let shown = human(&report, Style::PLAIN);
     assert!(shown.contains("[far.sec:1:70001]"), "{shown}");
     assert!(shown.contains("╰── here"), "{shown}");
     assert!(shown.len() < 2_000, "{} bytes shown", shown.len());
@@ -105,7 +105,7 @@ fn diagnostics_on_one_long_line_each_show_a_window_of_it() {
         .filter(|d| d.code() == "repeated_keyframe")
         .count();
     assert_eq!(repeated, COLUMNS - 1);
-    let shown = human_with(&report, false, 100);
+    let shown = human(&report, Style::PLAIN);
     let per_diagnostic = shown.len() / report.diagnostics.len();
     assert!(
         per_diagnostic < 1_500,
@@ -216,7 +216,7 @@ fn every_diagnostic_points_at_its_docs_and_the_docs_are_built_in() {
         let section = secc::check::explain(&code).expect("every code is explained");
         assert!(section.starts_with(&format!("## `{code}`")), "{section}");
     }
-    let shown = human_with(&report, false, 100);
+    let shown = human(&report, Style::PLAIN);
     assert!(shown.contains(" (docs/errors.md#"), "{shown}");
 }
 

@@ -12,7 +12,13 @@ fn compile(text: &str) {
             !report.diagnostics.is_empty(),
             "an error without a diagnostic"
         );
-        let _ = secc::check::render::human_with(&report, false, 80);
+        let _ = secc::check::render::human(
+            &report,
+            secc::check::render::Style {
+                color: false,
+                width: 80,
+            },
+        );
     }
 }
 

@@ -3,10 +3,10 @@
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use secc::afford::{ActionVerdict, Engine, Query, VerdictKind};
-use secc::generated::ONTOLOGY;
 use secc::ontology::Ontology;
 use secc::plan::{self, Agreement, KrlOptions, Plan, PlanError, PlanOptions, Step};
 use secc::scene::Scene;
+use secc::tables::ONTOLOGY;
 
 fn example(name: &str) -> Scene {
     let path = format!("{}/examples/scenes/{name}.json", env!("CARGO_MANIFEST_DIR"));

@@ -266,7 +266,7 @@ fn pick_and_place_of_the_real_mug_off_the_real_table_plans() {
     let scene = Scene::from_cloud(&cloud, &names, &options).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(support_of(&scene, "mug").as_deref(), Some("table"));
     assert_eq!(support_of(&scene, "tray").as_deref(), Some("table"));
-    let ontology = secc::Ontology::builtin();
+    let ontology = secc::shipped();
     let engine = secc::afford::Engine::new(ontology).expect("prepares");
     let action = ontology.action_named("pick and place").expect("shipped").id;
     let query = secc::afford::Query::main("mug").with_secondary("tray");

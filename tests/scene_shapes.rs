@@ -6,7 +6,6 @@ mod support;
 
 use std::path::Path;
 
-use secc::Ontology;
 use secc::afford::{Engine, Query, VerdictKind};
 use secc::scene::{Scene, SceneError, Shape};
 use support::{example_scene, relations, table2};
@@ -46,7 +45,7 @@ fn shaped_scenes_give_their_symbolic_twins_touch_graph() {
 
 #[test]
 fn shaped_scenes_reproduce_table2() {
-    let ontology = Ontology::builtin();
+    let ontology = secc::shipped();
     let engine = Engine::new(ontology).expect("the shipped ontology prepares");
     let (columns, rows) = table2();
     let mut wrong = Vec::new();

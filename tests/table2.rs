@@ -4,13 +4,12 @@
 
 mod support;
 
-use secc::Ontology;
 use secc::afford::{Engine, Query, VerdictKind};
 use support::{example_scene, table2};
 
 #[test]
 fn shipped_ontology_reproduces_table2() {
-    let engine = Engine::new(Ontology::builtin()).expect("the shipped ontology prepares");
+    let engine = Engine::new(secc::shipped()).expect("the shipped ontology prepares");
     let (columns, rows) = table2();
     assert_eq!(
         (columns.len(), rows.len()),
@@ -62,7 +61,7 @@ fn shipped_ontology_reproduces_table2() {
 #[test]
 fn table2_rows_are_the_first_29_actions_in_order() {
     let (_, rows) = table2();
-    let names: Vec<&str> = Ontology::builtin()
+    let names: Vec<&str> = secc::shipped()
         .actions
         .iter()
         .take(29)

@@ -1,5 +1,6 @@
 //! Keeps the project's registries in step: every diagnostic code has a section in
-//! `docs/errors.md` and a fixture; the runtime modules never name the front end's crates.
+//! `docs/errors.md` and a fixture; each crate builds only against the stages before it; library
+//! code leaves printing and the terminal to the CLI.
 
 use std::path::Path;
 
@@ -13,7 +14,7 @@ fn read(path: &str) -> String {
 
 /// The codes as registered, in `#[diagnostic(code(...))]` attributes of the one enum.
 fn codes() -> Vec<String> {
-    let source = read("src/check/diagnostic.rs");
+    let source = read("crates/front/src/check/diagnostic.rs");
     source
         .split("code(")
         .skip(1)
@@ -63,45 +64,124 @@ fn every_code_is_documented_and_has_a_fixture() {
     assert!(missing.is_empty(), "{}", missing.join("\n"));
 }
 
-#[test]
-fn runtime_modules_do_not_use_the_front_end() {
-    // Architecture invariant (docs/architecture.md): the runtime builds without pest, miette and
-    // clap (`cargo check --no-default-features --lib` in .ci/run proves it compiles); this test
-    // names the file that breaks it. miette is allowed only behind `cfg_attr(feature = "compiler")`.
-    let mut offenders = Vec::new();
-    for dir in [
-        "src/ontology",
-        "src/generated",
-        "src/scene",
-        "src/afford",
-        "src/geometry",
-        "src/cloud",
-        "src/plan",
-        "src/report",
-    ] {
-        let Ok(entries) = std::fs::read_dir(root().join(dir)) else {
+/// The `[dependencies]` of a manifest: the names of the crates it builds against (not its
+/// dev-dependencies, which may reach further: a stage's tests can compile an ontology).
+fn dependencies(manifest: &str) -> Vec<String> {
+    let text = read(manifest);
+    let mut in_deps = false;
+    let mut names = Vec::new();
+    for line in text.lines() {
+        let line = line.trim();
+        if line.starts_with('[') {
+            in_deps = line == "[dependencies]" || line.ends_with(".dependencies]");
+            in_deps &= !line.contains("dev-dependencies");
             continue;
-        };
-        for entry in entries.flatten() {
-            let path = entry.path();
-            let text = std::fs::read_to_string(&path).unwrap_or_default();
-            for (n, line) in text.lines().enumerate() {
-                let code = line.split("//").next().unwrap_or("");
-                let uses_front_end = code.contains("pest")
-                    || code.contains("clap")
-                    || code.contains("crate::syntax")
-                    || code.contains("crate::check");
-                let bare_miette =
-                    code.contains("miette") && !code.contains("cfg_attr(feature = \"compiler\"");
-                if uses_front_end || bare_miette {
-                    offenders.push(format!("{}:{}: {}", path.display(), n + 1, line.trim()));
+        }
+        if in_deps && !line.starts_with('#') {
+            if let Some(name) = line.split(['=', '.']).next().map(str::trim) {
+                if !name.is_empty() {
+                    names.push(name.to_string());
                 }
             }
         }
     }
+    names
+}
+
+#[test]
+fn each_crate_builds_only_against_the_stages_before_it() {
+    // Architecture invariant (docs/architecture.md): the compiler holds imports to the declared
+    // dependencies, so the declared dependencies are the architecture. The runtime must build
+    // without the front end (pest), the CLI's crates (clap) and the generator.
+    let secc_crates = [
+        "secc-model",
+        "secc-tables",
+        "secc-front",
+        "secc-geometry",
+        "secc-runtime",
+    ];
+    let allowed: [(&str, &[&str]); 6] = [
+        ("crates/model/Cargo.toml", &[]),
+        ("crates/tables/Cargo.toml", &["secc-model"]),
+        ("crates/front/Cargo.toml", &["secc-model"]),
+        ("crates/geometry/Cargo.toml", &[]),
+        (
+            "crates/runtime/Cargo.toml",
+            &["secc-model", "secc-tables", "secc-geometry"],
+        ),
+        ("xtask/Cargo.toml", &["secc-front", "secc-model"]),
+    ];
+    let mut wrong = Vec::new();
+    for (manifest, may_use) in allowed {
+        let deps = dependencies(manifest);
+        for dep in &deps {
+            if secc_crates.contains(&dep.as_str()) && !may_use.contains(&dep.as_str()) {
+                wrong.push(format!("{manifest} depends on {dep}"));
+            }
+            let front_end_only = ["pest", "pest_derive", "clap", "lsp-server", "lsp-types"];
+            if front_end_only.contains(&dep.as_str()) && manifest != "crates/front/Cargo.toml" {
+                wrong.push(format!(
+                    "{manifest} depends on {dep} (front end or CLI only)"
+                ));
+            }
+        }
+    }
     assert!(
-        offenders.is_empty(),
-        "runtime code that reaches into the front end:\n{}",
-        offenders.join("\n")
+        dependencies("crates/front/Cargo.toml").contains(&"pest".to_string()),
+        "the manifest reader found no dependency of the front end"
     );
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Every `.rs` file under `dir`, at any depth, sorted.
+fn rust_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut files = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn library_code_never_prints_or_reads_the_terminal() {
+    // Rendering and I/O decisions are the CLI's (docs/architecture.md): a library stage that
+    // prints, or asks whether standard error is a terminal, cannot be used from a GUI or a
+    // service. Reads every file of every crate, at any depth.
+    let mut offenders = Vec::new();
+    let crates = root().join("crates");
+    let files = rust_files(&crates);
+    assert!(
+        files.len() > 50,
+        "found only {} files under crates/",
+        files.len()
+    );
+    for path in files {
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        // Unit tests may print.
+        let code = text.split("#[cfg(test)]").next().unwrap_or_default();
+        for (n, line) in code.lines().enumerate() {
+            let line = line.split("//").next().unwrap_or("");
+            let banned = [
+                "println!",
+                "eprintln!",
+                "eprint!",
+                "is_terminal",
+                "NO_COLOR",
+                "set_current_dir",
+            ];
+            if banned.iter().any(|b| line.contains(b)) {
+                offenders.push(format!("{}:{}: {}", path.display(), n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(offenders.is_empty(), "{}", offenders.join("\n"));
 }

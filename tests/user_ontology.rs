@@ -25,10 +25,7 @@ fn kitchen() -> Ontology {
 #[test]
 fn kitchen_extends_the_shipped_ontology() {
     let ontology = kitchen();
-    assert_eq!(
-        ontology.actions.len(),
-        Ontology::builtin().actions.len() + 2
-    );
+    assert_eq!(ontology.actions.len(), secc::shipped().actions.len() + 2);
     assert!(ontology.role_named("obstacle").is_some());
 }
 

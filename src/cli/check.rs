@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> Exit {
     let mut printed = Exit::Success;
     match args.format {
         Format::Human => {
-            render::human_each(&all, output::print_err);
+            render::human_each(&all, output::style(), output::print_err);
             let (errors, warnings) = (all.error_count(), all.warning_count());
             if errors + warnings == 0 {
                 errln!("checked {} file(s): no problems", args.files.len());

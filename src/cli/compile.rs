@@ -41,12 +41,12 @@ pub fn run(args: &Args) -> Exit {
     let compiled = match secc::compile_path(&args.file) {
         Ok(c) => c,
         Err(report) => {
-            render::human_each(&report, output::print_err);
+            render::human_each(&report, output::style(), output::print_err);
             let io = report.diagnostics.iter().any(|d| d.is_unreadable());
             return if io { Exit::Usage } else { Exit::Failure };
         }
     };
-    render::human_each(&compiled.warnings, output::print_err);
+    render::human_each(&compiled.warnings, output::style(), output::print_err);
     let text = match args.emit {
         Emit::Rust => {
             let command = format!(

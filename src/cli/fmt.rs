@@ -96,7 +96,7 @@ fn standard_input(check: bool) -> Result<bool, Exit> {
 
 /// Prints a report's diagnostics; the exit it calls for.
 fn report(report: Report) -> Exit {
-    render::human_each(&report, output::print_err);
+    render::human_each(&report, output::style(), output::print_err);
     if report.diagnostics.iter().any(|d| d.is_unreadable()) {
         Exit::Usage
     } else {

@@ -7,23 +7,9 @@ use secc::Ontology;
 use secc::scene::Scene;
 use std::path::Path;
 
-/// Prints any error with miette's renderer (the runtime errors are diagnostics too).
+/// Prints any error with secc's one renderer (the runtime errors are diagnostics too).
 pub fn report(error: &dyn miette::Diagnostic) {
-    let mut out = String::new();
-    let handler = miette::GraphicalReportHandler::new_themed(theme()).with_width(100);
-    if handler.render_report(&mut out, error).is_err() {
-        out = format!("error: {error}\n");
-    }
-    output::print_err(&out);
-}
-
-fn theme() -> miette::GraphicalTheme {
-    use std::io::IsTerminal;
-    if std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none() {
-        miette::GraphicalTheme::unicode()
-    } else {
-        miette::GraphicalTheme::unicode_nocolor()
-    }
+    output::print_err(&secc_model::render::human(error, output::style()));
 }
 
 /// Reads a scene: a scene file, or a point cloud (`.pcd`, `.ply`; labelled, or raw with
@@ -494,12 +480,12 @@ fn segmentation_summary(s: &secc::segment::Segmentation) -> String {
 /// The shipped ontology, or a user's file compiled now; one that fails `secc check` is exit 2.
 pub fn ontology(path: Option<&Path>) -> Result<std::borrow::Cow<'static, Ontology>, Exit> {
     let Some(path) = path else {
-        return Ok(std::borrow::Cow::Borrowed(Ontology::builtin()));
+        return Ok(std::borrow::Cow::Borrowed(secc::shipped()));
     };
     match secc::compile_path(path) {
         Ok(compiled) => Ok(std::borrow::Cow::Owned(compiled.ontology)),
         Err(diagnostics) => {
-            secc::check::render::human_each(&diagnostics, output::print_err);
+            secc::check::render::human_each(&diagnostics, output::style(), output::print_err);
             errln!(
                 "error: the ontology `{}` does not pass `secc check` ({} error(s))",
                 path.display(),
@@ -733,19 +719,7 @@ impl CloudArgs {
     }
 }
 
-/// `did you mean `x`?`, or the list of what there is: `the objects are: a, b` (`what` is
-/// `objects`, `actions`, `codes`, ...).
-pub fn did_you_mean(word: &str, ids: &[&str], what: &str) -> String {
-    let best = ids
-        .iter()
-        .map(|id| (strsim::osa_distance(word, id), *id))
-        .filter(|(d, _)| *d <= (word.chars().count() / 3).max(1))
-        .min();
-    match best {
-        Some((_, id)) => format!("did you mean `{id}`?"),
-        None => format!("the {what} are: {}", ids.join(", ")),
-    }
-}
+pub use secc_model::suggest::did_you_mean;
 
 /// Whether a path names a point cloud (by its extension).
 pub fn is_cloud(path: &Path) -> bool {

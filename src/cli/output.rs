@@ -8,6 +8,16 @@
 use super::Exit;
 use std::io::Write as _;
 
+/// How diagnostics are drawn on standard error: colour only on a terminal that did not set
+/// `NO_COLOR`, 100 columns. The one place the CLI decides it.
+pub fn style() -> secc_model::render::Style {
+    use std::io::IsTerminal;
+    secc_model::render::Style {
+        color: std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none(),
+        width: 100,
+    }
+}
+
 /// `eprintln!` that never panics (see the module docs).
 macro_rules! errln {
     ($($arg:tt)*) => {{

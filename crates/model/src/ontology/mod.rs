@@ -1,0 +1,8 @@
+//! The compiled ontology (the model every later stage reads) and its code generators.
+
+mod emit;
+mod model;
+
+pub use emit::rust_header;
+
+pub use model::*;

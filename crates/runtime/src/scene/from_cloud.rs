@@ -1,0 +1,681 @@
+//! A scene from a segmented point cloud: one object per label, supports and contacts from the
+//! points (rules in `docs/scenes.md`, "Scenes from point clouds").
+//!
+//! 1. Per segment, non-finite points are dropped and the rest voxel-downsampled
+//!    ([`CloudOptions::voxel`], 7.5 mm, as LCCP); an empty segment is an error naming its label.
+//! 2. All voxels go into one hash grid with cells of the contact distance, so each voxel is
+//!    compared only with the voxels of its neighbouring cells, never with all points.
+//! 3. Two segments touch when their closest voxel pair is within
+//!    [`CloudOptions::contact_distance`] (2 voxels). Their contact direction is the mean of the
+//!    differences over every voxel pair within that distance.
+//! 4. B supports A when B lies *under A's base* (heights along [`CloudOptions::up`]): A's base
+//!    is its voxels within one voxel of its lowest; a base voxel rests on B when B has voxels
+//!    within [`CloudOptions::contact_distance`] of it across (in the plane perpendicular to up)
+//!    whose heights lie between [`CloudOptions::support_drop`] below it and half a voxel above
+//!    it, and more of those than voxels higher up (up to 1.5 × `contact_distance` above it),
+//!    which a neighbour standing *beside* A has. B supports A when at least
+//!    [`CloudOptions::support_share`] of A's base rests on it and A's centroid is higher than
+//!    B's. Of several candidates A takes the one closest under its base (the highest, by more
+//!    than a millimetre), then the one its base rests on most, then the lower label. An object
+//!    with no support is a root.
+//!
+//!    This holds where a rule on mean contact directions does not: in a single view the table
+//!    is seen only in front of an object (the mean leans towards the camera), a thin, noisy
+//!    plane puts an object's lowest points below the plane's middle, and a ball's visible
+//!    points end a few centimetres above the table it stands on.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use nalgebra::{Point3, Vector3};
+
+use super::{Location, Object, ObjectIndex, Parts, Scene, SceneError, Shape};
+use crate::cloud::{LabelNames, LabelledCloud};
+use secc_geometry::{PointGrid, voxel_downsample};
+
+/// How [`Scene::from_cloud`] reads a cloud. Lengths in the cloud's units (metres for PCL).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CloudOptions {
+    /// The scene's name (reports, DOT) and what errors call it. Default `cloud`.
+    pub name: String,
+    /// Voxel edge for downsampling each segment. Default 0.0075.
+    pub voxel: f64,
+    /// Two segments touch when a voxel of one is this close to a voxel of the other.
+    /// Default 0.015 (2 voxels).
+    pub contact_distance: f64,
+    /// The up direction of the cloud's frame (any length > 0). Default +z.
+    pub up: Vector3<f64>,
+    /// The share of an object's base that must rest on a segment for it to be the object's
+    /// support (default 0.25: in a single view the table is seen around part of the base only).
+    pub support_share: f64,
+    /// How far below an object's lowest voxels its support may lie (default 0.04): a single
+    /// view hides the underside of a round object — a ball of radius R seen θ below the
+    /// horizontal shows nothing lower than R(1 − cos θ), 2–3 cm for a 4 cm ball seen 60–70° down.
+    /// The price: an object held that close over a surface reads as resting on it.
+    pub support_drop: f64,
+    /// Labels that are not objects (e.g. 0 for "unsegmented" in some pipelines). Default none.
+    pub ignore_labels: BTreeSet<u32>,
+    /// Give every object the convex hull of its voxels as its shape (identity pose), which
+    /// planning and simulated execution need; the touch graph does not. Default true.
+    pub shapes: bool,
+}
+
+impl Default for CloudOptions {
+    fn default() -> Self {
+        CloudOptions {
+            name: "cloud".into(),
+            voxel: 0.0075,
+            contact_distance: 0.015,
+            up: Vector3::z(),
+            support_share: 0.25,
+            support_drop: 0.04,
+            ignore_labels: BTreeSet::new(),
+            shapes: true,
+        }
+    }
+}
+
+impl CloudOptions {
+    /// Parses an up direction as a command line gives it: an axis (`z`, `+z`, `-y`, ...) or three
+    /// comma-separated numbers (`0,-1,0`). The length is not checked here: [`Scene::from_cloud`]
+    /// rejects a zero vector.
+    pub fn parse_up(text: &str) -> Result<Vector3<f64>, SceneError> {
+        let bad = || SceneError::BadCloudOption {
+            option: "up",
+            value: text.to_string(),
+            expected: "an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`",
+        };
+        let trimmed = text.trim();
+        let (sign, axis) = match trimmed.strip_prefix('-') {
+            Some(rest) => (-1.0, rest),
+            None => (1.0, trimmed.strip_prefix('+').unwrap_or(trimmed)),
+        };
+        let unit = match axis.to_ascii_lowercase().as_str() {
+            "x" => Some(Vector3::x()),
+            "y" => Some(Vector3::y()),
+            "z" => Some(Vector3::z()),
+            _ => None,
+        };
+        if let Some(unit) = unit {
+            return Ok(unit * sign);
+        }
+        let numbers: Vec<f64> = trimmed
+            .split(',')
+            .map(|n| n.trim().parse::<f64>().map_err(|_| bad()))
+            .collect::<Result<_, _>>()?;
+        match numbers.as_slice() {
+            [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
+            _ => Err(bad()),
+        }
+    }
+
+    fn check(&self) -> Result<Vector3<f64>, SceneError> {
+        let bad = |option: &'static str, value: String, expected: &'static str| {
+            Err(SceneError::BadCloudOption {
+                option,
+                value,
+                expected,
+            })
+        };
+        let length = |x: f64| x.is_finite() && x > 0.0;
+        if !length(self.voxel) {
+            return bad("voxel", self.voxel.to_string(), "a length > 0");
+        }
+        if !length(self.contact_distance) {
+            return bad(
+                "contact_distance",
+                self.contact_distance.to_string(),
+                "a length > 0",
+            );
+        }
+        if !(self.support_share.is_finite()
+            && self.support_share > 0.0
+            && self.support_share <= 1.0)
+        {
+            return bad(
+                "support_share",
+                self.support_share.to_string(),
+                "a share greater than 0 and at most 1",
+            );
+        }
+        match self.up.try_normalize(1e-12) {
+            Some(up) if up.iter().all(|c| c.is_finite()) => Ok(up),
+            _ => bad(
+                "up",
+                format!("[{}, {}, {}]", self.up.x, self.up.y, self.up.z),
+                "a direction [x, y, z] of length > 0",
+            ),
+        }
+    }
+}
+
+/// A downsampled segment.
+struct Segment {
+    label: u32,
+    voxels: Vec<Point3<f64>>,
+    /// Lowest and highest voxel along up.
+    height: (f64, f64),
+    /// The height of the voxels' centroid along up.
+    centroid_height: f64,
+}
+
+/// What the voxels of two segments have in common: the close pairs.
+#[derive(Default)]
+struct Closeness {
+    pairs: usize,
+}
+
+pub(super) fn from_cloud(
+    cloud: &LabelledCloud,
+    names: &LabelNames,
+    options: &CloudOptions,
+) -> Result<Scene, SceneError> {
+    let up = options.check()?;
+    if cloud.points.len() != cloud.labels.len() {
+        return Err(SceneError::RaggedCloud {
+            points: cloud.points.len(),
+            labels: cloud.labels.len(),
+        });
+    }
+    let segments = segments(cloud, names, options, &up)?;
+    let objects = objects(&segments, names, &up, options.voxel, options.shapes)?;
+    let closeness = closeness(&segments, options.contact_distance);
+    let supports = supports(&segments, &up, options);
+    let contacts: Vec<(ObjectIndex, ObjectIndex)> = closeness
+        .keys()
+        .map(|&(s, t)| (ObjectIndex(s as u32), ObjectIndex(t as u32)))
+        .filter(|&(s, t)| supports[s.get()] != Some(t) && supports[t.get()] != Some(s))
+        .collect();
+    Ok(Scene::assemble(
+        Parts {
+            name: options.name.clone(),
+            objects,
+            supports,
+            contacts,
+            tolerance: options.contact_distance,
+            tools: None,
+            up,
+        },
+        &options.name,
+    ))
+}
+
+/// Each segment's support (see step 4 of the module docs).
+fn supports(
+    segments: &[Segment],
+    up: &Vector3<f64>,
+    options: &CloudOptions,
+) -> Vec<Option<ObjectIndex>> {
+    use rayon::prelude::*;
+    let mut all: Vec<Point3<f64>> = Vec::new();
+    let mut owner: Vec<usize> = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        all.extend_from_slice(&s.voxels);
+        owner.resize(all.len(), i);
+    }
+    let window = BaseWindow {
+        across: options.contact_distance,
+        below: options.support_drop,
+        level: options.voxel / 2.0,
+        beside: 1.5 * options.contact_distance,
+    };
+    // Cells as wide as the window: its box around a base voxel covers a few dozen of them.
+    let grid = PointGrid::new(&all, options.contact_distance);
+    // One grid query per base voxel finds every segment near it and how it lies there, so
+    // the cost is linear in voxels whatever the number of segments around (10^5 one-point
+    // segments once made a query per voxel per nearby segment).
+    let evidence: Vec<(usize, usize, Rest)> = segments
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(upper, segment)| {
+            window
+                .rests(upper, segment, &grid, &owner, up, options, |lower| {
+                    segment.centroid_height > segments[lower].centroid_height
+                })
+                .into_iter()
+                .map(move |(lower, rest)| (upper, lower, rest))
+        })
+        .collect();
+    let mut supports: Vec<Option<ObjectIndex>> = vec![None; segments.len()];
+    let mut best: Vec<Option<Rest>> = vec![None; segments.len()];
+    // Pairs are in (upper, lower) order, so of equals the lower label, met first, stays.
+    for (upper, lower, rest) in evidence {
+        let enough =
+            rest.rests > 0 && rest.rests as f64 >= options.support_share * rest.base as f64;
+        if enough && best[upper].as_ref().is_none_or(|b| rest.beats(b)) {
+            best[upper] = Some(rest);
+            supports[upper] = Some(ObjectIndex(lower as u32));
+        }
+    }
+    supports
+}
+
+/// How an object's base rests on one segment.
+#[derive(Clone, Copy, Debug)]
+struct Rest {
+    /// Base voxels resting on the segment.
+    rests: usize,
+    /// All base voxels.
+    base: usize,
+    /// Mean height (along up) of the segment's voxels under those base voxels, relative to
+    /// them: the closest support under the base is the one it stands on (a plate on a table
+    /// holds the apple, not the table a centimetre lower).
+    rise: f64,
+}
+
+impl Rest {
+    /// Whether this support is a better one than `other`: higher under the base (by more than
+    /// a millimetre), then more of the base on it.
+    fn beats(&self, other: &Rest) -> bool {
+        if (self.rise - other.rise).abs() > 1e-3 {
+            return self.rise > other.rise;
+        }
+        self.rests > other.rests
+    }
+}
+
+/// Where a support's voxels must lie relative to a base voxel: within `across` of it in the
+/// plane perpendicular to up, from `below` under it to `level` over it; voxels from `level` to
+/// `beside` over it are a neighbour standing beside the base rather than under it.
+struct BaseWindow {
+    across: f64,
+    below: f64,
+    level: f64,
+    beside: f64,
+}
+
+impl BaseWindow {
+    /// The axis-aligned box around the window of base voxel `v`: a cylinder of radius `across`
+    /// about `up` (a unit vector), from `below` under `v` to `beside` over it.
+    fn bounds(&self, v: &Point3<f64>, up: &Vector3<f64>) -> (Point3<f64>, Point3<f64>) {
+        let centre = v + up * ((self.beside - self.below) / 2.0);
+        let half_height = (self.beside + self.below) / 2.0;
+        // Along axis k the cylinder reaches its half height times |up_k| plus its radius
+        // times the axis's share perpendicular to up; a hair more keeps points on its rim.
+        let half = up.map(|u| {
+            let reach = half_height * u.abs() + self.across * (1.0 - u * u).max(0.0).sqrt();
+            reach * (1.0 + 1e-9) + 1e-12
+        });
+        (centre - half, centre + half)
+    }
+
+    /// How `upper`'s base rests on each segment `lower` that has a voxel in the window of one
+    /// of its base voxels and that `may_hold` accepts, in label order.
+    #[allow(clippy::too_many_arguments)]
+    fn rests(
+        &self,
+        upper: usize,
+        segment: &Segment,
+        grid: &PointGrid,
+        owner: &[usize],
+        up: &Vector3<f64>,
+        options: &CloudOptions,
+        may_hold: impl Fn(usize) -> bool,
+    ) -> Vec<(usize, Rest)> {
+        let base_top = segment.height.0 + options.voxel;
+        // Per lower segment: base voxels resting on it and the sum of their mean rises.
+        let mut found: BTreeMap<usize, (usize, f64)> = BTreeMap::new();
+        let mut base = 0;
+        // What each voxel of the lower segments near one base voxel says: (lower, rise under
+        // the base voxel, or `None` beside it); kept in the grid's visiting order.
+        let mut seen: Vec<(usize, Option<f64>)> = Vec::new();
+        for v in segment
+            .voxels
+            .iter()
+            .filter(|v| v.coords.dot(up) <= base_top)
+        {
+            base += 1;
+            seen.clear();
+            let (lo, hi) = self.bounds(v, up);
+            grid.for_each_in_box(&lo, &hi, |j, q| {
+                let lower = owner[j];
+                if lower == upper || !may_hold(lower) {
+                    return;
+                }
+                let d = q - v;
+                let rise = d.dot(up);
+                if (d - up * rise).norm_squared() > self.across * self.across {
+                    return;
+                }
+                if (-self.below..=self.level).contains(&rise) {
+                    seen.push((lower, Some(rise)));
+                } else if rise > self.level && rise <= self.beside {
+                    seen.push((lower, None));
+                }
+            });
+            // Stable: each lower's rises are summed in the order the grid gave them.
+            seen.sort_by_key(|&(lower, _)| lower);
+            for group in seen.chunk_by(|a, b| a.0 == b.0) {
+                let (mut under, mut beside, mut under_rise) = (0usize, 0usize, 0.0);
+                for &(_, rise) in group {
+                    match rise {
+                        Some(rise) => {
+                            under += 1;
+                            under_rise += rise;
+                        }
+                        None => beside += 1,
+                    }
+                }
+                let entry = found.entry(group[0].0).or_insert((0, 0.0));
+                if under > beside {
+                    entry.0 += 1;
+                    entry.1 += under_rise / under as f64;
+                }
+            }
+        }
+        found
+            .into_iter()
+            .map(|(lower, (rests, rise_sum))| {
+                let rise = if rests > 0 {
+                    rise_sum / rests as f64
+                } else {
+                    f64::NEG_INFINITY
+                };
+                (lower, Rest { rests, base, rise })
+            })
+            .collect()
+    }
+}
+
+/// The downsampled segments, labels ascending; every named label must have points.
+fn segments(
+    cloud: &LabelledCloud,
+    names: &LabelNames,
+    options: &CloudOptions,
+    up: &Vector3<f64>,
+) -> Result<Vec<Segment>, SceneError> {
+    let mut points: BTreeMap<u32, Vec<Point3<f64>>> = names
+        .named()
+        .keys()
+        .filter(|l| !options.ignore_labels.contains(l))
+        .map(|&l| (l, Vec::new()))
+        .collect();
+    // Segmented clouds come in runs of one label: look the list up only when the label changes.
+    let mut run: Option<(u32, Vec<Point3<f64>>)> = None;
+    for (p, &label) in cloud.points.iter().zip(&cloud.labels) {
+        if options.ignore_labels.contains(&label) {
+            continue;
+        }
+        let list = match &mut run {
+            Some((l, list)) if *l == label => list,
+            _ => {
+                if let Some((l, list)) = run.take() {
+                    points.entry(l).or_default().extend(list);
+                }
+                &mut run.insert((label, Vec::new())).1
+            }
+        };
+        if p.coords.iter().all(|c| c.is_finite()) {
+            list.push(*p);
+        }
+    }
+    if let Some((l, list)) = run {
+        points.entry(l).or_default().extend(list);
+    }
+    use rayon::prelude::*;
+    let points: Vec<(u32, Vec<Point3<f64>>)> = points.into_iter().collect();
+    points
+        .into_par_iter()
+        .map(|(label, points)| {
+            if points.is_empty() {
+                return Err(SceneError::EmptySegment {
+                    label,
+                    name: names.name(label),
+                });
+            }
+            let voxels = downsample(&points, options.voxel);
+            let height = voxels
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    let h = v.coords.dot(up);
+                    (lo.min(h), hi.max(h))
+                });
+            let centroid_height =
+                voxels.iter().map(|v| v.coords.dot(up)).sum::<f64>() / voxels.len() as f64;
+            Ok(Segment {
+                label,
+                voxels,
+                height,
+                centroid_height,
+            })
+        })
+        .collect()
+}
+
+/// The one place the voxel grid is chosen: the reasoner's, so both stages see the same voxels.
+fn downsample(points: &[Point3<f64>], voxel: f64) -> Vec<Point3<f64>> {
+    // The voxel size is checked by `CloudOptions::check` and the points are finite, so the
+    // reasoner's only error cannot happen; an empty result would be caught as an empty segment.
+    voxel_downsample(points, voxel).unwrap_or_default()
+}
+
+/// Objects named after their labels; a name that is not a valid id becomes one (`_` for each
+/// other character) and stays the display name. With `shapes`, each gets the convex hull of its
+/// voxels as its shape (identity pose), so planning and simulated execution work on clouds too.
+fn objects(
+    segments: &[Segment],
+    names: &LabelNames,
+    up: &Vector3<f64>,
+    voxel: f64,
+    shapes: bool,
+) -> Result<Vec<Object>, SceneError> {
+    use rayon::prelude::*;
+    let mut hulls: Vec<Option<Shape>> = segments
+        .par_iter()
+        .map(|s| shapes.then(|| hull(&s.voxels, up, voxel)))
+        .collect();
+    let mut seen: BTreeMap<String, u32> = BTreeMap::new();
+    segments
+        .iter()
+        .zip(hulls.iter_mut())
+        .map(|(s, hull)| {
+            let name = names.name(s.label);
+            let id: String = name
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.') {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            if let Some(&first) = seen.get(&id) {
+                return Err(SceneError::LabelIdClash {
+                    place: names.place(s.label),
+                    id,
+                    first,
+                    second: s.label,
+                });
+            }
+            seen.insert(id.clone(), s.label);
+            Ok(Object {
+                name: (id != name).then_some(name),
+                id,
+                attributes: None,
+                pose: hull.is_some().then(nalgebra::Isometry3::identity),
+                shape: hull.take(),
+                at: Location { line: 0, column: 0 },
+            })
+        })
+        .collect()
+}
+
+/// Axis-aligned bounds of a set of points.
+fn bounds(points: &[Point3<f64>]) -> (Vector3<f64>, Vector3<f64>) {
+    points.iter().fold(
+        (
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+    )
+}
+
+/// The distance between two axis-aligned boxes (0 when they overlap).
+fn boxes_gap(a: &(Vector3<f64>, Vector3<f64>), b: &(Vector3<f64>, Vector3<f64>)) -> f64 {
+    (b.0 - a.1).sup(&(a.0 - b.1)).sup(&Vector3::zeros()).norm()
+}
+
+/// The convex hull of a segment's voxels. A flat segment (a table top seen from above) gets one
+/// voxel of thickness below its surface, and a single voxel becomes a voxel-sized cube, so that
+/// every hull has volume.
+fn hull(voxels: &[Point3<f64>], up: &Vector3<f64>, voxel: f64) -> Shape {
+    use parry3d::shape::ConvexPolyhedron;
+    let down = -up.normalize() * voxel;
+    let mut points: Vec<Point3<f64>> = voxels.to_vec();
+    let solid = |points: &[Point3<f64>]| {
+        let cast: Vec<nalgebra::Point3<f32>> = points.iter().map(|p| p.cast::<f32>()).collect();
+        ConvexPolyhedron::from_convex_hull(&cast)
+    };
+    let polyhedron = solid(&points).or_else(|| {
+        points.extend(voxels.iter().map(|p| p + down));
+        solid(&points)
+    });
+    let vertices = match polyhedron {
+        Some(hull) => hull.points().iter().map(|p| p.cast::<f64>()).collect(),
+        None => {
+            let centre = voxels.first().copied().unwrap_or_else(Point3::origin);
+            let h = voxel / 2.0;
+            let corner = |i: u8| {
+                let sign = |bit: u8| if i & bit == 0 { -h } else { h };
+                centre + Vector3::new(sign(1), sign(2), sign(4))
+            };
+            (0..8).map(corner).collect()
+        }
+    };
+    Shape::ConvexHull { points: vertices }
+}
+
+/// Segments of at most this many voxels query the grid for every voxel (see [`closeness`]).
+const SMALL_SEGMENT: usize = 64;
+
+/// For every pair of segments (first < second) with a voxel pair within `distance`: the close
+/// pairs. Each voxel looks only at the grid cells around it.
+fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Closeness> {
+    use rayon::prelude::*;
+    let mut all: Vec<Point3<f64>> = Vec::new();
+    let mut owner: Vec<usize> = Vec::new();
+    for (i, s) in segments.iter().enumerate() {
+        all.extend_from_slice(&s.voxels);
+        owner.resize(all.len(), i);
+    }
+    let grid = PointGrid::new(&all, distance);
+    // Each unordered pair of segments is counted from the side with fewer voxels (ties: the
+    // lower index), so the table's thousands of voxels never do the looking; segments are
+    // counted in parallel, each on its own, in voxel order: the same sums on any core count.
+    let counts_from =
+        |a: usize, b: usize| (segments[a].voxels.len(), a) < (segments[b].voxels.len(), b);
+    // A voxel farther than `distance` from every other segment's bounding box has no close
+    // pair: the box test is exact in that direction and much cheaper than a grid query, and it
+    // skips most voxels (the tops of objects on a table, the table far from any object).
+    let boxes: Vec<(Vector3<f64>, Vector3<f64>)> =
+        segments.iter().map(|s| bounds(&s.voxels)).collect();
+    let gap = |p: &Point3<f64>, (lo, hi): &(Vector3<f64>, Vector3<f64>)| {
+        (lo - p.coords)
+            .sup(&(p.coords - hi))
+            .sup(&Vector3::zeros())
+            .norm()
+    };
+    let per_segment: Vec<Vec<((usize, usize), Closeness)>> = (0..segments.len())
+        .into_par_iter()
+        .map(|a| {
+            let mut local: Vec<((usize, usize), Closeness)> = Vec::new();
+            // The boxes near a large segment let most of its voxels skip the grid; a small one
+            // asks the grid directly, so 10^5 one-point segments cost no pass over all boxes.
+            let near: Option<Vec<usize>> = (segments[a].voxels.len() > SMALL_SEGMENT).then(|| {
+                (0..segments.len())
+                    .filter(|&b| b != a && counts_from(a, b))
+                    .filter(|&b| boxes_gap(&boxes[a], &boxes[b]) <= distance)
+                    .collect()
+            });
+            if near.as_ref().is_some_and(Vec::is_empty) {
+                return local;
+            }
+            for p in &segments[a].voxels {
+                let far = |near: &Vec<usize>| near.iter().all(|&b| gap(p, &boxes[b]) > distance);
+                if near.as_ref().is_some_and(far) {
+                    continue;
+                }
+                grid.for_each_within(p, distance, |j, _| {
+                    let b = owner[j];
+                    if b == a || !counts_from(a, b) {
+                        return;
+                    }
+                    let key = if a < b { (a, b) } else { (b, a) };
+                    match local.iter_mut().find(|(k, _)| *k == key) {
+                        Some((_, c)) => c.pairs += 1,
+                        None => local.push((key, Closeness { pairs: 1 })),
+                    }
+                });
+            }
+            local
+        })
+        .collect();
+    per_segment.into_iter().flatten().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{BaseWindow, Rest};
+    use nalgebra::{Point3, Vector3};
+    use secc_geometry::rng::SplitMix64;
+
+    #[test]
+    fn the_window_box_holds_the_whole_window_for_any_up() {
+        let window = BaseWindow {
+            across: 0.015,
+            below: 0.04,
+            level: 0.004,
+            beside: 0.0225,
+        };
+        let mut r = SplitMix64::new(9);
+        let unit = |r: &mut SplitMix64| {
+            Vector3::new(r.next_f64() - 0.5, r.next_f64() - 0.5, r.next_f64() - 0.5).normalize()
+        };
+        for _ in 0..200 {
+            let up = unit(&mut r);
+            let v = Point3::new(r.next_f64(), r.next_f64(), r.next_f64());
+            let (lo, hi) = window.bounds(&v, &up);
+            // Points on the window's rim and ends: across at full radius, rise at both ends.
+            for _ in 0..50 {
+                let side = unit(&mut r);
+                let across = (side - up * side.dot(&up)).normalize() * window.across;
+                for rise in [-window.below, 0.0, window.beside] {
+                    let q = v + up * rise + across;
+                    assert!(
+                        (0..3).all(|k| lo[k] <= q[k] && q[k] <= hi[k]),
+                        "{q:?} outside {lo:?}..{hi:?} for up {up:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    fn rest(rests: usize, rise: f64) -> Rest {
+        Rest {
+            rests,
+            base: 100,
+            rise,
+        }
+    }
+
+    #[test]
+    fn the_closest_support_under_the_base_wins_then_the_larger_share() {
+        // A plate 1 cm over the table holds the apple, however much of the base the table
+        // (seen around the plate) is under.
+        let plate = rest(30, -0.002);
+        let table = rest(90, -0.012);
+        assert!(plate.beats(&table));
+        assert!(!table.beats(&plate));
+        // Within a millimetre the heights are equal and the larger share wins, either way round.
+        let left = rest(70, -0.0030);
+        let right = rest(30, -0.0025);
+        assert!(left.beats(&right));
+        assert!(!right.beats(&left));
+        // Past a millimetre, height decides even against a larger share.
+        let lower = rest(70, -0.0042);
+        assert!(right.beats(&lower) && !lower.beats(&right));
+        // A tie is not a win: the first candidate met stays.
+        assert!(!left.beats(&left));
+    }
+}
