@@ -12,8 +12,8 @@ fn read(path: &str) -> String {
     std::fs::read_to_string(root().join(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// The codes as registered, in `#[diagnostic(code(...))]` attributes of the one enum.
-fn codes() -> Vec<String> {
+/// The front end's codes as registered, in `#[diagnostic(code(...))]` attributes of its one enum.
+fn codes_front() -> Vec<String> {
     let source = read("crates/front/src/check/diagnostic.rs");
     source
         .split("code(")
@@ -31,7 +31,7 @@ fn codes() -> Vec<String> {
 
 #[test]
 fn every_code_is_documented_and_has_a_fixture() {
-    let codes = codes();
+    let codes = codes_front();
     assert!(codes.len() >= 20, "found only {codes:?}");
     let docs = read("docs/errors.md");
     let fixtures: Vec<String> = std::fs::read_dir(root().join("tests/data/fail"))
@@ -184,4 +184,67 @@ fn library_code_never_prints_or_reads_the_terminal() {
         }
     }
     assert!(offenders.is_empty(), "{}", offenders.join("\n"));
+}
+
+/// The runtime's codes as registered: `code(...)` in the `#[diagnostic]` attributes of every
+/// file of the runtime's crates, with the file.
+fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
+    let mut codes = Vec::new();
+    for krate in ["crates/runtime", "crates/geometry", "crates/model"] {
+        for path in rust_files(&root().join(krate)) {
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            for rest in text.split("code(").skip(1) {
+                let code = rest.split(')').next().unwrap_or_default();
+                if code.chars().all(|c| c.is_ascii_lowercase() || "_:0123456789".contains(c))
+                    && !code.is_empty()
+                {
+                    codes.push((code.to_string(), path.clone()));
+                }
+            }
+        }
+    }
+    codes
+}
+
+/// Codes that cannot have a fixture, each with the reason.
+const NO_FIXTURE: &[(&str, &str)] = &[];
+
+#[test]
+fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
+    let codes = runtime_codes();
+    assert!(codes.len() >= 50, "found only {} runtime codes", codes.len());
+    let front = codes_front();
+    let docs = read("docs/errors.md");
+    let fixtures: Vec<String> = std::fs::read_dir(root().join("tests/data/errors"))
+        .expect("fixture folder")
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|f| f.strip_suffix(".args").map(str::to_string))
+        .collect();
+    let mut wrong = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
+    for (code, path) in &codes {
+        let at = path.strip_prefix(root()).unwrap_or(path).display();
+        // One convention with the front end's: a bare snake_case word, the stage as its prefix.
+        if code.contains("::") {
+            wrong.push(format!("{at}: `{code}`: write codes as bare snake_case (`scene_missing_field`)"));
+        }
+        if !seen.insert(code.clone()) || front.contains(code) {
+            wrong.push(format!("{at}: `{code}` is registered twice"));
+        }
+        if !docs.contains(&format!("## `{code}`")) {
+            wrong.push(format!("{at}: docs/errors.md has no section `## `{code}``"));
+        }
+        let exempt = NO_FIXTURE.iter().any(|(c, _)| c == code);
+        let has = fixtures.iter().any(|f| f == code || f.starts_with(&format!("{code}-")));
+        if !has && !exempt {
+            wrong.push(format!("{at}: tests/data/errors has no `{code}.args`"));
+        }
+    }
+    for fixture in &fixtures {
+        let code = fixture.split('-').next().unwrap_or_default();
+        if !seen.contains(code) {
+            wrong.push(format!("tests/data/errors/{fixture}.args is named after no code"));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

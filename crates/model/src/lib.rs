@@ -1,6 +1,6 @@
 //! The model every stage of secc reads: the compiled ontology ([`ontology`]), where a value
 //! came from in its input and the runtime's one error shape ([`loc`]), the input caps of every file read ([`limits`]), one
-//! "did you mean" ([`suggest`]), and (feature `render`) the rendering of any diagnostic.
+//! "did you mean" ([`suggest`]), and the rendering of any diagnostic ([`render`]).
 //!
 //! It depends on no other crate of secc: the front end (`secc-front`) lowers the language to
 //! this model, the shipped tables (`secc-tables`) are written in it, the runtime
@@ -15,7 +15,6 @@ extern crate self as secc;
 pub mod limits;
 pub mod loc;
 pub mod ontology;
-#[cfg(feature = "render")]
 pub mod render;
 pub mod suggest;
 

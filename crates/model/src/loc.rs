@@ -100,6 +100,11 @@ pub fn line_column_of(text: &str, offset: usize) -> (usize, usize) {
     (line, before[start..].chars().count() + 1)
 }
 
+/// Where a code is explained: `docs/errors.md#code` (built into the binary: `secc explain code`).
+pub fn docs_url(code: &str) -> String {
+    format!("docs/errors.md#{code}")
+}
+
 /// A cause at a place: the shape of every runtime error. `K` is a stage's enum of causes (one
 /// variant a cause, each with its code and help); `at` is where.
 #[derive(Debug)]
@@ -149,8 +154,12 @@ impl<K: miette::Diagnostic + Send + Sync> miette::Diagnostic for Located<K> {
         self.kind.help()
     }
 
+    /// The code's section of `docs/errors.md`, unless the cause names another page.
     fn url<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        self.kind.url()
+        self.kind.url().or_else(|| {
+            let code = self.kind.code()?.to_string();
+            Some(Box::new(docs_url(&code)))
+        })
     }
 
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {

@@ -1,6 +1,9 @@
-//! Diagnostics for people: miette's graphical handler with secc's one theme. Every error of
-//! secc (the front end's and the runtime's) renders here; the caller decides colour and width
-//! (the CLI from the terminal and `NO_COLOR`, snapshots with neither).
+//! Every error of secc, the front end's and the runtime's, is rendered here: for people with
+//! miette's graphical handler and secc's one theme ([`human`], feature `render`; the caller
+//! decides colour and width: the CLI from the terminal and `NO_COLOR`, snapshots with
+//! neither), and for machines as one JSON object ([`json`]).
+
+use crate::loc::Loc;
 
 /// How to draw a diagnostic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,6 +23,7 @@ impl Style {
 }
 
 /// Renders one diagnostic, with its labelled source when it has one.
+#[cfg(feature = "render")]
 pub fn human(diagnostic: &dyn miette::Diagnostic, style: Style) -> String {
     let theme = if style.color {
         miette::GraphicalTheme::unicode()
@@ -35,4 +39,27 @@ pub fn human(diagnostic: &dyn miette::Diagnostic, style: Style) -> String {
     // Writing to a String cannot fail.
     let _ = handler.render_report(&mut out, diagnostic);
     out
+}
+
+/// One error as a JSON object for editors and CI: `code`, `severity`, `message`, `help`,
+/// `docs` (its section of `docs/errors.md`), and the place: `file`, `line`, `column` (1-based,
+/// `null` when the place has none) and `path` (into the input's structure, or `null`).
+pub fn json(diagnostic: &dyn miette::Diagnostic, at: Option<&Loc>) -> serde_json::Value {
+    let code = diagnostic.code().map(|c| c.to_string());
+    let severity = match diagnostic.severity() {
+        Some(miette::Severity::Warning) => "warning",
+        Some(miette::Severity::Advice) => "advice",
+        _ => "error",
+    };
+    serde_json::json!({
+        "code": code,
+        "severity": severity,
+        "message": diagnostic.to_string(),
+        "help": diagnostic.help().map(|h| h.to_string()),
+        "docs": diagnostic.url().map(|u| u.to_string()),
+        "file": at.map(|a| a.file.clone()),
+        "line": at.and_then(Loc::line),
+        "column": at.and_then(Loc::column),
+        "path": at.and_then(|a| a.path.clone()),
+    })
 }
