@@ -48,6 +48,6 @@ pub use secc_runtime::{afford, cloud, plan, report, scene, segment};
 
 #[cfg(feature = "compiler")]
 pub use secc_front::{
-    BUILTIN, BUILTIN_PREFIX, Compiled, Formatted, builtin, check, compile_path, compile_str,
-    format_path, format_str, index, syntax,
+    BUILTIN, BUILTIN_PREFIX, Compiled, Formatted, Includes, builtin, check, compile_path,
+    compile_str, compile_str_with, format_path, format_str, index, syntax,
 };

@@ -9,10 +9,14 @@ use std::path::Path;
 fn compile(path: &Path) -> Result<secc::Compiled, secc::check::Report> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let relative = path.strip_prefix(root).unwrap_or(path);
-    std::env::set_current_dir(root).expect("crate root exists");
     match std::fs::read_to_string(path) {
-        Ok(text) => secc::compile_str(&text, &relative.display().to_string()),
-        // The `not_utf8` fixture: only the file reader sees its bytes.
+        Ok(text) => secc::compile_str_with(
+            &text,
+            &relative.display().to_string(),
+            secc::Includes::Under(root),
+        ),
+        // The `not_utf8` fixture: only the file reader sees its bytes. (cargo runs integration
+        // tests in the package root, so the relative path is found.)
         Err(_) => secc::compile_path(relative),
     }
 }
@@ -94,8 +98,8 @@ fn diagnostics_on_one_long_line_each_show_a_window_of_it() {
          main support(main) : T {main_support} T\n    }}\n    topology main: single neighbour\n    \
          primitives {{ move(main, approach) move(main, push) move(main, retreat) move(home) }}\n}}\n"
     );
-    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).expect("crate root exists");
-    let report = match secc::compile_str(&text, "wide.sec") {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let report = match secc::compile_str_with(&text, "wide.sec", secc::Includes::Under(root)) {
         Ok(compiled) => compiled.warnings,
         Err(report) => report,
     };

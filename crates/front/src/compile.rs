@@ -6,17 +6,71 @@ use secc_model::ontology::Ontology;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
+/// Where the files an ontology `include`s are read from. An include's path is relative to the
+/// file that names it (`file_name` for the root); this says what that relative path is then
+/// relative to.
+#[derive(Clone, Copy, Debug)]
+#[non_exhaustive]
+pub enum Includes<'a> {
+    /// The file system, relative paths from the working directory (what `secc check` does).
+    Disk,
+    /// The file system, relative paths from this directory: the working directory is never
+    /// consulted (tests, build tools, a server compiling several projects).
+    Under(&'a Path),
+    /// Only these texts, by path as the includes name them after resolution (`a/b.sec`);
+    /// nothing is read from disk (an editor's unsaved buffers, generated ontologies).
+    Memory(&'a std::collections::BTreeMap<PathBuf, String>),
+}
+
+impl Includes<'_> {
+    /// The text of the file at `path` (an include's path, resolved against its includer).
+    fn read(&self, path: &Path) -> std::io::Result<String> {
+        let limit = secc_model::limits::ONTOLOGY;
+        match self {
+            Includes::Disk => secc_model::limits::read_text(path, limit),
+            Includes::Under(dir) => secc_model::limits::read_text(&dir.join(path), limit),
+            Includes::Memory(texts) => texts.get(path).cloned().ok_or_else(|| {
+                std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    "no such file among the given texts",
+                )
+            }),
+        }
+    }
+
+    /// The identity of the file at `path`, so a file reached twice is loaded once: its
+    /// canonical path on disk, the path itself in memory.
+    fn canonical(&self, path: &Path) -> PathBuf {
+        let on_disk = match self {
+            Includes::Disk => path.to_path_buf(),
+            Includes::Under(dir) => dir.join(path),
+            Includes::Memory(_) => return path.to_path_buf(),
+        };
+        on_disk.canonicalize().unwrap_or(on_disk)
+    }
+}
+
 /// Compiles an ontology from its text. `file_name` names it in diagnostics; `include` paths are
-/// resolved relative to it on disk.
+/// resolved relative to it on disk, from the working directory ([`compile_str_with`] chooses).
 ///
 /// On success the ontology comes with the warnings (if any); on failure the report holds every
 /// error and warning.
 pub fn compile_str(source: &str, file_name: &str) -> Result<Compiled, Report> {
+    compile_str_with(source, file_name, Includes::Disk)
+}
+
+/// [`compile_str`], reading `include`d files from `includes`.
+pub fn compile_str_with(
+    source: &str,
+    file_name: &str,
+    includes: Includes<'_>,
+) -> Result<Compiled, Report> {
     let mut files = Vec::new();
     let mut diagnostics = Vec::new();
     load(
         SourceFile::new(file_name, source),
         Broken::Skip,
+        includes,
         &mut files,
         &mut diagnostics,
     );
@@ -34,11 +88,6 @@ pub fn compile_str(source: &str, file_name: &str) -> Result<Compiled, Report> {
         let root = SourceFile::new(file_name, source);
         let span = (0, 0).into();
         diagnostics.push(Diagnostic::new(&root, CheckError::EmptyOntology { span }));
-    }
-    // A large syntax tree is millions of small allocations: free it on a pool thread rather
-    // than make the caller wait for it (a small one is quicker to free here).
-    if source.len() >= 1 << 20 {
-        rayon::spawn(move || drop(files));
     }
     match ontology {
         Some(ontology) if parsed_ok => Ok(Compiled {
@@ -124,6 +173,7 @@ pub(crate) fn load_for_editor(
     load(
         SourceFile::new(file_name, source),
         Broken::Keep,
+        Includes::Disk,
         &mut files,
         &mut Vec::new(),
     );
@@ -161,10 +211,11 @@ struct Open {
 fn load(
     root: SourceFile,
     broken: Broken,
+    includes: Includes<'_>,
     files: &mut Vec<(SourceFile, syntax::ast::File)>,
     diagnostics: &mut Vec<Diagnostic>,
 ) {
-    let canonical = |path: &Path| path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+    let canonical = |path: &Path| includes.canonical(path);
     // Every file reached so far (open, loaded, or broken), and those on the stack now.
     let mut reached: HashSet<PathBuf> = HashSet::new();
     let mut on_stack: HashSet<PathBuf> = HashSet::new();
@@ -229,7 +280,7 @@ fn load(
         if reached.contains(&target) {
             continue;
         }
-        match secc_model::limits::read_text(&path, secc_model::limits::ONTOLOGY) {
+        match includes.read(&path) {
             Ok(text) => {
                 // Only a file that was read counts as reached: each include of an unreadable
                 // one is reported where it stands.
@@ -327,4 +378,40 @@ fn normalize(path: &Path) -> PathBuf {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    const PRELUDE: &str = "role hand robot {\n    hand * : starts N, ends N\n}\nrole main {\n    hand main : starts N, ends N, once T\n}\n";
+
+    #[test]
+    fn includes_from_memory_never_touch_the_disk() {
+        let mut texts = BTreeMap::new();
+        texts.insert(PathBuf::from("lib/prelude.sec"), PRELUDE.to_string());
+        let root = "include \"prelude.sec\"\n";
+        let compiled = compile_str_with(root, "lib/root.sec", Includes::Memory(&texts))
+            .unwrap_or_else(|r| panic!("{r}"));
+        assert_eq!(compiled.ontology.roles.len(), 2);
+        // The same include from disk does not exist (relative to the working directory).
+        let report = compile_str_with(root, "lib/root.sec", Includes::Disk).unwrap_err();
+        assert!(report.to_string().contains("prelude.sec"), "{report}");
+    }
+
+    #[test]
+    fn includes_under_a_directory_ignore_the_working_directory() {
+        let dir = std::env::temp_dir().join(format!("secc-includes-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("lib")).expect("temp dir");
+        std::fs::write(dir.join("lib/prelude.sec"), PRELUDE).expect("write");
+        let result = compile_str_with(
+            "include \"prelude.sec\"\n",
+            "lib/root.sec",
+            Includes::Under(&dir),
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+        let compiled = result.unwrap_or_else(|r| panic!("{r}"));
+        assert_eq!(compiled.ontology.roles.len(), 2);
+    }
 }

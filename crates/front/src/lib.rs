@@ -17,5 +17,8 @@ mod format;
 pub mod index;
 pub mod syntax;
 
-pub use compile::{BUILTIN, BUILTIN_PREFIX, Compiled, builtin, compile_path, compile_str};
+pub use compile::{
+    BUILTIN, BUILTIN_PREFIX, Compiled, Includes, builtin, compile_path, compile_str,
+    compile_str_with,
+};
 pub use format::{Formatted, format_path, format_str};

@@ -230,6 +230,9 @@ fn declared_name(declaration: &str) -> Option<String> {
     (KEYWORDS.contains(&keyword) && !name.is_empty()).then_some(name)
 }
 
+/// Held while pest's process-wide error detail is on (see [`parse_rule`]).
+static DETAIL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Parses one rule at the start of `source` (not necessarily to its end).
 fn parse_rule(rule: Rule, source: Src<'_>) -> Result<Pair<'_, Rule>, SyntaxError> {
     match SecParser::parse(rule, source.text) {
@@ -239,9 +242,16 @@ fn parse_rule(rule: Rule, source: Src<'_>) -> Result<Pair<'_, Rule>, SyntaxError
         Err(_) => {
             // pest tracks the literal tokens it expected only with error detail on, which slows
             // every parse; so parse again with it on, only for a declaration that fails. The
-            // flag is process-wide and never turned off again, so every failure reports the same.
+            // flag is process-wide: it is on only while this lock is held, so no caller is left
+            // with slow parses, and a failure never reparses while another turned it off.
+            // (A parse of another thread in that window is slower, never different.)
+            let _detail = DETAIL
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
             pest::set_error_detail(true);
-            Err(match SecParser::parse(rule, source.text) {
+            let reparsed = SecParser::parse(rule, source.text);
+            pest::set_error_detail(false);
+            Err(match reparsed {
                 Err(e) => syntax_error(source, &e),
                 Ok(_) => internal(source, 0, "a declaration"),
             })
