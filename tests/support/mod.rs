@@ -1,8 +1,10 @@
 //! Test support shared by the engine tests and the bench: ontologies built with the model types
-//! (until `ontology.sec` is compiled), and the paper's Table 2.
+//! directly, without the language (so a test of the engine does not also test the compiler, and
+//! can build shapes the language would reject), and the paper's Table 2 cell by cell.
 //!
-//! The 29 actions of Table 2 are authored from `notes.md`: the role definitions, the permitted
-//! topologies of every action, and the support directions layer 1 needs.
+//! The 29 actions of Table 2 are authored from the paper and the facts it leaves out (the role
+//! definitions, the permitted topologies of every action, the support directions layer 1
+//! needs), the same facts `ontology.sec` states; `tests/table2.rs` checks both against the table.
 #![allow(dead_code)]
 
 use std::borrow::Cow;
