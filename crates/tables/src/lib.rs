@@ -8,7 +8,6 @@
 // The generated code names the model `secc::ontology`, as a user's generated tables do.
 extern crate secc_model as secc;
 
-#[rustfmt::skip]
 mod ontology;
 
 pub use ontology::*;

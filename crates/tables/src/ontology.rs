@@ -100,33 +100,61 @@ pub static ROLES: &[Role] = &[
         robot: true,
         moved: false,
         derived: false,
-        rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Any, patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N)]), line: 15 },
-        ]),
+        rules: B(&[RowRule {
+            a: Term::Ref(RoleRef::Role(ROLE_HAND)),
+            b: Term::Any,
+            patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N)]),
+            line: 15,
+        }]),
         line: 14,
     },
     Role {
         id: ROLE_TOOL,
         name: B("tool"),
-        doc: B("Used by the hand to enhance an action (knife, spoon, pencil, drill): held throughout."),
+        doc: B(
+            "Used by the hand to enhance an action (knife, spoon, pencil, drill): held throughout.",
+        ),
         robot: true,
         moved: false,
         derived: false,
-        rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_TOOL)), patterns: B(&[Pattern::Always(Cell::T)]), line: 20 },
-        ]),
+        rules: B(&[RowRule {
+            a: Term::Ref(RoleRef::Role(ROLE_HAND)),
+            b: Term::Ref(RoleRef::Role(ROLE_TOOL)),
+            patterns: B(&[Pattern::Always(Cell::T)]),
+            line: 20,
+        }]),
         line: 19,
     },
     Role {
         id: ROLE_MAIN,
         name: B("main"),
-        doc: B("The object directly in contact with the hand (or its tool): free at the start and the end,\ntouched at least once. The action moves it, so it is never a root (the table)."),
+        doc: B(
+            "The object directly in contact with the hand (or its tool): free at the start and the end,\ntouched at least once. The action moves it, so it is never a root (the table).",
+        ),
         robot: false,
         moved: true,
         derived: false,
         rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_MAIN)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N), Pattern::Once(Cell::T)]), line: 26 },
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_TOOL)), b: Term::Ref(RoleRef::Role(ROLE_MAIN)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Ends(Cell::N), Pattern::Once(Cell::T)]), line: 27 },
+            RowRule {
+                a: Term::Ref(RoleRef::Role(ROLE_HAND)),
+                b: Term::Ref(RoleRef::Role(ROLE_MAIN)),
+                patterns: B(&[
+                    Pattern::Starts(Cell::N),
+                    Pattern::Ends(Cell::N),
+                    Pattern::Once(Cell::T),
+                ]),
+                line: 26,
+            },
+            RowRule {
+                a: Term::Ref(RoleRef::Role(ROLE_TOOL)),
+                b: Term::Ref(RoleRef::Role(ROLE_MAIN)),
+                patterns: B(&[
+                    Pattern::Starts(Cell::N),
+                    Pattern::Ends(Cell::N),
+                    Pattern::Once(Cell::T),
+                ]),
+                line: 27,
+            },
         ]),
         line: 25,
     },
@@ -137,9 +165,12 @@ pub static ROLES: &[Role] = &[
         robot: false,
         moved: false,
         derived: false,
-        rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_PRIMARY)), patterns: B(&[Pattern::Starts(Cell::T), Pattern::Becomes(Cell::N)]), line: 32 },
-        ]),
+        rules: B(&[RowRule {
+            a: Term::Ref(RoleRef::Role(ROLE_MAIN)),
+            b: Term::Ref(RoleRef::Role(ROLE_PRIMARY)),
+            patterns: B(&[Pattern::Starts(Cell::T), Pattern::Becomes(Cell::N)]),
+            line: 32,
+        }]),
         line: 31,
     },
     Role {
@@ -149,21 +180,36 @@ pub static ROLES: &[Role] = &[
         robot: false,
         moved: false,
         derived: false,
-        rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_SECONDARY)), patterns: B(&[Pattern::Starts(Cell::N), Pattern::Becomes(Cell::T)]), line: 37 },
-        ]),
+        rules: B(&[RowRule {
+            a: Term::Ref(RoleRef::Role(ROLE_MAIN)),
+            b: Term::Ref(RoleRef::Role(ROLE_SECONDARY)),
+            patterns: B(&[Pattern::Starts(Cell::N), Pattern::Becomes(Cell::T)]),
+            line: 37,
+        }]),
         line: 36,
     },
     Role {
         id: ROLE_LOAD,
         name: B("load"),
-        doc: B("The object manipulated indirectly: never touches the hand; it leaves or joins the main. It\nmoves, so it is never a root."),
+        doc: B(
+            "The object manipulated indirectly: never touches the hand; it leaves or joins the main. It\nmoves, so it is never a root.",
+        ),
         robot: false,
         moved: true,
         derived: false,
         rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_HAND)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Never(Cell::T)]), line: 43 },
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_MAIN)), b: Term::Ref(RoleRef::Role(ROLE_LOAD)), patterns: B(&[Pattern::Changes]), line: 44 },
+            RowRule {
+                a: Term::Ref(RoleRef::Role(ROLE_HAND)),
+                b: Term::Ref(RoleRef::Role(ROLE_LOAD)),
+                patterns: B(&[Pattern::Never(Cell::T)]),
+                line: 43,
+            },
+            RowRule {
+                a: Term::Ref(RoleRef::Role(ROLE_MAIN)),
+                b: Term::Ref(RoleRef::Role(ROLE_LOAD)),
+                patterns: B(&[Pattern::Changes]),
+                line: 44,
+            },
         ]),
         line: 42,
     },
@@ -174,44 +220,117 @@ pub static ROLES: &[Role] = &[
         robot: false,
         moved: false,
         derived: false,
-        rules: B(&[
-            RowRule { a: Term::Ref(RoleRef::Role(ROLE_LOAD)), b: Term::Ref(RoleRef::Role(ROLE_CONTAINER)), patterns: B(&[Pattern::Changes]), line: 49 },
-        ]),
+        rules: B(&[RowRule {
+            a: Term::Ref(RoleRef::Role(ROLE_LOAD)),
+            b: Term::Ref(RoleRef::Role(ROLE_CONTAINER)),
+            patterns: B(&[Pattern::Changes]),
+            line: 49,
+        }]),
         line: 48,
     },
     Role {
         id: ROLE_SUPPORT,
         name: B("support"),
-        doc: B("What a role rests on (`support(main)`, `support(primary)`, ...): touching it throughout."),
+        doc: B(
+            "What a role rests on (`support(main)`, `support(primary)`, ...): touching it throughout.",
+        ),
         robot: false,
         moved: false,
         derived: true,
-        rules: B(&[
-            RowRule { a: Term::Param, b: Term::DerivedOfParam, patterns: B(&[Pattern::Always(Cell::T)]), line: 54 },
-        ]),
+        rules: B(&[RowRule {
+            a: Term::Param,
+            b: Term::DerivedOfParam,
+            patterns: B(&[Pattern::Always(Cell::T)]),
+            line: 54,
+        }]),
         line: 53,
     },
 ];
 
 /// The object properties, in declaration order.
 pub static PROPERTIES: &[Property] = &[
-    Property { id: PropertyId(0), name: B("liquid"), doc: B("Flows and takes the shape of what holds it (water, sauce)."), line: 68 },
-    Property { id: PropertyId(1), name: B("container"), doc: B("Can hold other objects or a liquid inside it (cup, bowl, jar)."), line: 70 },
-    Property { id: PropertyId(2), name: B("breakable"), doc: B("Breaks into parts under force without being cut (bread, chocolate)."), line: 72 },
-    Property { id: PropertyId(3), name: B("cover"), doc: B("Lies on another object to cover it (lid, cloth, towel)."), line: 74 },
-    Property { id: PropertyId(4), name: B("hollow"), doc: B("Open on one side so it can be put over another object (bowl, cup upside down)."), line: 76 },
-    Property { id: PropertyId(5), name: B("rigid"), doc: B("Keeps its shape under a lever (box, book; not a sponge)."), line: 78 },
-    Property { id: PropertyId(6), name: B("pourable"), doc: B("Flows out of what holds it when that is tipped (water, milk, rice, sugar)."), line: 80 },
+    Property {
+        id: PropertyId(0),
+        name: B("liquid"),
+        doc: B("Flows and takes the shape of what holds it (water, sauce)."),
+        line: 68,
+    },
+    Property {
+        id: PropertyId(1),
+        name: B("container"),
+        doc: B("Can hold other objects or a liquid inside it (cup, bowl, jar)."),
+        line: 70,
+    },
+    Property {
+        id: PropertyId(2),
+        name: B("breakable"),
+        doc: B("Breaks into parts under force without being cut (bread, chocolate)."),
+        line: 72,
+    },
+    Property {
+        id: PropertyId(3),
+        name: B("cover"),
+        doc: B("Lies on another object to cover it (lid, cloth, towel)."),
+        line: 74,
+    },
+    Property {
+        id: PropertyId(4),
+        name: B("hollow"),
+        doc: B("Open on one side so it can be put over another object (bowl, cup upside down)."),
+        line: 76,
+    },
+    Property {
+        id: PropertyId(5),
+        name: B("rigid"),
+        doc: B("Keeps its shape under a lever (box, book; not a sponge)."),
+        line: 78,
+    },
+    Property {
+        id: PropertyId(6),
+        name: B("pourable"),
+        doc: B("Flows out of what holds it when that is tipped (water, milk, rice, sugar)."),
+        line: 80,
+    },
 ];
 
 /// The kinds of tools, in declaration order.
 pub static TOOLS: &[ToolKind] = &[
-    ToolKind { id: ToolId(0), name: B("knife"), doc: B("A blade: chop, cut."), line: 88 },
-    ToolKind { id: ToolId(1), name: B("drill"), doc: B("A drill: bore."), line: 90 },
-    ToolKind { id: ToolId(2), name: B("scissors"), doc: B("Scissors: scissor-cut."), line: 92 },
-    ToolKind { id: ToolId(3), name: B("pencil"), doc: B("A pencil or pen: draw."), line: 94 },
-    ToolKind { id: ToolId(4), name: B("spoon"), doc: B("A spoon: stir, scoop."), line: 96 },
-    ToolKind { id: ToolId(5), name: B("spatula"), doc: B("A flat blade to pry with (a spatula, a pry bar): lever."), line: 98 },
+    ToolKind {
+        id: ToolId(0),
+        name: B("knife"),
+        doc: B("A blade: chop, cut."),
+        line: 88,
+    },
+    ToolKind {
+        id: ToolId(1),
+        name: B("drill"),
+        doc: B("A drill: bore."),
+        line: 90,
+    },
+    ToolKind {
+        id: ToolId(2),
+        name: B("scissors"),
+        doc: B("Scissors: scissor-cut."),
+        line: 92,
+    },
+    ToolKind {
+        id: ToolId(3),
+        name: B("pencil"),
+        doc: B("A pencil or pen: draw."),
+        line: 94,
+    },
+    ToolKind {
+        id: ToolId(4),
+        name: B("spoon"),
+        doc: B("A spoon: stir, scoop."),
+        line: 96,
+    },
+    ToolKind {
+        id: ToolId(5),
+        name: B("spatula"),
+        doc: B("A flat blade to pry with (a spatula, a pry bar): lever."),
+        line: 98,
+    },
 ];
 
 /// The categories of Table 1, in declaration order.
@@ -221,20 +340,43 @@ pub static CATEGORIES: &[Category] = &[
         doc: B("The main keeps touching its support throughout."),
         subcategories: B(&[
             (B("hand_main_support"), B("Hand, main and main support.")),
-            (B("with_primary"), B("Hand, main, main support and primary.")),
-            (B("with_secondary"), B("Hand, main, main support and secondary.")),
-            (B("with_primary_and_secondary"), B("Hand, main, main support, primary and secondary.")),
+            (
+                B("with_primary"),
+                B("Hand, main, main support and primary."),
+            ),
+            (
+                B("with_secondary"),
+                B("Hand, main, main support and secondary."),
+            ),
+            (
+                B("with_primary_and_secondary"),
+                B("Hand, main, main support, primary and secondary."),
+            ),
         ]),
         line: 105,
     },
     Category {
         name: B("without_main_support"),
-        doc: B("The main is lifted from its support; these actions have a primary, a secondary and their supports."),
+        doc: B(
+            "The main is lifted from its support; these actions have a primary, a secondary and their supports.",
+        ),
         subcategories: B(&[
-            (B("separate_supports"), B("Primary ≠ secondary, and their supports differ.")),
-            (B("shared_support"), B("Primary ≠ secondary, with the same support.")),
-            (B("primary_supports_secondary"), B("Primary ≠ secondary, and the primary supports the secondary.")),
-            (B("secondary_supports_primary"), B("Primary ≠ secondary, and the secondary supports the primary.")),
+            (
+                B("separate_supports"),
+                B("Primary ≠ secondary, and their supports differ."),
+            ),
+            (
+                B("shared_support"),
+                B("Primary ≠ secondary, with the same support."),
+            ),
+            (
+                B("primary_supports_secondary"),
+                B("Primary ≠ secondary, and the primary supports the secondary."),
+            ),
+            (
+                B("secondary_supports_primary"),
+                B("Primary ≠ secondary, and the secondary supports the primary."),
+            ),
             (B("same_object"), B("Primary = secondary.")),
         ]),
         line: 117,
@@ -263,25 +405,43 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 147 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 148 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 147,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 148,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 150 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 150,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Strike },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Strike,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 143,
@@ -297,25 +457,43 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 159 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 160 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 159,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 160,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 162 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 162,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Strike },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Strike,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 155,
@@ -331,25 +509,43 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 171 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 172 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 171,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 172,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 174 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 174,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Press,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 167,
@@ -365,28 +561,59 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 184 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 185 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 186 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 184,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 185,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 186,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 188 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 189 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 190 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 188,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 189,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 190,
+        }]),
         tool: Some(ToolId(0)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Cut,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 179,
@@ -402,27 +629,53 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 200 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 201 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 202 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 200,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 201,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 202,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 204 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 205 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 204,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 205,
+        }]),
         tool: Some(ToolId(1)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Pierce },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Pierce,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 195,
@@ -432,36 +685,89 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(5),
         ident: B("cut"),
         name: B("cut"),
-        doc: B("Cut the main with a held knife; it lies on the primary (a board). The secondary is where the\npieces go: the thesis checks its topology before cutting, so secc binds and checks it too."),
+        doc: B(
+            "Cut the main with a held knife; it lies on the primary (a board). The secondary is where the\npieces go: the thesis checks its topology before cutting, so secc binds and checks it too.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_primary"),
-        roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
+        roles: B(&[
+            ROLE_HAND,
+            ROLE_TOOL,
+            ROLE_MAIN,
+            ROLE_PRIMARY,
+            ROLE_SECONDARY,
+        ]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 216 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 217 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 218 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 216,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 217,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 218,
+                },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 220 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 220 },
+            Constraint {
+                relation: Relation::Same,
+                a: RoleRef::Role(ROLE_PRIMARY),
+                b: RoleRef::Support(ROLE_MAIN),
+                holds: true,
+                line: 220,
+            },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: false,
+                line: 220,
+            },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 221 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 222 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single]),
+                line: 221,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 222,
+            },
         ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 223 },
-        ]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 223,
+        }]),
         tool: Some(ToolId(0)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Cut,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 211,
@@ -477,25 +783,43 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 232 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 233 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 232,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 233,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 235 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 235,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Stroke,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 228,
@@ -511,28 +835,59 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 245 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 246 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 247 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 245,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 246,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 247,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 249 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 250 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 251 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 249,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single]),
+            line: 250,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 251,
+        }]),
         tool: Some(ToolId(2)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Cut },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Cut,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 240,
@@ -542,32 +897,55 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(8),
         ident: B("squash"),
         name: B("squash"),
-        doc: B("Press the main flat. The thesis's table prints single only, which contradicts its own Table 2\n(permitted for the apple beside the pedestal): secc follows Table 2."),
+        doc: B(
+            "Press the main flat. The thesis's table prints single only, which contradicts its own Table 2\n(permitted for the apple beside the pedestal): secc follows Table 2.",
+        ),
         category: B("with_main_support"),
         subcategory: B("hand_main_support"),
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 261 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 262 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 261,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 262,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 264 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 265 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 264,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 265,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Press,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 257,
@@ -577,33 +955,61 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(9),
         ident: B("draw"),
         name: B("draw"),
-        doc: B("Draw on the main with a held pencil. The thesis's table prints single only, which\ncontradicts its own Table 2: secc follows Table 2."),
+        doc: B(
+            "Draw on the main with a held pencil. The thesis's table prints single only, which\ncontradicts its own Table 2: secc follows Table 2.",
+        ),
         category: B("with_main_support"),
         subcategory: B("hand_main_support"),
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 276 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 277 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 278 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 276,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 277,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 278,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 280 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 281 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 280,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 281,
+        }]),
         tool: Some(ToolId(3)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Stroke,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 271,
@@ -619,27 +1025,53 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 290 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 291 },
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::N, Cell::N, Cell::N]), line: 292 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 290,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 291,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::N, Cell::N]),
+                    line: 292,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 294 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 295 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 294,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 295,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Push,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 286,
@@ -649,34 +1081,68 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(11),
         ident: B("stir"),
         name: B("stir"),
-        doc: B("Stir the main, a liquid, in its support, a container, with a held spoon. Undecidable from\ntouching relations alone: the scene must say what is liquid and what is a container."),
+        doc: B(
+            "Stir the main, a liquid, in its support, a container, with a held spoon. Undecidable from\ntouching relations alone: the scene must say what is liquid and what is a container.",
+        ),
         category: B("with_main_support"),
         subcategory: B("hand_main_support"),
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 306 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 307 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 308 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 306,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 307,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 308,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 310 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Neighbour]),
+            line: 310,
+        }]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 311 },
-            Need { property: PropertyId(1), role: RoleRef::Support(ROLE_MAIN), line: 311 },
+            Need {
+                property: PropertyId(0),
+                role: RoleRef::Role(ROLE_MAIN),
+                line: 311,
+            },
+            Need {
+                property: PropertyId(1),
+                role: RoleRef::Support(ROLE_MAIN),
+                line: 311,
+            },
         ]),
-        forbids: B(&[
-        ]),
+        forbids: B(&[]),
         tool: Some(ToolId(4)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stir },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Stir,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 301,
@@ -692,26 +1158,47 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 320 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 321 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 320,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 321,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 323 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 324 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 323,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 324,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Press },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Press,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 316,
@@ -721,32 +1208,55 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(13),
         ident: B("rub"),
         name: B("rub"),
-        doc: B("Rub the main's surface. The thesis's table prints single only, which contradicts its own\nTable 2: secc follows Table 2."),
+        doc: B(
+            "Rub the main's surface. The thesis's table prints single only, which contradicts its own\nTable 2: secc follows Table 2.",
+        ),
         category: B("with_main_support"),
         subcategory: B("hand_main_support"),
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 334 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 335 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 334,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 335,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 337 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 338 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 337,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 338,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Stroke },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Stroke,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 330,
@@ -756,35 +1266,71 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(14),
         ident: B("lever"),
         name: B("lever"),
-        doc: B("Lever the main up from the primary, its support, with a held tool. Needs to know the main\nkeeps its shape."),
+        doc: B(
+            "Lever the main up from the primary, its support, with a held tool. Needs to know the main\nkeeps its shape.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_primary"),
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T]), line: 349 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 350 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 351 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T]),
+                    line: 349,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 350,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]),
+                    line: 351,
+                },
             ]),
             keyframes: 4,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 353 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 354 },
-        ]),
-        needs: B(&[
-            Need { property: PropertyId(5), role: RoleRef::Role(ROLE_MAIN), line: 355 },
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 356 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 353,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 354,
+        }]),
+        needs: B(&[Need {
+            property: PropertyId(5),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 355,
+        }]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 356,
+        }]),
         tool: Some(ToolId(5)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lever },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lever,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 344,
@@ -800,26 +1346,49 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_TOOL, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_TOOL), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 366 },
-                SecRow { a: RoleRef::Role(ROLE_TOOL), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 367 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 368 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_TOOL),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 366,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_TOOL),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 367,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 368,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 370 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 370,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[]),
         tool: Some(ToolId(4)),
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Scoop },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Scoop,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 361,
@@ -829,37 +1398,73 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(16),
         ident: B("take_down"),
         name: B("take down"),
-        doc: B("Lift the main from the primary, which it rests on, and set it down on the primary's support."),
+        doc: B(
+            "Lift the main from the primary, which it rests on, and set it down on the primary's support.",
+        ),
         category: B("without_main_support"),
         subcategory: B("secondary_supports_primary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 379 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 380 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 381 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 379,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]),
+                    line: 380,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_PRIMARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 381,
+                },
             ]),
             keyframes: 4,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 383 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 384 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 385 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 383,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 384,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 385,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_PRIMARY), transform: Transform::PlaceBeside },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_PRIMARY),
+                transform: Transform::PlaceBeside,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 375,
@@ -869,34 +1474,67 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(17),
         ident: B("push_down"),
         name: B("push down"),
-        doc: B("Push the main off the primary, which it rests on, down onto the primary's support. The main\nleaves the primary, lands and parts from the hand as one change: off a low step it lands\nwhile the hand still touches it, off a tall one it falls away from the hand first, and a SEC\nwith four keyframes fits only one of the two (the thesis's SEC is not published)."),
+        doc: B(
+            "Push the main off the primary, which it rests on, down onto the primary's support. The main\nleaves the primary, lands and parts from the hand as one change: off a low step it lands\nwhile the hand still touches it, off a tall one it falls away from the hand first, and a SEC\nwith four keyframes fits only one of the two (the thesis's SEC is not published).",
+        ),
         category: B("without_main_support"),
         subcategory: B("secondary_supports_primary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 405 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 406 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T]), line: 407 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 405,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N]),
+                    line: 406,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_PRIMARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::T]),
+                    line: 407,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 409 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 410 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 411 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 409,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 410,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 411,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Push,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 401,
@@ -906,37 +1544,73 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(18),
         ident: B("rip_off"),
         name: B("rip off"),
-        doc: B("Rip the main off the primary it rests on (tape off a box) and set it down on the secondary.\nThe thesis's SEC ends with the main touching nothing, so the robot would drop it in mid-air;\nits category (`separate_supports`) has a secondary, so secc binds one and places the main on\nit, as uncover by pick&place does."),
+        doc: B(
+            "Rip the main off the primary it rests on (tape off a box) and set it down on the secondary.\nThe thesis's SEC ends with the main touching nothing, so the robot would drop it in mid-air;\nits category (`separate_supports`) has a secondary, so secc binds one and places the main on\nit, as uncover by pick&place does.",
+        ),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 423 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 424 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 425 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 423,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 424,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 425,
+                },
             ]),
             keyframes: 5,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 427 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 428 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 429 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 427,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single]),
+            line: 428,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 429,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 419,
@@ -946,37 +1620,71 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(19),
         ident: B("break_off"),
         name: B("break off"),
-        doc: B("Break the main off the primary it is part of and set it down on the secondary (as rip off:\nthe thesis's SEC would drop it). Needs to know the main is breakable."),
+        doc: B(
+            "Break the main off the primary it is part of and set it down on the secondary (as rip off:\nthe thesis's SEC would drop it). Needs to know the main is breakable.",
+        ),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 447 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 448 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 449 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 447,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 448,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 449,
+                },
             ]),
             keyframes: 5,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 451 },
-        ]),
-        needs: B(&[
-            Need { property: PropertyId(2), role: RoleRef::Role(ROLE_MAIN), line: 452 },
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 453 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single]),
+            line: 451,
+        }]),
+        needs: B(&[Need {
+            property: PropertyId(2),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 452,
+        }]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 453,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 443,
@@ -986,38 +1694,77 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(20),
         ident: B("uncover_pick_place"),
         name: B("uncover by pick&place"),
-        doc: B("Lift the main, a cover, off the primary it covers and put it on the secondary. Needs to know\nthe main is a cover."),
+        doc: B(
+            "Lift the main, a cover, off the primary it covers and put it on the secondary. Needs to know\nthe main is a cover.",
+        ),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 471 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 472 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 473 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 471,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 472,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 473,
+                },
             ]),
             keyframes: 5,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 475 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 476 },
-        ]),
-        needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 477 },
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 478 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 475,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single]),
+            line: 476,
+        }]),
+        needs: B(&[Need {
+            property: PropertyId(3),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 477,
+        }]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 478,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 467,
@@ -1027,35 +1774,71 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(21),
         ident: B("uncover_push"),
         name: B("uncover by pushing"),
-        doc: B("Push the main, a cover, off the primary it covers, down onto the primary's support. Needs to\nknow the main is a cover."),
+        doc: B(
+            "Push the main, a cover, off the primary it covers, down onto the primary's support. Needs to\nknow the main is a cover.",
+        ),
         category: B("without_main_support"),
         subcategory: B("secondary_supports_primary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 496 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 497 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 498 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 496,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]),
+                    line: 497,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_PRIMARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 498,
+                },
             ]),
             keyframes: 4,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 500 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 501 },
-        ]),
-        needs: B(&[
-            Need { property: PropertyId(3), role: RoleRef::Role(ROLE_MAIN), line: 502 },
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 503 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 500,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single]),
+            line: 501,
+        }]),
+        needs: B(&[Need {
+            property: PropertyId(3),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 502,
+        }]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 503,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Push },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Push,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 492,
@@ -1071,33 +1854,81 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 512 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 513 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 514 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 512,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 513,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 514,
+                },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), holds: true, line: 516 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 516 },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_PRIMARY),
+                holds: true,
+                line: 516,
+            },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: false,
+                line: 516,
+            },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 517 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 518 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 517,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 518,
+            },
         ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 519 },
-        ]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 519,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 508,
@@ -1107,35 +1938,77 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(23),
         ident: B("push_on_top"),
         name: B("push on top"),
-        doc: B("Push the main along its support up onto the secondary, which rests on the same support."),
+        doc: B(
+            "Push the main along its support up onto the secondary, which rests on the same support.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_secondary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 536 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 537 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 536,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 537,
+                },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 539 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 539 },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: false,
+                line: 539,
+            },
+            Constraint {
+                relation: Relation::SameSupport,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: true,
+                line: 539,
+            },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 540 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 541 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 540,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 541,
+            },
         ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 542 },
-        ]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 542,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PushTo,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 532,
@@ -1145,40 +2018,93 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(24),
         ident: B("put_over"),
         name: B("put over"),
-        doc: B("Lift the main, a hollow object, off its support and put it over the secondary. Needs to know\nthe main is hollow."),
+        doc: B(
+            "Lift the main, a hollow object, off its support and put it over the secondary. Needs to know\nthe main is hollow.",
+        ),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 552 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 553 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 554 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 552,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 553,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 554,
+                },
             ]),
             keyframes: 5,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 556 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 556 },
+            Constraint {
+                relation: Relation::Same,
+                a: RoleRef::Role(ROLE_PRIMARY),
+                b: RoleRef::Support(ROLE_MAIN),
+                holds: true,
+                line: 556,
+            },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: false,
+                line: 556,
+            },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 557 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 558 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 557,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single]),
+                line: 558,
+            },
         ]),
-        needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 559 },
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 560 },
-        ]),
+        needs: B(&[Need {
+            property: PropertyId(4),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 559,
+        }]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 560,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOver },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOver,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 548,
@@ -1188,36 +2114,81 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(25),
         ident: B("push_over"),
         name: B("push over"),
-        doc: B("Push the main, a hollow object, over the secondary. Needs to know the main is hollow."),
+        doc: B(
+            "Push the main, a hollow object, over the secondary. Needs to know the main is hollow.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_secondary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 577 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 578 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 577,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 578,
+                },
             ]),
             keyframes: 4,
         },
         require: B(&[
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 580 },
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 580 },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: false,
+                line: 580,
+            },
+            Constraint {
+                relation: Relation::SameSupport,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: true,
+                line: 580,
+            },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 581 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single]), line: 582 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 581,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single]),
+                line: 582,
+            },
         ]),
-        needs: B(&[
-            Need { property: PropertyId(4), role: RoleRef::Role(ROLE_MAIN), line: 583 },
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 584 },
-        ]),
+        needs: B(&[Need {
+            property: PropertyId(4),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 583,
+        }]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 584,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PushTo,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 573,
@@ -1233,27 +2204,45 @@ pub static ACTIONS: &[Action] = &[
         roles: B(&[ROLE_HAND, ROLE_MAIN]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 593 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 594 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 593,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 594,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 596 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 597 },
-        ]),
+        require: B(&[]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 596,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 597,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 589,
@@ -1263,36 +2252,83 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(27),
         ident: B("push_apart"),
         name: B("push apart"),
-        doc: B("Push the main away from the primary, a neighbour beside it, towards the secondary."),
+        doc: B(
+            "Push the main away from the primary, a neighbour beside it, towards the secondary.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_primary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 606 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N]), line: 607 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 608 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 606,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N]),
+                    line: 607,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 608,
+                },
             ]),
             keyframes: 3,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 610 },
-            Constraint { relation: Relation::Touching, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: false, line: 610 },
+            Constraint {
+                relation: Relation::Same,
+                a: RoleRef::Role(ROLE_PRIMARY),
+                b: RoleRef::Support(ROLE_MAIN),
+                holds: false,
+                line: 610,
+            },
+            Constraint {
+                relation: Relation::Touching,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Role(ROLE_SECONDARY),
+                holds: false,
+                line: 610,
+            },
         ]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Neighbour]), line: 611 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 612 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Neighbour]),
+                line: 611,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+                line: 612,
+            },
         ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 613 },
-        ]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 613,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_PRIMARY), transform: Transform::PushAway },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_PRIMARY),
+                transform: Transform::PushAway,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 602,
@@ -1302,35 +2338,74 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(28),
         ident: B("push_together"),
         name: B("push together"),
-        doc: B("Push the main along its support until it touches the secondary, which rests on the same\nsupport."),
+        doc: B(
+            "Push the main along its support until it touches the secondary, which rests on the same\nsupport.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_secondary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::N]), line: 623 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::T, Cell::T]), line: 624 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T]), line: 625 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::N]),
+                    line: 623,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::T, Cell::T]),
+                    line: 624,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T]),
+                    line: 625,
+                },
             ]),
             keyframes: 3,
         },
-        require: B(&[
-            Constraint { relation: Relation::SameSupport, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), holds: true, line: 627 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::SameSupport,
+            a: RoleRef::Role(ROLE_MAIN),
+            b: RoleRef::Role(ROLE_SECONDARY),
+            holds: true,
+            line: 627,
+        }]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single]), line: 628 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 629 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single]),
+                line: 628,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+                line: 629,
+            },
         ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 630 },
-        ]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 630,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PushTo,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 619,
@@ -1340,39 +2415,86 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(29),
         ident: B("pick_and_place"),
         name: B("pick and place"),
-        doc: B("Pick the main up from the primary it rests on and place it on the secondary (the SEC the\nrobot recorded, Fig. 3)."),
+        doc: B(
+            "Pick the main up from the primary it rests on and place it on the secondary (the SEC the\nrobot recorded, Fig. 3).",
+        ),
         category: B("without_main_support"),
         subcategory: B("separate_supports"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 644 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 645 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 646 },
-                SecRow { a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 647 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 644,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 645,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 646,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_PRIMARY),
+                    b: RoleRef::Support(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]),
+                    line: 647,
+                },
             ]),
             keyframes: 5,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 649 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: true,
+            line: 649,
+        }]),
         topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 650 },
-            TopologyRule { role: RoleRef::Role(ROLE_SECONDARY), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 651 },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_MAIN),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 650,
+            },
+            TopologyRule {
+                role: RoleRef::Role(ROLE_SECONDARY),
+                permitted: B(&[Topology::Single, Topology::Neighbour]),
+                line: 651,
+            },
         ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 652 },
-        ]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 652,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 640,
@@ -1382,35 +2504,73 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(30),
         ident: B("push_from_a_to_b"),
         name: B("push from a to b"),
-        doc: B("Push the main along its support from the primary (a neighbour it touches) to the secondary\n(the recorded SEC). The thesis permits only `single` for the main, yet this SEC starts with\nthe main touching the primary, a neighbour beside it, so no scene could pass: secc permits\n`single` and `neighbour`."),
+        doc: B(
+            "Push the main along its support from the primary (a neighbour it touches) to the secondary\n(the recorded SEC). The thesis permits only `single` for the main, yet this SEC starts with\nthe main touching the primary, a neighbour beside it, so no scene could pass: secc permits\n`single` and `neighbour`.",
+        ),
         category: B("with_main_support"),
         subcategory: B("with_primary_and_secondary"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_SECONDARY]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]), line: 672 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 673 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 674 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_MAIN), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]), line: 675 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::N]),
+                    line: 672,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]),
+                    line: 673,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 674,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Support(ROLE_MAIN),
+                    cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::T]),
+                    line: 675,
+                },
             ]),
             keyframes: 5,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: false, line: 677 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 678 },
-        ]),
-        needs: B(&[
-        ]),
-        forbids: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_MAIN), line: 679 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_PRIMARY),
+            b: RoleRef::Support(ROLE_MAIN),
+            holds: false,
+            line: 677,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 678,
+        }]),
+        needs: B(&[]),
+        forbids: B(&[Need {
+            property: PropertyId(0),
+            role: RoleRef::Role(ROLE_MAIN),
+            line: 679,
+        }]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PushTo },
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PushTo,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 668,
@@ -1420,44 +2580,161 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(31),
         ident: B("pour"),
         name: B("pour"),
-        doc: B("Pick up the main, which holds the load, pour the load into the container and put the main\ndown on the secondary (the recorded SEC). Touching relations cannot tell a jug holding milk\nfrom a pedestal holding a jar: the main must be known to be a container, the load to pour\nand the container to be one (not an apple, not the table)."),
+        doc: B(
+            "Pick up the main, which holds the load, pour the load into the container and put the main\ndown on the secondary (the recorded SEC). Touching relations cannot tell a jug holding milk\nfrom a pedestal holding a jar: the main must be known to be a container, the load to pour\nand the container to be one (not an apple, not the table).",
+        ),
         category: B("load_and_container"),
         subcategory: B("unloading"),
-        roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_PRIMARY, ROLE_LOAD, ROLE_CONTAINER, ROLE_SECONDARY]),
+        roles: B(&[
+            ROLE_HAND,
+            ROLE_MAIN,
+            ROLE_PRIMARY,
+            ROLE_LOAD,
+            ROLE_CONTAINER,
+            ROLE_SECONDARY,
+        ]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::T, Cell::T, Cell::T, Cell::N]), line: 691 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_PRIMARY), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N, Cell::N, Cell::N, Cell::N]), line: 692 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::T, Cell::T, Cell::N, Cell::N, Cell::N]), line: 693 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::T, Cell::T, Cell::T, Cell::T]), line: 694 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_SECONDARY), cells: B(&[Cell::N, Cell::N, Cell::N, Cell::N, Cell::N, Cell::T, Cell::T]), line: 695 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[
+                        Cell::N,
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                        Cell::N,
+                    ]),
+                    line: 691,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_PRIMARY),
+                    cells: B(&[
+                        Cell::T,
+                        Cell::T,
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                    ]),
+                    line: 692,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_LOAD),
+                    cells: B(&[
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                    ]),
+                    line: 693,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_LOAD),
+                    b: RoleRef::Role(ROLE_CONTAINER),
+                    cells: B(&[
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                        Cell::T,
+                    ]),
+                    line: 694,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_SECONDARY),
+                    cells: B(&[
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                        Cell::N,
+                        Cell::T,
+                        Cell::T,
+                    ]),
+                    line: 695,
+                },
             ]),
             keyframes: 7,
         },
         require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_PRIMARY), b: RoleRef::Support(ROLE_MAIN), holds: true, line: 697 },
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 697 },
+            Constraint {
+                relation: Relation::Same,
+                a: RoleRef::Role(ROLE_PRIMARY),
+                b: RoleRef::Support(ROLE_MAIN),
+                holds: true,
+                line: 697,
+            },
+            Constraint {
+                relation: Relation::Same,
+                a: RoleRef::Role(ROLE_MAIN),
+                b: RoleRef::Support(ROLE_LOAD),
+                holds: true,
+                line: 697,
+            },
         ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 699 },
-        ]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 699,
+        }]),
         needs: B(&[
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_MAIN), line: 700 },
-            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 700 },
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 700 },
+            Need {
+                property: PropertyId(1),
+                role: RoleRef::Role(ROLE_MAIN),
+                line: 700,
+            },
+            Need {
+                property: PropertyId(6),
+                role: RoleRef::Role(ROLE_LOAD),
+                line: 700,
+            },
+            Need {
+                property: PropertyId(1),
+                role: RoleRef::Role(ROLE_CONTAINER),
+                line: 700,
+            },
         ]),
-        forbids: B(&[
-        ]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_CONTAINER), transform: Transform::Tilt },
-            Primitive::Move { object: RoleRef::Role(ROLE_CONTAINER), transform: Transform::Untilt },
-            Primitive::Move { object: RoleRef::Role(ROLE_SECONDARY), transform: Transform::PlaceOnTop },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_CONTAINER),
+                transform: Transform::Tilt,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_CONTAINER),
+                transform: Transform::Untilt,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_SECONDARY),
+                transform: Transform::PlaceOnTop,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 687,
@@ -1467,39 +2744,84 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(32),
         ident: B("drop"),
         name: B("drop"),
-        doc: B("Hold the main over the container and let the load drop from it. The load must be known to\npour and the container to be one: any object nearby could be bound to the role otherwise."),
+        doc: B(
+            "Hold the main over the container and let the load drop from it. The load must be known to\npour and the container to be one: any object nearby could be bound to the role otherwise.",
+        ),
         category: B("load_and_container"),
         subcategory: B("unloading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 720 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 721 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 722 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 720,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_LOAD),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]),
+                    line: 721,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_LOAD),
+                    b: RoleRef::Role(ROLE_CONTAINER),
+                    cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 722,
+                },
             ]),
             keyframes: 4,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 724 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]), line: 726 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_MAIN),
+            b: RoleRef::Support(ROLE_LOAD),
+            holds: true,
+            line: 724,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour, Topology::Tower]),
+            line: 726,
+        }]),
         needs: B(&[
-            Need { property: PropertyId(6), role: RoleRef::Role(ROLE_LOAD), line: 727 },
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 727 },
+            Need {
+                property: PropertyId(6),
+                role: RoleRef::Role(ROLE_LOAD),
+                line: 727,
+            },
+            Need {
+                property: PropertyId(1),
+                role: RoleRef::Role(ROLE_CONTAINER),
+                line: 727,
+            },
         ]),
-        forbids: B(&[
-        ]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_CONTAINER), transform: Transform::Tilt },
-            Primitive::Move { object: RoleRef::Role(ROLE_CONTAINER), transform: Transform::Untilt },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_CONTAINER),
+                transform: Transform::Tilt,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_CONTAINER),
+                transform: Transform::Untilt,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 716,
@@ -1509,39 +2831,84 @@ pub static ACTIONS: &[Action] = &[
         id: ActionId(33),
         ident: B("pipetting"),
         name: B("pipetting"),
-        doc: B("Take up the load, a liquid, from the container into the main (a pipette). Needs to know the\nload is a liquid and the container a container (a board holding a spoon is neither)."),
+        doc: B(
+            "Take up the load, a liquid, from the container into the main (a pipette). Needs to know the\nload is a liquid and the container a container (a board holding a spoon is neither).",
+        ),
         category: B("load_and_container"),
         subcategory: B("loading"),
         roles: B(&[ROLE_HAND, ROLE_MAIN, ROLE_LOAD, ROLE_CONTAINER]),
         sec: Sec {
             rows: B(&[
-                SecRow { a: RoleRef::Role(ROLE_HAND), b: RoleRef::Role(ROLE_MAIN), cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]), line: 746 },
-                SecRow { a: RoleRef::Role(ROLE_MAIN), b: RoleRef::Role(ROLE_LOAD), cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]), line: 747 },
-                SecRow { a: RoleRef::Role(ROLE_LOAD), b: RoleRef::Role(ROLE_CONTAINER), cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]), line: 748 },
+                SecRow {
+                    a: RoleRef::Role(ROLE_HAND),
+                    b: RoleRef::Role(ROLE_MAIN),
+                    cells: B(&[Cell::N, Cell::T, Cell::T, Cell::N]),
+                    line: 746,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_MAIN),
+                    b: RoleRef::Role(ROLE_LOAD),
+                    cells: B(&[Cell::N, Cell::N, Cell::T, Cell::T]),
+                    line: 747,
+                },
+                SecRow {
+                    a: RoleRef::Role(ROLE_LOAD),
+                    b: RoleRef::Role(ROLE_CONTAINER),
+                    cells: B(&[Cell::T, Cell::T, Cell::N, Cell::N]),
+                    line: 748,
+                },
             ]),
             keyframes: 4,
         },
-        require: B(&[
-            Constraint { relation: Relation::Same, a: RoleRef::Role(ROLE_CONTAINER), b: RoleRef::Support(ROLE_LOAD), holds: true, line: 750 },
-        ]),
-        topologies: B(&[
-            TopologyRule { role: RoleRef::Role(ROLE_MAIN), permitted: B(&[Topology::Single, Topology::Neighbour]), line: 751 },
-        ]),
+        require: B(&[Constraint {
+            relation: Relation::Same,
+            a: RoleRef::Role(ROLE_CONTAINER),
+            b: RoleRef::Support(ROLE_LOAD),
+            holds: true,
+            line: 750,
+        }]),
+        topologies: B(&[TopologyRule {
+            role: RoleRef::Role(ROLE_MAIN),
+            permitted: B(&[Topology::Single, Topology::Neighbour]),
+            line: 751,
+        }]),
         needs: B(&[
-            Need { property: PropertyId(0), role: RoleRef::Role(ROLE_LOAD), line: 752 },
-            Need { property: PropertyId(1), role: RoleRef::Role(ROLE_CONTAINER), line: 752 },
+            Need {
+                property: PropertyId(0),
+                role: RoleRef::Role(ROLE_LOAD),
+                line: 752,
+            },
+            Need {
+                property: PropertyId(1),
+                role: RoleRef::Role(ROLE_CONTAINER),
+                line: 752,
+            },
         ]),
-        forbids: B(&[
-        ]),
+        forbids: B(&[]),
         tool: None,
         primitives: B(&[
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Approach },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Approach,
+            },
             Primitive::Grasp(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Lift },
-            Primitive::Move { object: RoleRef::Role(ROLE_CONTAINER), transform: Transform::Pierce },
-            Primitive::Move { object: RoleRef::Role(ROLE_CONTAINER), transform: Transform::Lift },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Lift,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_CONTAINER),
+                transform: Transform::Pierce,
+            },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_CONTAINER),
+                transform: Transform::Lift,
+            },
             Primitive::Release(RoleRef::Role(ROLE_MAIN)),
-            Primitive::Move { object: RoleRef::Role(ROLE_MAIN), transform: Transform::Retreat },
+            Primitive::Move {
+                object: RoleRef::Role(ROLE_MAIN),
+                transform: Transform::Retreat,
+            },
             Primitive::Home,
         ]),
         line: 742,
@@ -1550,61 +2917,210 @@ pub static ACTIONS: &[Action] = &[
 
 /// Identifiers and display names, sorted, for binary search.
 pub static BY_NAME: &[NameEntry] = &[
-    NameEntry { name: B("bore"), action: ActionId(4) },
-    NameEntry { name: B("break off"), action: ActionId(19) },
-    NameEntry { name: B("break_off"), action: ActionId(19) },
-    NameEntry { name: B("chop"), action: ActionId(3) },
-    NameEntry { name: B("cut"), action: ActionId(5) },
-    NameEntry { name: B("draw"), action: ActionId(9) },
-    NameEntry { name: B("drop"), action: ActionId(32) },
-    NameEntry { name: B("flick"), action: ActionId(1) },
-    NameEntry { name: B("grasp"), action: ActionId(26) },
-    NameEntry { name: B("knead"), action: ActionId(12) },
-    NameEntry { name: B("lever"), action: ActionId(14) },
-    NameEntry { name: B("pick and place"), action: ActionId(29) },
-    NameEntry { name: B("pick_and_place"), action: ActionId(29) },
-    NameEntry { name: B("pipetting"), action: ActionId(33) },
-    NameEntry { name: B("poke"), action: ActionId(2) },
-    NameEntry { name: B("pour"), action: ActionId(31) },
-    NameEntry { name: B("punch"), action: ActionId(0) },
-    NameEntry { name: B("push"), action: ActionId(10) },
-    NameEntry { name: B("push apart"), action: ActionId(27) },
-    NameEntry { name: B("push down"), action: ActionId(17) },
-    NameEntry { name: B("push from a to b"), action: ActionId(30) },
-    NameEntry { name: B("push on top"), action: ActionId(23) },
-    NameEntry { name: B("push over"), action: ActionId(25) },
-    NameEntry { name: B("push together"), action: ActionId(28) },
-    NameEntry { name: B("push_apart"), action: ActionId(27) },
-    NameEntry { name: B("push_down"), action: ActionId(17) },
-    NameEntry { name: B("push_from_a_to_b"), action: ActionId(30) },
-    NameEntry { name: B("push_on_top"), action: ActionId(23) },
-    NameEntry { name: B("push_over"), action: ActionId(25) },
-    NameEntry { name: B("push_together"), action: ActionId(28) },
-    NameEntry { name: B("put on top"), action: ActionId(22) },
-    NameEntry { name: B("put over"), action: ActionId(24) },
-    NameEntry { name: B("put_on_top"), action: ActionId(22) },
-    NameEntry { name: B("put_over"), action: ActionId(24) },
-    NameEntry { name: B("rip off"), action: ActionId(18) },
-    NameEntry { name: B("rip_off"), action: ActionId(18) },
-    NameEntry { name: B("rub"), action: ActionId(13) },
-    NameEntry { name: B("scissor-cut"), action: ActionId(7) },
-    NameEntry { name: B("scissor_cut"), action: ActionId(7) },
-    NameEntry { name: B("scoop"), action: ActionId(15) },
-    NameEntry { name: B("scratch"), action: ActionId(6) },
-    NameEntry { name: B("squash"), action: ActionId(8) },
-    NameEntry { name: B("stir"), action: ActionId(11) },
-    NameEntry { name: B("take down"), action: ActionId(16) },
-    NameEntry { name: B("take_down"), action: ActionId(16) },
-    NameEntry { name: B("uncover by pick&place"), action: ActionId(20) },
-    NameEntry { name: B("uncover by pushing"), action: ActionId(21) },
-    NameEntry { name: B("uncover_pick_place"), action: ActionId(20) },
-    NameEntry { name: B("uncover_push"), action: ActionId(21) },
+    NameEntry {
+        name: B("bore"),
+        action: ActionId(4),
+    },
+    NameEntry {
+        name: B("break off"),
+        action: ActionId(19),
+    },
+    NameEntry {
+        name: B("break_off"),
+        action: ActionId(19),
+    },
+    NameEntry {
+        name: B("chop"),
+        action: ActionId(3),
+    },
+    NameEntry {
+        name: B("cut"),
+        action: ActionId(5),
+    },
+    NameEntry {
+        name: B("draw"),
+        action: ActionId(9),
+    },
+    NameEntry {
+        name: B("drop"),
+        action: ActionId(32),
+    },
+    NameEntry {
+        name: B("flick"),
+        action: ActionId(1),
+    },
+    NameEntry {
+        name: B("grasp"),
+        action: ActionId(26),
+    },
+    NameEntry {
+        name: B("knead"),
+        action: ActionId(12),
+    },
+    NameEntry {
+        name: B("lever"),
+        action: ActionId(14),
+    },
+    NameEntry {
+        name: B("pick and place"),
+        action: ActionId(29),
+    },
+    NameEntry {
+        name: B("pick_and_place"),
+        action: ActionId(29),
+    },
+    NameEntry {
+        name: B("pipetting"),
+        action: ActionId(33),
+    },
+    NameEntry {
+        name: B("poke"),
+        action: ActionId(2),
+    },
+    NameEntry {
+        name: B("pour"),
+        action: ActionId(31),
+    },
+    NameEntry {
+        name: B("punch"),
+        action: ActionId(0),
+    },
+    NameEntry {
+        name: B("push"),
+        action: ActionId(10),
+    },
+    NameEntry {
+        name: B("push apart"),
+        action: ActionId(27),
+    },
+    NameEntry {
+        name: B("push down"),
+        action: ActionId(17),
+    },
+    NameEntry {
+        name: B("push from a to b"),
+        action: ActionId(30),
+    },
+    NameEntry {
+        name: B("push on top"),
+        action: ActionId(23),
+    },
+    NameEntry {
+        name: B("push over"),
+        action: ActionId(25),
+    },
+    NameEntry {
+        name: B("push together"),
+        action: ActionId(28),
+    },
+    NameEntry {
+        name: B("push_apart"),
+        action: ActionId(27),
+    },
+    NameEntry {
+        name: B("push_down"),
+        action: ActionId(17),
+    },
+    NameEntry {
+        name: B("push_from_a_to_b"),
+        action: ActionId(30),
+    },
+    NameEntry {
+        name: B("push_on_top"),
+        action: ActionId(23),
+    },
+    NameEntry {
+        name: B("push_over"),
+        action: ActionId(25),
+    },
+    NameEntry {
+        name: B("push_together"),
+        action: ActionId(28),
+    },
+    NameEntry {
+        name: B("put on top"),
+        action: ActionId(22),
+    },
+    NameEntry {
+        name: B("put over"),
+        action: ActionId(24),
+    },
+    NameEntry {
+        name: B("put_on_top"),
+        action: ActionId(22),
+    },
+    NameEntry {
+        name: B("put_over"),
+        action: ActionId(24),
+    },
+    NameEntry {
+        name: B("rip off"),
+        action: ActionId(18),
+    },
+    NameEntry {
+        name: B("rip_off"),
+        action: ActionId(18),
+    },
+    NameEntry {
+        name: B("rub"),
+        action: ActionId(13),
+    },
+    NameEntry {
+        name: B("scissor-cut"),
+        action: ActionId(7),
+    },
+    NameEntry {
+        name: B("scissor_cut"),
+        action: ActionId(7),
+    },
+    NameEntry {
+        name: B("scoop"),
+        action: ActionId(15),
+    },
+    NameEntry {
+        name: B("scratch"),
+        action: ActionId(6),
+    },
+    NameEntry {
+        name: B("squash"),
+        action: ActionId(8),
+    },
+    NameEntry {
+        name: B("stir"),
+        action: ActionId(11),
+    },
+    NameEntry {
+        name: B("take down"),
+        action: ActionId(16),
+    },
+    NameEntry {
+        name: B("take_down"),
+        action: ActionId(16),
+    },
+    NameEntry {
+        name: B("uncover by pick&place"),
+        action: ActionId(20),
+    },
+    NameEntry {
+        name: B("uncover by pushing"),
+        action: ActionId(21),
+    },
+    NameEntry {
+        name: B("uncover_pick_place"),
+        action: ActionId(20),
+    },
+    NameEntry {
+        name: B("uncover_push"),
+        action: ActionId(21),
+    },
 ];
 
 /// The whole ontology.
 pub static ONTOLOGY: Ontology = Ontology {
     source: B("ontology.sec"),
-    doc: B("The default ontology of secc: the manipulation actions of Reich, Aein and Wörgötter (VISAPP 2018),\nTable 2 in the paper's order, then the further actions of its Table 1.\n\nEach action has three layers: its SEC (first column = precondition), the topologies its roles\nmay be in (Fig. 4), and its movement primitives. Where the paper's sources contradict each other\nthe choice is written next to the action."),
+    doc: B(
+        "The default ontology of secc: the manipulation actions of Reich, Aein and Wörgötter (VISAPP 2018),\nTable 2 in the paper's order, then the further actions of its Table 1.\n\nEach action has three layers: its SEC (first column = precondition), the topologies its roles\nmay be in (Fig. 4), and its movement primitives. Where the paper's sources contradict each other\nthe choice is written next to the action.",
+    ),
     roles: B(ROLES),
     properties: B(PROPERTIES),
     tools: B(TOOLS),
