@@ -2,7 +2,7 @@
 //!
 //! [`histogram`] is exact: it streams every one of the N×M distances twice (once for the range,
 //! once to bin), in parallel blocks of A, without storing them, so memory stays O(N + M). It never
-//! samples. [`histogram_naive`] materialises all distances first; it exists to check the streamed
+//! samples. `histogram_naive` (feature `testkit`) materialises all distances first; it exists to check the streamed
 //! version and to measure what streaming saves.
 
 use nalgebra::Point3;
@@ -361,6 +361,7 @@ pub fn histogram_below(
 
 /// The same histogram as [`histogram`], computed by materialising all N×M distances first
 /// (O(N×M) memory). For tests and benchmarks only.
+#[cfg(feature = "testkit")]
 pub fn histogram_naive(
     a_points: &[Point3<f64>],
     b_points: &[Point3<f64>],

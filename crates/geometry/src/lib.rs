@@ -19,16 +19,14 @@
 mod directions;
 mod error;
 mod grid;
-pub mod histogram;
+mod histogram;
 mod json;
 pub mod kmeans;
 pub mod normals;
 mod reasoner;
-// Seeded random numbers: the k-means seeding uses them; tests and benchmarks draw from them too.
-#[cfg(feature = "testkit")]
+// Seeded random numbers: k-means seeding, RANSAC and cloud sampling in the runtime draw from
+// them, so every run is the same.
 pub mod rng;
-#[cfg(not(feature = "testkit"))]
-mod rng;
 pub mod svg;
 /// Synthetic point sets for tests and benchmarks (feature `testkit`): not API.
 #[cfg(any(test, feature = "testkit"))]
@@ -38,7 +36,10 @@ mod voxel;
 pub use directions::{Cones, fibonacci_lattice};
 pub use error::GeometryError;
 pub use grid::PointGrid;
-pub use histogram::{Histogram, histogram, histogram_below, histogram_naive};
+/// The all-pairs histogram the exact one is tested and benchmarked against (feature `testkit`).
+#[cfg(feature = "testkit")]
+pub use histogram::histogram_naive;
+pub use histogram::{Histogram, histogram};
 pub use json::round4;
 pub use reasoner::{
     Cluster, NeighbourReasoning, NormalStats, ReasonerConfig, Reasoning, Surface, reason,

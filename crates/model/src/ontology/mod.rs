@@ -3,6 +3,4 @@
 mod emit;
 mod model;
 
-pub use emit::rust_header;
-
 pub use model::*;

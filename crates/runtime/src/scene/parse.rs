@@ -481,7 +481,7 @@ impl<'t> Ctx<'t> {
             // Sorted, so the suggestion does not depend on hash order.
             let mut known: Vec<&str> = ids.keys().copied().collect();
             known.sort_unstable();
-            let help = match closest(id, known.into_iter()) {
+            let help = match closest(id, known) {
                 Some(near) => format!("did you mean `{near}`?"),
                 None => format!("declare `{id}` in `objects`, or fix the spelling"),
             };

@@ -407,6 +407,7 @@ fn grid(
 }
 
 /// Adds seeded isotropic Gaussian noise of standard deviation `sigma` (metres) to every point.
+#[cfg(feature = "testkit")]
 pub fn add_noise(cloud: &mut LabelledCloud, sigma: f64, seed: u64) {
     let mut rng = SplitMix64::new(seed);
     for p in &mut cloud.points {
