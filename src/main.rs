@@ -7,7 +7,11 @@ use clap::Parser as _;
 
 fn main() -> std::process::ExitCode {
     write_past_file_size_limit_fails();
-    cli::run(cli::Cli::parse()).into()
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    match cli::Cli::try_parse_from(&args) {
+        Ok(cli) => cli::run(cli).into(),
+        Err(e) => cli::usage(&e, args.get(1..).unwrap_or_default()).into(),
+    }
 }
 
 /// Makes a write past `ulimit -f` an error (EFBIG) instead of death by SIGXFSZ, so

@@ -1928,3 +1928,212 @@ fn completions_and_man_pages_come_from_the_same_definitions_as_help() {
     assert_eq!(code(&typo), 2);
     assert!(String::from_utf8_lossy(&typo.stderr).contains("did you mean `afford`?"));
 }
+
+/// The one JSON error line of a run (`--error-format json`): every line of standard error that
+/// is an error is one JSON object, and there is exactly one here.
+fn json_error(o: &Output) -> serde_json::Value {
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let errors: Vec<serde_json::Value> = stderr
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .collect();
+    assert_eq!(errors.len(), 1, "{stderr}");
+    let e = errors.into_iter().next().expect("one error");
+    for field in [
+        "code", "severity", "message", "help", "docs", "file", "line", "column", "path",
+    ] {
+        assert!(e.get(field).is_some(), "no `{field}` in {e}");
+    }
+    assert_eq!(e["severity"], "error", "{e}");
+    e
+}
+
+#[test]
+fn error_format_json_gives_each_error_as_one_json_line() {
+    // An unknown main: the engine's error, its help naming the object meant.
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene1.json",
+        "--main",
+        "appel",
+        "--error-format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(o.stdout.is_empty());
+    let e = json_error(&o);
+    assert!(
+        e["code"]
+            .as_str()
+            .is_some_and(|c| c.ends_with("unknown_object")),
+        "{e}"
+    );
+    assert!(
+        e["message"].as_str().is_some_and(|m| m.contains("`appel`")),
+        "{e}"
+    );
+    assert_eq!(e["help"], "did you mean `apple`?", "{e}");
+
+    // A missing scene file: the place is the file.
+    let o = secc(&["graph", "does/not/exist.json", "--error-format", "json"]);
+    assert_eq!(code(&o), 2);
+    let e = json_error(&o);
+    assert_eq!(e["file"], "does/not/exist.json", "{e}");
+    assert!(e["code"].is_string(), "{e}");
+
+    // An unknown action: the CLI's own error, with its docs section.
+    let o = secc(&[
+        "--error-format=json",
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "pussh",
+    ]);
+    assert_eq!(code(&o), 2);
+    let e = json_error(&o);
+    assert_eq!(e["code"], "cli_unknown_action", "{e}");
+    assert_eq!(e["message"], "the ontology has no action `pussh`", "{e}");
+    assert_eq!(e["help"], "did you mean `push`?", "{e}");
+    assert_eq!(e["docs"], "docs/errors.md#cli_unknown_action", "{e}");
+    assert!(e["file"].is_null() && e["line"].is_null(), "{e}");
+
+    // A denied action is a problem of the input: exit 1, and still one JSON error.
+    let o = secc(&[
+        "plan",
+        "examples/scenes/scene2_shapes.json",
+        "--main",
+        "apple",
+        "--action",
+        "cut",
+        "--primary",
+        "green_plate",
+        "--error-format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 1);
+    let e = json_error(&o);
+    assert_eq!(e["code"], "cli_not_permitted", "{e}");
+    assert!(
+        e["message"]
+            .as_str()
+            .is_some_and(|m| m.starts_with("cut: denied at layer 2")),
+        "{e}"
+    );
+}
+
+#[test]
+fn usage_errors_are_json_with_error_format_json_wherever_it_is() {
+    for args in [
+        &["check", "--frob", "ontology.sec", "--error-format", "json"][..],
+        &["--error-format", "json", "check", "--frob", "ontology.sec"][..],
+        &["check", "--error-format=json", "--frob", "ontology.sec"][..],
+    ] {
+        let o = secc(args);
+        assert_eq!(code(&o), 2, "{args:?}");
+        let e = json_error(&o);
+        assert_eq!(e["code"], "cli_usage", "{e}");
+        assert_eq!(e["message"], "unexpected argument '--frob' found", "{e}");
+        assert!(
+            e["help"]
+                .as_str()
+                .is_some_and(|h| h.contains("Usage: secc check")),
+            "{e}"
+        );
+        assert_eq!(e["docs"], "docs/errors.md#cli_usage", "{e}");
+    }
+    let o = secc(&["--error-format", "json", "frobnicate"]);
+    assert_eq!(code(&o), 2);
+    let e = json_error(&o);
+    assert_eq!(e["code"], "cli_usage", "{e}");
+    assert!(
+        e["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("frobnicate")),
+        "{e}"
+    );
+    // For people: the code and its docs, then clap's message.
+    let o = secc(&["check", "--frob", "ontology.sec"]);
+    assert_eq!(code(&o), 2);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("cli_usage (docs/errors.md#cli_usage)"),
+        "{err}"
+    );
+    assert!(err.contains("unexpected argument '--frob' found"), "{err}");
+    // `--help` is no error.
+    let o = secc(&["check", "--help", "--error-format", "json"]);
+    assert_eq!(code(&o), 0);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("--error-format"));
+}
+
+#[test]
+fn a_commands_format_json_makes_its_errors_json() {
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene1.json",
+        "--main",
+        "appel",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert_eq!(json_error(&o)["help"], "did you mean `apple`?");
+    let o = secc(&[
+        "reason",
+        "examples/scenes/scene1_shapes.json",
+        "--main",
+        "appel",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 2);
+    let e = json_error(&o);
+    assert_eq!(e["code"], "cli_unknown_object", "{e}");
+    assert_eq!(e["file"], "examples/scenes/scene1_shapes.json", "{e}");
+    // A front-end diagnostic has its line and column; the ontology's failure follows it.
+    let dir = temp_dir("error-format");
+    let bad = dir.join("bad.sec");
+    std::fs::write(&bad, "role main {\n    hand main : starts X\n}\n").expect("write");
+    let o = secc(&[
+        "afford",
+        "examples/scenes/scene1.json",
+        "--main",
+        "apple",
+        "--ontology",
+        bad.to_str().expect("utf-8"),
+        "--error-format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 2);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<serde_json::Value> = stderr
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("every line is JSON"))
+        .collect();
+    assert!(lines.len() >= 2, "{stderr}");
+    assert!(
+        lines[0]["line"].is_u64() && lines[0]["column"].is_u64(),
+        "{stderr}"
+    );
+    let last = lines.last().expect("lines");
+    assert_eq!(last["code"], "cli_ontology_fails_check", "{stderr}");
+    assert_eq!(last["file"], bad.to_str().expect("utf-8"), "{stderr}");
+    // `secc check --error-format json`: its diagnostics on standard error, a line each.
+    let o = secc(&[
+        "check",
+        "tests/data/fail/bad_cell.sec",
+        "--error-format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 1);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr
+            .lines()
+            .all(|l| serde_json::from_str::<serde_json::Value>(l).is_ok()),
+        "{stderr}"
+    );
+    assert!(stderr.contains("\"code\":\"bad_cell\""), "{stderr}");
+}

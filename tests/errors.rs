@@ -2,8 +2,8 @@
 //! arguments of one `secc` run (one per line, paths relative to that folder) that must fail
 //! with that code, beside the inputs it names (`<code>.json`, `<code>.pcd`, ...). Each run is
 //! checked twice: rendered for people (the code and its docs link, snapshot-tested) and with
-//! `--format json` (the same code, and the place as fields). `tests/tidy.rs` checks that every
-//! code has a fixture and a section in `docs/errors.md`.
+//! `--error-format json` (the same code, and the place as fields). `tests/tidy.rs` checks that
+//! every code has a fixture and a section in `docs/errors.md`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -65,7 +65,9 @@ fn every_fixture_fails_with_its_code_for_people() {
             _ => {}
         }
         if !stderr.contains(&format!("{code} (docs/errors.md#{code})")) {
-            wrong.push(format!("{fixture}: stderr does not name `{code}` with its docs:\n{stderr}"));
+            wrong.push(format!(
+                "{fixture}: stderr does not name `{code}` with its docs:\n{stderr}"
+            ));
         }
         insta::assert_snapshot!(format!("errors__{fixture}"), stderr);
     }
@@ -76,18 +78,40 @@ fn every_fixture_fails_with_its_code_for_people() {
 fn every_fixture_fails_with_its_code_in_json() {
     let mut wrong = Vec::new();
     for (fixture, args) in fixtures() {
+        // A global option: it may follow the command's own arguments.
         let mut args = args.clone();
-        args.extend(["--format".to_string(), "json".to_string()]);
+        args.extend(["--error-format".to_string(), "json".to_string()]);
         let o = run(&args);
         let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
         let code = code_of(&fixture);
         let error: Option<serde_json::Value> = stderr
             .lines()
             .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-            .find(|v| v.get("code").is_some());
+            .find(|v| v["code"] == code);
+        // The errors of reading an input have a place: its file at least.
+        let placed = ["scene_", "cloud_", "bag_", "cases_"]
+            .iter()
+            .any(|stage| code.starts_with(stage));
         match error {
-            Some(e) if e["code"] == code && e["severity"] == "error" && e["message"].is_string() => {}
-            _ => wrong.push(format!("{fixture}: no JSON error with code `{code}`:\n{stderr}")),
+            Some(e)
+                if e["code"] == code && e["severity"] == "error" && e["message"].is_string() =>
+            {
+                if e["docs"] != format!("docs/errors.md#{code}") {
+                    wrong.push(format!("{fixture}: `docs` is not its section:\n{stderr}"));
+                }
+                if placed && !e["file"].is_string() {
+                    wrong.push(format!("{fixture}: no `file` in the JSON error:\n{stderr}"));
+                }
+            }
+            _ => wrong.push(format!(
+                "{fixture}: no JSON error with code `{code}`:\n{stderr}"
+            )),
+        }
+        if o.status.code().is_none_or(|c| c == 0 || c == 101) {
+            wrong.push(format!(
+                "{fixture}: exit {:?} with --error-format json",
+                o.status.code()
+            ));
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n\n"));

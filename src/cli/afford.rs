@@ -62,10 +62,7 @@ pub fn run(args: &Args) -> Exit {
     };
     let engine = match Engine::new(&ontology) {
         Ok(e) => e,
-        Err(e) => {
-            input::report(&e);
-            return Exit::Usage;
-        }
+        Err(e) => return input::fail(&e),
     };
     let mut query = Query::main(args.main.clone().unwrap_or_default());
     if let Some(p) = &args.primary {
@@ -83,28 +80,19 @@ pub fn run(args: &Args) -> Exit {
     if args.all && args.format == Format::Json {
         let facts = match engine.facts(&scene) {
             Ok(f) => f,
-            Err(e) => {
-                input::report(&e);
-                return Exit::Usage;
-            }
+            Err(e) => return input::fail(&e),
         };
         return output::written(write_all_json(&engine, &scene, &facts, detail, up));
     }
     let reports: Box<dyn Iterator<Item = AffordReport<'_>>> = if args.all {
         match engine.afford_all_mains(&scene) {
             Ok(all) => Box::new(all),
-            Err(e) => {
-                input::report(&e);
-                return Exit::Usage;
-            }
+            Err(e) => return input::fail(&e),
         }
     } else {
         match engine.report(&scene, &query) {
             Ok(r) => Box::new(std::iter::once(r)),
-            Err(e) => {
-                input::report(&e);
-                return Exit::Usage;
-            }
+            Err(e) => return input::fail(&e),
         }
     };
     output::written(match args.format {

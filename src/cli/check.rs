@@ -1,6 +1,7 @@
 //! `secc check FILE...`: report every problem of each file.
 
 use super::Exit;
+use super::error::{fail_all, is_json};
 use super::output;
 use secc::check::Report;
 use secc::check::render;
@@ -51,9 +52,12 @@ pub fn run(args: &Args) -> Exit {
     let mut printed = Exit::Success;
     match args.format {
         Format::Human => {
-            render::human_each(&all, output::style(), output::print_err);
+            // Each diagnostic through the CLI's one renderer (`--error-format json`: a line each).
+            let _ = fail_all(&all);
             let (errors, warnings) = (all.error_count(), all.warning_count());
-            if errors + warnings == 0 {
+            if is_json() {
+                // Standard error holds only the JSON lines.
+            } else if errors + warnings == 0 {
                 errln!("checked {} file(s): no problems", args.files.len());
             } else {
                 errln!(

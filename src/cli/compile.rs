@@ -1,8 +1,8 @@
 //! `secc compile FILE --emit rust|json [-o OUT]`.
 
 use super::Exit;
+use super::error::{CliError, fail, fail_all};
 use super::output;
-use secc::check::render;
 use std::path::PathBuf;
 
 /// Arguments of `secc compile`.
@@ -34,19 +34,13 @@ pub enum Emit {
 /// Runs `secc compile`.
 pub fn run(args: &Args) -> Exit {
     if args.spans && args.emit != Emit::Json {
-        errln!("error: --spans applies to `--emit json`");
-        errln!("  help: drop --spans; the Rust tables always carry their source lines");
-        return Exit::Usage;
+        return fail(&CliError::SpansWithoutJson);
     }
     let compiled = match secc::compile_path(&args.file) {
         Ok(c) => c,
-        Err(report) => {
-            render::human_each(&report, output::style(), output::print_err);
-            let io = report.diagnostics.iter().any(|d| d.is_unreadable());
-            return if io { Exit::Usage } else { Exit::Failure };
-        }
+        Err(report) => return fail_all(&report),
     };
-    render::human_each(&compiled.warnings, output::style(), output::print_err);
+    fail_all(&compiled.warnings);
     let text = match args.emit {
         Emit::Rust => {
             let command = format!(

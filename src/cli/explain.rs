@@ -1,6 +1,7 @@
 //! `secc explain [CODE]`: the docs of a diagnostic code, from the `docs/errors.md` built in.
 
 use super::Exit;
+use super::error::{CliError, fail};
 use super::output;
 
 /// Arguments of `secc explain`.
@@ -18,13 +19,9 @@ pub fn run(args: &Args) -> Exit {
     };
     match secc::check::explain(code) {
         Some(text) => output::print(&format!("{text}\n")),
-        None => {
-            errln!("error: no diagnostic has the code `{code}`");
-            errln!(
-                "  help: {}",
-                super::input::did_you_mean(code, &codes, "codes")
-            );
-            Exit::Usage
-        }
+        None => fail(&CliError::UnknownCode {
+            code: code.clone(),
+            help: super::input::did_you_mean(code, &codes, "codes"),
+        }),
     }
 }

@@ -2,8 +2,9 @@
 //! (`docs/language.md`, "Formatting").
 
 use super::Exit;
+use super::error::{CliError, fail, fail_all, worse};
 use super::output;
-use secc::check::{Report, render};
+use secc::check::Report;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `secc fmt`.
@@ -42,17 +43,14 @@ pub fn run(args: &Args) -> Exit {
     }
     if args.check && changed > 0 {
         exit = worse(exit, Exit::Failure);
-        errln!("{changed} of {} file(s) not formatted", args.files.len());
-        errln!("  help: run `secc fmt` on them");
+        // Each file's error said how to fix it; this is the count.
+        if !super::error::is_json() {
+            errln!("{changed} of {} file(s) not formatted", args.files.len());
+        }
     } else if changed > 0 {
         errln!("formatted {changed} of {} file(s)", args.files.len());
     }
     exit
-}
-
-/// The more serious of two exits: a usage error over problems in the input over success.
-fn worse(a: Exit, b: Exit) -> Exit {
-    if (a as u8) >= (b as u8) { a } else { b }
 }
 
 /// Formats one file; `Ok(true)` when its layout is not (with `--check`) or was not the
@@ -77,8 +75,9 @@ fn standard_input(check: bool) -> Result<bool, Exit> {
     let name = "<stdin>";
     let text =
         secc::limits::read_text(Path::new("/dev/stdin"), secc::limits::ONTOLOGY).map_err(|e| {
-            errln!("error: cannot read standard input: {e}");
-            Exit::Usage
+            fail(&CliError::ReadStdin {
+                error: e.to_string(),
+            })
         })?;
     let formatted = secc::format_str(&text, name).map_err(report)?;
     if check {
@@ -96,17 +95,17 @@ fn standard_input(check: bool) -> Result<bool, Exit> {
 
 /// Prints a report's diagnostics; the exit it calls for.
 fn report(report: Report) -> Exit {
-    render::human_each(&report, output::style(), output::print_err);
-    if report.diagnostics.iter().any(|d| d.is_unreadable()) {
-        Exit::Usage
-    } else {
-        Exit::Failure
-    }
+    fail_all(&report)
 }
 
+/// Reports a file that is not formatted, with (for people) the first lines that would change.
 fn not_formatted(name: &str, original: &str, formatted: &str) {
-    errln!("error: {name} is not formatted");
-    output::print_err(&first_difference(name, original, formatted));
+    fail(&CliError::NotFormatted {
+        file: name.to_owned(),
+    });
+    if !super::error::is_json() {
+        output::print_err(&first_difference(name, original, formatted));
+    }
 }
 
 /// A short unified diff of the first lines that differ: a few unchanged lines before, then at

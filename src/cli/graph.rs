@@ -1,6 +1,7 @@
 //! `secc graph SCENE`: the touch graph as DOT, or the scene as a scene file (JSON) that can be
 //! saved, edited and read again.
 
+use super::error::{CliError, fail};
 use super::output;
 use super::{Exit, input};
 use std::path::PathBuf;
@@ -54,22 +55,13 @@ pub fn run(args: &Args) -> Exit {
 /// `--all-frames`: one compact scene JSON a line per frame of a bag's topic.
 fn all_frames(args: &Args, shapes: bool) -> Exit {
     use std::io::Write as _;
-    let refuse = |why: &str, help: &str| {
-        errln!("error: `--all-frames` {why}");
-        errln!("  help: {help}");
-        Exit::Usage
-    };
     if !input::is_bag(&args.scene) {
-        return refuse(
-            "reads every frame of a ROS 2 bag (`.mcap`)",
-            "drop `--all-frames` for a single cloud or scene file",
-        );
+        return fail(&CliError::AllFramesNotBag {
+            file: args.scene.display().to_string(),
+        });
     }
     if args.format != Format::Json {
-        return refuse(
-            "writes JSON Lines",
-            "add `--format json` (one scene a line)",
-        );
+        return fail(&CliError::AllFramesNotJson);
     }
     let result = input::each_frame_scene(&args.scene, &args.cloud, shapes, |scene| {
         let mut line = compact_json(&scene.to_scene_json());

@@ -2,14 +2,20 @@
 //! their errors rendered and mapped to exit codes in one place.
 
 use super::Exit;
+use super::error::{CliError, Failure, fail_all};
 use super::output;
 use secc::Ontology;
 use secc::scene::Scene;
 use std::path::Path;
 
-/// Prints any error with secc's one renderer (the runtime errors are diagnostics too).
-pub fn report(error: &dyn miette::Diagnostic) {
-    output::print_err(&secc_model::render::human(error, output::style()));
+/// Reports an error through the CLI's one renderer; the exit code it calls for.
+pub fn fail<E: Failure>(error: &E) -> Exit {
+    super::error::fail(error)
+}
+
+/// [`fail`] for an error of reading the input `file` (its place, when it gives none).
+pub fn fail_in<E: Failure>(error: &E, file: &(impl std::fmt::Display + ?Sized)) -> Exit {
+    super::error::fail_in(error, &file.to_string())
 }
 
 /// Reads a scene: a scene file, or a point cloud (`.pcd`, `.ply`; labelled, or raw with
@@ -39,10 +45,7 @@ pub fn level_scene(
 
 fn scene_file(path: &Path, cloud: &CloudArgs) -> Result<Scene, Exit> {
     cloud.refuse_for_scene_file(path)?;
-    Scene::from_path(path).map_err(|e| {
-        report(&e);
-        Exit::Usage
-    })
+    Scene::from_path(path).map_err(|e| fail_in(&e, &path.display()))
 }
 
 /// The scene of a cloud already read (see [`scene_with`] for `shapes`).
@@ -57,10 +60,8 @@ pub fn cloud_scene(path: &Path, loaded: &LoadedCloud, shapes: bool) -> Result<Sc
         shapes,
         ..secc::scene::CloudOptions::default()
     };
-    let scene = Scene::from_cloud(&loaded.cloud, &loaded.names, &options).map_err(|e| {
-        report(&e);
-        Exit::Usage
-    })?;
+    let scene = Scene::from_cloud(&loaded.cloud, &loaded.names, &options)
+        .map_err(|e| fail_in(&e, &path.display()))?;
     // With the wrong up nothing rests on anything, and every verdict says "rests on nothing".
     if scene.len() > 1 && scene.indices().all(|o| scene.support_of(o).is_none()) {
         errln!(
@@ -84,12 +85,6 @@ pub struct LoadedCloud {
     pub up: nalgebra::Unit<nalgebra::Vector3<f64>>,
 }
 
-/// Reports a diagnostic: exit 2.
-fn fail(e: &dyn miette::Diagnostic) -> Exit {
-    report(e);
-    Exit::Usage
-}
-
 /// Whether a path names a ROS 2 bag (rosbag2's MCAP storage, by its extension).
 pub fn is_bag(path: &Path) -> bool {
     extension(path).as_deref() == Some("mcap")
@@ -110,19 +105,19 @@ fn read_cloud(
 ) -> Result<secc::cloud::LabelledCloud, Exit> {
     if !is_bag(path) {
         args.refuse_bag_options(path, "a point-cloud file")?;
-        return secc::cloud::read_path_with(path, read).map_err(|e| fail(&e));
+        return secc::cloud::read_path_with(path, read).map_err(|e| fail_in(&e, &path.display()));
     }
     let bag = open_bag(path, args)?;
     let frame = bag
         .read(args.topic.as_deref(), args.frame()?, read)
-        .map_err(|e| fail(&e))?;
+        .map_err(|e| fail_in(&e, &path.display()))?;
     say_frame(&frame, bag.topics());
     Ok(frame.cloud)
 }
 
 /// Reads a bag; with `--list-topics`, lists its topics and ends the command (exit 0).
 pub fn open_bag(path: &Path, args: &CloudArgs) -> Result<secc::cloud::bag::Bag, Exit> {
-    let bag = secc::cloud::bag::Bag::open(path).map_err(|e| fail(&e))?;
+    let bag = secc::cloud::bag::Bag::open(path).map_err(|e| fail_in(&e, &path.display()))?;
     if !args.list_topics {
         return Ok(bag);
     }
@@ -189,21 +184,21 @@ pub fn each_frame_scene(
     let read = args.read_options();
     let total = bag
         .cloud_topic(args.topic.as_deref())
-        .map_err(|e| fail(&e))?
+        .map_err(|e| fail_in(&e, &path.display()))?
         .times
         .len();
     let progress = std::io::stderr().is_terminal();
     let file = path.display().to_string();
     for (done, frame) in bag
         .frames(args.topic.as_deref(), &read)
-        .map_err(|e| fail(&e))?
+        .map_err(|e| fail_in(&e, &file))?
         .enumerate()
     {
         if progress {
             // Clear the bar: the frame's notes take its line, and it is redrawn below them.
             output::print_err("\r\x1b[2K");
         }
-        let frame = frame.map_err(|e| fail(&e))?;
+        let frame = frame.map_err(|e| fail_in(&e, &file))?;
         let loaded = prepare_cloud(frame.cloud, args, &file)?;
         each(cloud_scene(path, &loaded, shapes)?)?;
         if progress {
@@ -240,10 +235,13 @@ fn prepare_cloud(
     let file = file.to_owned();
     say_read_warnings(&cloud, &file);
     if cloud.points.is_empty() {
-        return Err(fail(&secc::segment::SegmentError::NoPoints {
-            file: file.clone(),
-            points: 0,
-        }));
+        return Err(fail_in(
+            &secc::segment::SegmentError::NoPoints {
+                file: file.clone(),
+                points: 0,
+            },
+            &file,
+        ));
     }
     let given_up = args.given_up()?;
     if args.segment {
@@ -270,10 +268,12 @@ fn prepare_cloud(
         });
     }
     let names = match &args.labels {
-        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| fail(&e))?,
+        Some(p) => secc::cloud::LabelNames::from_path(p).map_err(|e| fail_in(&e, &p.display()))?,
         None => secc::cloud::LabelNames::default(),
     };
-    names.check_segments(&cloud, &file).map_err(|e| fail(&e))?;
+    names
+        .check_segments(&cloud, &file)
+        .map_err(|e| fail_in(&e, &file))?;
     let up = match given_up {
         Some(up) => {
             errln!("note: up is {} (given by `--up`)", text_direction(&up));
@@ -320,11 +320,8 @@ fn segment_read(
     if cloud.labelled {
         errln!("note: `{file}`: its labels are ignored: it is segmented anew");
     }
-    let segmentation =
-        secc::segment::segment(cloud, &args.segmentation.options(), file).map_err(|e| {
-            report(&e);
-            Exit::Usage
-        })?;
+    let segmentation = secc::segment::segment(cloud, &args.segmentation.options(), file)
+        .map_err(|e| fail_in(&e, file))?;
     errln!("note: `{file}`: {}", segmentation_summary(&segmentation));
     for warning in &segmentation.warnings {
         errln!("warning: `{file}`: {warning}");
@@ -485,13 +482,12 @@ pub fn ontology(path: Option<&Path>) -> Result<std::borrow::Cow<'static, Ontolog
     match secc::compile_path(path) {
         Ok(compiled) => Ok(std::borrow::Cow::Owned(compiled.ontology)),
         Err(diagnostics) => {
-            secc::check::render::human_each(&diagnostics, output::style(), output::print_err);
-            errln!(
-                "error: the ontology `{}` does not pass `secc check` ({} error(s))",
-                path.display(),
-                diagnostics.error_count()
-            );
-            Err(Exit::Usage)
+            // Each diagnostic, then why the command stops: the ontology it was given is unusable.
+            let _ = fail_all(&diagnostics);
+            Err(fail(&CliError::OntologyFailsCheck {
+                file: path.display().to_string(),
+                errors: diagnostics.error_count(),
+            }))
         }
     }
 }
@@ -618,11 +614,7 @@ impl CloudArgs {
     fn frame(&self) -> Result<secc::cloud::bag::Frame, Exit> {
         use secc::cloud::bag::Frame;
         match (self.frame, self.at) {
-            (_, Some(at)) if !(at.is_finite() && at >= 0.0) => {
-                errln!("error: `--at {at}` is no time in a bag");
-                errln!("  help: give `--at` seconds from the bag's first message, 0 or more");
-                Err(Exit::Usage)
-            }
+            (_, Some(at)) if !(at.is_finite() && at >= 0.0) => Err(fail(&CliError::BadTime { at })),
             (_, Some(at)) => Ok(Frame::At(at)),
             (frame, None) => Ok(Frame::Index(frame.unwrap_or(0))),
         }
@@ -641,16 +633,13 @@ impl CloudArgs {
     }
 
     /// Bag options on another input are a mistake (`what` it is: "a scene file").
-    pub fn refuse_bag_options(&self, path: &Path, what: &str) -> Result<(), Exit> {
+    pub fn refuse_bag_options(&self, path: &Path, what: &'static str) -> Result<(), Exit> {
         match self.bag_option() {
-            Some(flag) => {
-                errln!(
-                    "error: {flag} applies to ROS 2 bags (`.mcap`), but `{}` is {what}",
-                    path.display()
-                );
-                errln!("  help: drop {flag}, or give a `.mcap` bag");
-                Err(Exit::Usage)
-            }
+            Some(flag) => Err(fail(&CliError::BagOption {
+                flag,
+                file: path.display().to_string(),
+                what,
+            })),
             None => Ok(()),
         }
     }
@@ -660,17 +649,13 @@ impl CloudArgs {
         let Some(text) = &self.up else {
             return Ok(None);
         };
-        let bad = |e: &dyn miette::Diagnostic| {
-            report(e);
-            Exit::Usage
-        };
-        let v = secc::scene::CloudOptions::parse_up(text).map_err(|e| bad(&e))?;
+        let v = secc::scene::CloudOptions::parse_up(text).map_err(|e| fail(&e))?;
         match nalgebra::Unit::try_new(v, 1e-12) {
             // `-y` is (-0, -1, -0): without the signed zeros it prints as (0, -1, 0).
             Some(up) if up.iter().all(|c| c.is_finite()) => Ok(Some(
                 nalgebra::Unit::new_unchecked(up.map(|c| if c == 0.0 { 0.0 } else { c })),
             )),
-            _ => Err(bad(&secc::scene::SceneError::BadCloudOption {
+            _ => Err(fail(&secc::scene::SceneError::BadCloudOption {
                 option: "up",
                 value: text.clone(),
                 expected: "a direction [x, y, z] of length > 0",
@@ -681,11 +666,7 @@ impl CloudArgs {
     /// Segmentation tolerances only mean something with `--segment`.
     fn check_segment_options(&self) -> Result<(), Exit> {
         match self.segmentation.given() {
-            Some(flag) if !self.segment => {
-                errln!("error: `{flag}` is a segmentation tolerance: it needs `--segment`");
-                errln!("  help: add `--segment` to segment the cloud, or drop `{flag}`");
-                Err(Exit::Usage)
-            }
+            Some(flag) if !self.segment => Err(fail(&CliError::NeedsSegment { flag })),
             _ => Ok(()),
         }
     }
@@ -704,16 +685,10 @@ impl CloudArgs {
             ),
         ];
         match given.iter().find(|(g, _)| *g) {
-            Some((_, flag)) => {
-                errln!(
-                    "error: {flag} applies to point clouds, but `{}` is a scene file",
-                    path.display()
-                );
-                errln!(
-                    "  help: drop {flag}; a scene file says which way is up with its `up` field"
-                );
-                Err(Exit::Usage)
-            }
+            Some((_, flag)) => Err(fail(&CliError::CloudOption {
+                flag,
+                file: path.display().to_string(),
+            })),
             None => Ok(()),
         }
     }
@@ -745,14 +720,9 @@ pub fn object_points(
     }
     let scene = scene(path, args)?;
     if !scene.has_geometry() {
-        errln!(
-            "error: `{}` gives no shapes, so there are no points to reason about",
-            path.display()
-        );
-        errln!(
-            "  help: give every object a `shape` and a `pose` (docs/scenes.md), or a labelled `.pcd`/`.ply` cloud"
-        );
-        return Err(Exit::Usage);
+        return Err(fail(&CliError::NoShapes {
+            file: path.display().to_string(),
+        }));
     }
     // 5 mm between samples: finer than the reasoner's 7.5 mm voxels; a fixed seed keeps it
     // deterministic.
@@ -760,10 +730,7 @@ pub fn object_points(
         Some((main, margin)) => scene.sample_cloud_near(main, margin, 0.005, 1),
         None => scene.sample_cloud(0.005, 1),
     };
-    let cloud = sampled.map_err(|e| {
-        report(&e);
-        Exit::Usage
-    })?;
+    let cloud = sampled.map_err(|e| fail(&e))?;
     let mut segments = cloud.segments();
     let points = scene
         .indices()

@@ -1,6 +1,7 @@
 //! `secc man`: the manual page (roff), from the clap definitions, so it never disagrees with
 //! `--help`.
 
+use super::error::{CliError, fail};
 use super::{Cli, Exit, output};
 use clap::CommandFactory as _;
 
@@ -22,19 +23,18 @@ pub fn run(args: &Args) -> Exit {
                 .title(format!("secc-{name}")),
             None => {
                 let names: Vec<&str> = cli.get_subcommands().map(|c| c.get_name()).collect();
-                errln!("error: secc has no subcommand `{name}`");
-                errln!(
-                    "  help: {}",
-                    super::input::did_you_mean(name, &names, "subcommands")
-                );
-                return Exit::Usage;
+                return fail(&CliError::UnknownSubcommand {
+                    name: name.clone(),
+                    help: super::input::did_you_mean(name, &names, "subcommands"),
+                });
             }
         },
     };
     let mut page = Vec::new();
     if let Err(e) = man.render(&mut page) {
-        errln!("error: cannot render the manual page: {e}");
-        return Exit::Usage;
+        return fail(&CliError::ManPage {
+            error: e.to_string(),
+        });
     }
     output::print(&String::from_utf8_lossy(&page))
 }

@@ -7,6 +7,7 @@ pub mod afford;
 pub mod check;
 pub mod compile;
 pub mod completions;
+pub mod error;
 pub mod explain;
 pub mod fmt;
 pub mod graph;
@@ -46,6 +47,11 @@ pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
+    /// How errors are printed on standard error: `human`, or `json` (one object a line, with
+    /// `code`, `message`, `help`, `docs` and the place). A command's `--format json` makes them
+    /// JSON too.
+    #[arg(long, global = true, value_enum, default_value_t = error::ErrorFormat::Human)]
+    pub error_format: error::ErrorFormat,
 }
 
 /// The subcommands.
@@ -83,8 +89,28 @@ pub enum Command {
     Lsp(lsp::Args),
 }
 
+impl Command {
+    /// Whether the command's own output is JSON (`--format json`): its errors are JSON then too.
+    fn formats_json(&self) -> bool {
+        match self {
+            Command::Check(a) => a.format == check::Format::Json,
+            Command::Afford(a) => a.format == afford::Format::Json,
+            Command::Graph(a) => a.format == graph::Format::Json,
+            Command::Reason(a) => a.format == reason::Format::Json,
+            Command::Plan(a) => a.format == plan::Format::Json,
+            Command::Segment(a) => a.format == segment::Format::Json,
+            _ => false,
+        }
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Exit {
+    error::set_format(if cli.command.formats_json() {
+        error::ErrorFormat::Json
+    } else {
+        cli.error_format
+    });
     match cli.command {
         Command::Check(args) => check::run(&args),
         Command::Compile(args) => compile::run(&args),
@@ -100,5 +126,50 @@ pub fn run(cli: Cli) -> Exit {
         Command::Completions(args) => completions::run(&args),
         Command::Man(args) => man::run(&args),
         Command::Lsp(args) => lsp::run(&args),
+    }
+}
+
+/// A command line that does not parse: `--help` and `--version` print their text (exit 0);
+/// anything else is a `cli_usage` error (exit 2), in the format the raw arguments ask for.
+pub fn usage(error: &clap::Error, args: &[std::ffi::OsString]) -> Exit {
+    if !error.use_stderr() {
+        // `--help`, `--version`: clap's text on standard output (coloured on a terminal), not
+        // an error; a closed pipe loses it, as any output.
+        let _ = error.print();
+        return Exit::Success;
+    }
+    error::set_format(raw_error_format(args));
+    error::fail(&error::CliError::usage(error))
+}
+
+/// The error format of arguments clap could not parse: the last `--error-format json|human`
+/// (or `=`), or `--format json`, before any `--`.
+fn raw_error_format(args: &[std::ffi::OsString]) -> error::ErrorFormat {
+    let mut error_format = None;
+    let mut format_json = false;
+    let mut args = args.iter().map(|a| a.to_string_lossy());
+    while let Some(arg) = args.next() {
+        if arg == "--" {
+            break;
+        }
+        let (name, value) = match arg.split_once('=') {
+            Some((name, value)) => (name.to_owned(), Some(value.to_owned())),
+            None => (arg.to_string(), None),
+        };
+        if name != "--error-format" && name != "--format" {
+            continue;
+        }
+        let value = value.or_else(|| args.next().map(|v| v.into_owned()));
+        match (name.as_str(), value.as_deref()) {
+            ("--error-format", Some("json")) => error_format = Some(error::ErrorFormat::Json),
+            ("--error-format", Some("human")) => error_format = Some(error::ErrorFormat::Human),
+            ("--format", value) => format_json = value == Some("json"),
+            _ => {}
+        }
+    }
+    match error_format {
+        Some(error::ErrorFormat::Json) => error::ErrorFormat::Json,
+        _ if format_json => error::ErrorFormat::Json,
+        _ => error::ErrorFormat::Human,
     }
 }

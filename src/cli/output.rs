@@ -6,6 +6,7 @@
 //! error, exit 2. A failed write to standard error loses the message, never the exit code.
 
 use super::Exit;
+use super::error::{CliError, fail};
 use std::io::Write as _;
 
 /// How diagnostics are drawn on standard error: colour only on a terminal that did not set
@@ -43,11 +44,9 @@ pub fn written(result: std::io::Result<()>) -> Exit {
         Ok(()) => Exit::Success,
         // A reader that stops early (`| head`) is not an error of ours.
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Exit::Success,
-        Err(e) => {
-            errln!("error: cannot write to standard output: {e}");
-            errln!("  help: check the disk the output goes to, or write it with `-o FILE`");
-            Exit::Usage
-        }
+        Err(e) => fail(&CliError::WriteStdout {
+            error: e.to_string(),
+        }),
     }
 }
 
@@ -67,18 +66,15 @@ pub fn write_files(
         };
     for (path, _) in files {
         if let Some(input) = inputs.iter().find(|input| same_file(path, input)) {
-            errln!(
-                "error: `{}` is an input of this command (`{}`); it is not overwritten",
-                path.display(),
-                input.display()
-            );
-            errln!("  help: write the output to another file");
-            return Err(Exit::Usage);
+            return Err(fail(&CliError::OutputIsInput {
+                output: path.display().to_string(),
+                input: input.display().to_string(),
+            }));
         }
         if path.is_dir() {
-            errln!("error: cannot write `{}`: it is a folder", path.display());
-            errln!("  help: give a file name for the output");
-            return Err(Exit::Usage);
+            return Err(fail(&CliError::OutputIsFolder {
+                output: path.display().to_string(),
+            }));
         }
     }
     let mut written: Vec<(std::path::PathBuf, &std::path::Path)> = Vec::new();
@@ -92,17 +88,20 @@ pub fn write_files(
         if let Err(e) = std::fs::write(&temporary, bytes) {
             let _ = std::fs::remove_file(&temporary);
             discard(&written);
-            errln!("error: cannot write `{}`: {e}", path.display());
-            errln!("  help: check the folder exists and is writable, and that the disk has room");
-            return Err(Exit::Usage);
+            return Err(fail(&CliError::WriteFile {
+                output: path.display().to_string(),
+                error: e.to_string(),
+            }));
         }
         written.push((temporary, path));
     }
     for (i, (temporary, path)) in written.iter().enumerate() {
         if let Err(e) = std::fs::rename(temporary, path) {
             discard(&written[i..]);
-            errln!("error: cannot write `{}`: {e}", path.display());
-            return Err(Exit::Usage);
+            return Err(fail(&CliError::WriteFile {
+                output: path.display().to_string(),
+                error: e.to_string(),
+            }));
         }
     }
     Ok(())

@@ -1,11 +1,12 @@
 //! `secc plan SCENE --main ID --action ACTION`: a permitted action as a robot program, optionally
 //! verified by simulated execution.
 
+use super::error::{self, CliError};
 use super::output;
 use super::{Exit, input};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use secc::afford::{Engine, VerdictKind};
-use secc::plan::{CellFrame, Format as PlanFormat, KrlOptions, PlanError, PlanOptions};
+use secc::plan::{CellFrame, Format as PlanFormat, KrlOptions, PlanOptions};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `secc plan`.
@@ -101,9 +102,9 @@ fn parse_base(text: &str) -> Result<Isometry3<f64>, Exit> {
         .map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
         .collect();
     let fail = || {
-        errln!("error: `--base {text}` is not a transform");
-        errln!("  help: give `x,y,z` in metres, or `x,y,z,qw,qx,qy,qz` with a unit quaternion");
-        Exit::Usage
+        error::fail(&CliError::BadBase {
+            text: text.to_owned(),
+        })
     };
     let numbers: Option<Vec<f64>> = numbers.into_iter().collect();
     match numbers.as_deref() {
@@ -126,7 +127,7 @@ fn parse_base(text: &str) -> Result<Isometry3<f64>, Exit> {
 }
 
 /// A KRL frame option: `null`, `N`, or `x,y,z,a,b,c`.
-fn parse_frame(option: &str, text: &str) -> Result<CellFrame, Exit> {
+fn parse_frame(option: &'static str, text: &str) -> Result<CellFrame, Exit> {
     let t = text.trim();
     if t.eq_ignore_ascii_case("null") {
         return Ok(CellFrame::Null);
@@ -140,14 +141,10 @@ fn parse_frame(option: &str, text: &str) -> Result<CellFrame, Exit> {
         .collect();
     match numbers.as_deref() {
         Some(&[x, y, z, a, b, c]) => Ok(CellFrame::Explicit([x, y, z, a, b, c])),
-        _ => {
-            errln!("error: `--{option} {text}` is not a frame");
-            errln!(
-                "  help: give `null`, a frame number `N` (TOOL_DATA[N] / BASE_DATA[N]), or \
-                 `x,y,z,a,b,c` in mm and degrees"
-            );
-            Err(Exit::Usage)
-        }
+        _ => Err(error::fail(&CliError::BadFrame {
+            option,
+            text: text.to_owned(),
+        })),
     }
 }
 
@@ -179,16 +176,6 @@ fn krl_options(args: &Args) -> Result<KrlOptions, Exit> {
     })
 }
 
-/// The exit code of a planning error: 2 for invalid input (an option out of range, a scene
-/// without shapes), 1 for an action that cannot be planned here.
-fn plan_exit(e: &PlanError) -> Exit {
-    if e.is_invalid_input() {
-        Exit::Usage
-    } else {
-        Exit::Failure
-    }
-}
-
 /// The action named `name` (identifier or display name), or the error that says which there are.
 pub(super) fn find_action<'o>(
     ontology: &'o secc::ontology::Ontology,
@@ -196,9 +183,10 @@ pub(super) fn find_action<'o>(
 ) -> Result<&'o secc::ontology::Action, Exit> {
     ontology.action_named(name).ok_or_else(|| {
         let names: Vec<&str> = ontology.actions.iter().map(|a| a.ident.as_ref()).collect();
-        errln!("error: the ontology has no action `{name}`");
-        errln!("  help: {}", input::did_you_mean(name, &names, "actions"));
-        Exit::Usage
+        error::fail(&CliError::UnknownAction {
+            name: name.to_owned(),
+            help: input::did_you_mean(name, &names, "actions"),
+        })
     })
 }
 
@@ -250,44 +238,32 @@ pub fn run(args: &Args) -> Exit {
         Err(exit) => return exit,
     };
     if let Err(e) = krl.validate() {
-        input::report(&e);
-        return Exit::Usage;
+        return input::fail(&e);
     }
     let engine = match Engine::new(&ontology) {
         Ok(e) => e,
-        Err(e) => {
-            input::report(&e);
-            return Exit::Usage;
-        }
+        Err(e) => return input::fail(&e),
     };
     let query = args.objects.query();
     let verdict = match engine.afford_one(&scene, &query, action.id) {
         Ok(v) => v,
-        Err(e) => {
-            input::report(&e);
-            return Exit::Usage;
-        }
+        Err(e) => return input::fail(&e),
     };
     if verdict.kind() != VerdictKind::Permitted {
-        errln!("{}", verdict.reason());
-        return Exit::Failure;
+        return error::fail(&CliError::NotPermitted {
+            reason: verdict.reason(),
+        });
     }
     let options = plan_options(&args.scene, base, turn);
     let plan = match secc::plan::plan(&scene, &ontology, &verdict, &options) {
         Ok(p) => p,
-        Err(e) => {
-            input::report(&e);
-            return plan_exit(&e);
-        }
+        Err(e) => return input::fail(&e),
     };
     let verification = if args.verify {
         let replay = secc::plan::VerifyOptions::for_plan(&scene, &options);
         match secc::plan::verify_with(&scene, &ontology, verdict.action(), &plan, &replay) {
             Ok(v) => Some(v),
-            Err(e) => {
-                input::report(&e);
-                return plan_exit(&e);
-            }
+            Err(e) => return input::fail(&e),
         }
     } else {
         None
@@ -299,10 +275,7 @@ pub fn run(args: &Args) -> Exit {
     };
     let mut rendered = match plan.render(format, &krl) {
         Ok(r) => r,
-        Err(e) => {
-            input::report(&e);
-            return plan_exit(&e);
-        }
+        Err(e) => return input::fail(&e),
     };
     if format == PlanFormat::Json {
         for (_, text) in &mut rendered.files {

@@ -1,6 +1,7 @@
 //! `secc reason SCENE_OR_CLOUD --main ID`: the directions in which the main can be approached or
 //! moved, and what blocks the others (the paper's §2.3).
 
+use super::error::{CliError, fail};
 use super::output;
 use super::{Exit, input};
 use nalgebra::{Point3, Vector3};
@@ -60,33 +61,25 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
     let up = up.into_inner();
     let Some(main_index) = objects.iter().position(|(id, _)| *id == args.main) else {
         let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
-        errln!(
-            "error: `{}` has no object `{}`",
-            args.input.display(),
-            args.main
-        );
-        errln!(
-            "  help: {}",
-            input::did_you_mean(&args.main, &ids, "objects")
-        );
-        return Err(Exit::Usage);
+        return Err(fail(&CliError::UnknownObject {
+            file: args.input.display().to_string(),
+            id: args.main.clone(),
+            flag: "--main",
+            help: input::did_you_mean(&args.main, &ids, "objects"),
+        }));
     };
     for other in &args.others {
         if *other == args.main {
-            errln!(
-                "error: `{other}` is the main object; --other names the neighbours to reason about"
-            );
-            errln!("  help: drop `--other {other}`, or name another object");
-            return Err(Exit::Usage);
+            return Err(fail(&CliError::OtherIsMain { id: other.clone() }));
         }
         if !objects.iter().any(|(id, _)| id == other) {
             let ids: Vec<&str> = objects.iter().map(|(id, _)| id.as_str()).collect();
-            errln!(
-                "error: `{}` has no object `{other}` (given as --other)",
-                args.input.display()
-            );
-            errln!("  help: {}", input::did_you_mean(other, &ids, "objects"));
-            return Err(Exit::Usage);
+            return Err(fail(&CliError::UnknownObject {
+                file: args.input.display().to_string(),
+                id: other.clone(),
+                flag: "--other",
+                help: input::did_you_mean(other, &ids, "objects"),
+            }));
         }
     }
     let main = &objects[main_index].1;
@@ -103,10 +96,7 @@ fn reason_and_print(args: &Args) -> Result<(), Exit> {
         ..ReasonerConfig::default()
     };
     let point_sets: Vec<&[Point3<f64>]> = others.iter().map(|(_, p)| *p).collect();
-    let reasoning = reason(main, &point_sets, &config).map_err(|e| {
-        input::report(&e);
-        Exit::Usage
-    })?;
+    let reasoning = reason(main, &point_sets, &config).map_err(|e| fail(&e))?;
     if let Some(path) = &args.svg {
         let svg = render_svg(main, &others, &reasoning, &args.main, &up);
         output::write_files(&[(path, svg.as_bytes())], &[&args.input])?;

@@ -125,10 +125,7 @@ fn build(args: &Args) -> Result<(String, Exit), Exit> {
     Ok((html, exit))
 }
 
-fn fail(e: &dyn miette::Diagnostic) -> Exit {
-    input::report(e);
-    Exit::Usage
-}
+use input::fail;
 
 /// The scene (with hulls for a cloud when an action is to be planned), and every object's points
 /// for the reasoner: a cloud's segments, or points sampled from a scene file's shapes near the

@@ -2,6 +2,7 @@
 //! (the dominant plane is `table`, Euclidean clusters above it `object_1`, `object_2`, ...),
 //! written as a labelled PCD and a label-name file ready for hand-renaming.
 
+use super::error::{CliError, fail};
 use super::output;
 use super::{Exit, input};
 use secc::cloud::{PcdData, write_pcd};
@@ -45,31 +46,23 @@ pub fn run(args: &Args) -> Exit {
 
 fn segment(args: &Args) -> Result<(), Exit> {
     if !input::is_cloud(&args.cloud) {
-        errln!(
-            "error: `{}` is not a point cloud (`.pcd` or `.ply`)",
-            args.cloud.display()
-        );
-        errln!("  help: a scene file is segmented already: its objects are listed in it");
-        return Err(Exit::Usage);
+        return Err(fail(&CliError::NotACloud {
+            file: args.cloud.display().to_string(),
+        }));
     }
     if !has_extension(&args.output, "pcd") {
-        errln!(
-            "error: `{}`: the segmented cloud is written as PCD",
-            args.output.display()
-        );
-        errln!("  help: name the output `….pcd`");
-        return Err(Exit::Usage);
+        return Err(fail(&CliError::OutputNotPcd {
+            output: args.output.display().to_string(),
+        }));
     }
     let same = |a: &Path, b: &Path| {
         a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
     };
     if same(&args.output, &args.cloud) {
-        errln!(
-            "error: `{}` is the input: writing the segmented cloud there would destroy it",
-            args.output.display()
-        );
-        errln!("  help: write it to another file with `-o`");
-        return Err(Exit::Usage);
+        return Err(fail(&CliError::OutputIsInput {
+            output: args.output.display().to_string(),
+            input: args.cloud.display().to_string(),
+        }));
     }
     let labels_out = args.labels_out.clone().unwrap_or_else(|| {
         let stem = args

@@ -29,10 +29,7 @@ enum Ran {
 pub fn run(args: &Args) -> Exit {
     let file = match CaseFile::from_path(&args.cases) {
         Ok(file) => file,
-        Err(e) => {
-            input::report(&e);
-            return Exit::Usage;
-        }
+        Err(e) => return input::fail_in(&e, &args.cases.display()),
     };
     let ontology = match input::ontology(args.ontology.as_deref().or(file.ontology.as_deref())) {
         Ok(o) => o,
@@ -40,10 +37,7 @@ pub fn run(args: &Args) -> Exit {
     };
     let engine = match Engine::new(&ontology) {
         Ok(e) => e,
-        Err(e) => {
-            input::report(&e);
-            return Exit::Usage;
-        }
+        Err(e) => return input::fail(&e),
     };
     // Many cases share a scene: each is read once (`None`: it could not be, already reported).
     let mut scenes: BTreeMap<(PathBuf, Option<PathBuf>), Option<Scene>> = BTreeMap::new();

@@ -53,8 +53,9 @@ pub fn serve(input: &mut impl BufRead, output: &mut impl Write) -> Exit {
                 continue;
             }
             Err(Framing::Io(e)) => {
-                errln!("error: secc lsp cannot read standard input: {e}");
-                return Exit::Usage;
+                return super::error::fail(&super::error::CliError::ReadStdin {
+                    error: e.to_string(),
+                });
             }
         };
         if matches!(&message, Message::Notification(n) if n.method == "exit") {
@@ -62,8 +63,9 @@ pub fn serve(input: &mut impl BufRead, output: &mut impl Write) -> Exit {
         }
         for reply in server.handle(message) {
             if let Err(e) = reply.write(output) {
-                errln!("error: secc lsp cannot write standard output: {e}");
-                return Exit::Usage;
+                return super::error::fail(&super::error::CliError::WriteStdout {
+                    error: e.to_string(),
+                });
             }
         }
     }
