@@ -187,10 +187,15 @@ fn library_code_never_prints_or_reads_the_terminal() {
 }
 
 /// The runtime's codes as registered: `code(...)` in the `#[diagnostic]` attributes of every
-/// file of the runtime's crates, with the file.
+/// file of the runtime's crates and of the CLI (`src/cli/error.rs`), with the file.
 fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
     let mut codes = Vec::new();
-    for krate in ["crates/runtime", "crates/geometry", "crates/model"] {
+    for krate in [
+        "crates/runtime",
+        "crates/geometry",
+        "crates/model",
+        "src/cli",
+    ] {
         for path in rust_files(&root().join(krate)) {
             let text = std::fs::read_to_string(&path).unwrap_or_default();
             for rest in text.split("code(").skip(1) {
@@ -209,7 +214,20 @@ fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
 }
 
 /// Codes that cannot have a fixture, each with the reason.
-const NO_FIXTURE: &[(&str, &str)] = &[];
+const NO_FIXTURE: &[(&str, &str)] = &[
+    (
+        "cli_write_stdout",
+        "a fixture cannot redirect standard output to a full disk; tests/cli.rs writes to /dev/full",
+    ),
+    (
+        "cli_read_stdin",
+        "the fixtures run with an empty standard input, which reads fine",
+    ),
+    (
+        "cli_man_page",
+        "rendering the manual page from secc's own clap definitions does not fail",
+    ),
+];
 
 #[test]
 fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
