@@ -632,7 +632,10 @@ fn cloud_options_are_checked() {
     assert_eq!(code(&missing_labels), 2);
     let no_shapes = secc(&["reason", "examples/scenes/scene2.json", "--main", "apple"]);
     assert_eq!(code(&no_shapes), 2);
-    assert!(String::from_utf8_lossy(&no_shapes.stderr).contains("gives no shapes"));
+    assert!(
+        String::from_utf8_lossy(&no_shapes.stderr)
+            .contains("no shapes, so there are no points to reason about")
+    );
 }
 
 #[test]

@@ -359,7 +359,7 @@ fn check_passes_a_formatted_file_and_fails_an_unformatted_one() {
     assert_eq!(bad.status.code(), Some(1));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains(&format!("× {name} is not formatted")) && err.contains("cli_not_formatted"),
+        err.contains(&format!("× {name}: not formatted")) && err.contains("cli_not_formatted"),
         "{err}"
     );
     assert!(
@@ -412,7 +412,7 @@ fn fmt_reads_standard_input_and_writes_standard_output() {
     assert_eq!(String::from_utf8_lossy(&o.stdout), FORMATTED);
     let check = secc(&["fmt", "--check", "-"], Some(UNFORMATTED));
     assert_eq!(check.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&check.stderr).contains("× <stdin> is not formatted"));
+    assert!(String::from_utf8_lossy(&check.stderr).contains("× <stdin>: not formatted"));
     assert!(check.stdout.is_empty());
 }
 

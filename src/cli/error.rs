@@ -43,7 +43,7 @@ pub fn emit(error: &dyn miette::Diagnostic, at: Option<&Loc>) {
     if is_json() {
         output::print_err(&format!("{}\n", secc_model::render::json(error, at)));
     } else {
-        output::print_err(&secc_model::render::human(error, output::style()));
+        output::print_err(&secc_model::render::human_at(error, at, output::style()));
     }
 }
 
@@ -164,7 +164,7 @@ pub enum CliError {
         error: String,
     },
     /// `secc segment` was given something that is not a point cloud.
-    #[error("`{file}` is not a point cloud (`.pcd` or `.ply`)")]
+    #[error("not a point cloud (`.pcd` or `.ply`)")]
     #[diagnostic(
         code(cli_not_a_cloud),
         help("a scene file is segmented already: its objects are listed in it"),
@@ -199,7 +199,7 @@ pub enum CliError {
         help: String,
     },
     /// `--ontology FILE` (or a cases file's `ontology`) has errors; they are reported above.
-    #[error("the ontology `{file}` does not pass `secc check` ({errors} error(s))")]
+    #[error("the ontology does not pass `secc check` ({errors} error(s))")]
     #[diagnostic(
         code(cli_ontology_fails_check),
         help(
@@ -226,7 +226,7 @@ pub enum CliError {
     },
     /// A bag option (`--topic`, `--frame`, `--at`, `--list-topics`) on an input that is not a
     /// bag.
-    #[error("{flag} applies to ROS 2 bags (`.mcap`), but `{file}` is {what}")]
+    #[error("{flag} applies to ROS 2 bags (`.mcap`), but this is {what}")]
     #[diagnostic(
         code(cli_bag_option),
         help("drop {flag}, or give a `.mcap` bag"),
@@ -253,7 +253,7 @@ pub enum CliError {
     },
     /// A point-cloud option (`--labels`, `--label-field`, `--up`, `--segment`, a tolerance)
     /// with a scene file.
-    #[error("{flag} applies to point clouds, but `{file}` is a scene file")]
+    #[error("{flag} applies to point clouds, but this is a scene file")]
     #[diagnostic(
         code(cli_cloud_option),
         help("drop {flag}; a scene file says which way is up with its `up` field"),
@@ -266,7 +266,7 @@ pub enum CliError {
         file: String,
     },
     /// `secc reason` on a scene file whose objects have no shapes.
-    #[error("`{file}` gives no shapes, so there are no points to reason about")]
+    #[error("no shapes, so there are no points to reason about")]
     #[diagnostic(
         code(cli_no_shapes),
         help(
@@ -279,7 +279,7 @@ pub enum CliError {
         file: String,
     },
     /// `secc reason --main` or `--other` names an object the input does not have.
-    #[error("`{file}` has no object `{id}` (given as `{flag}`)")]
+    #[error("no object `{id}` (given as `{flag}`)")]
     #[diagnostic(
         code(cli_unknown_object),
         help("{help}"),
@@ -315,7 +315,7 @@ pub enum CliError {
     )]
     SpansWithoutJson,
     /// `secc graph --all-frames` on an input that is not a bag.
-    #[error("`--all-frames` reads every frame of a ROS 2 bag (`.mcap`), but `{file}` is none")]
+    #[error("`--all-frames` reads every frame of a ROS 2 bag (`.mcap`), but this is not one")]
     #[diagnostic(
         code(cli_all_frames_not_bag),
         help("drop `--all-frames` for a single cloud or scene file"),
@@ -409,7 +409,7 @@ pub enum CliError {
         error: String,
     },
     /// `secc fmt --check`: a file is not in the canonical layout. A problem of the input: exit 1.
-    #[error("{file} is not formatted")]
+    #[error("not formatted")]
     #[diagnostic(
         code(cli_not_formatted),
         help("run `secc fmt` on it to rewrite it in the canonical layout"),

@@ -6,6 +6,7 @@ use super::error::{CliError, fail};
 use super::output;
 use super::{Exit, input};
 use secc::cloud::{PcdData, write_pcd};
+use secc::geometry::round4;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `secc segment`.
@@ -114,11 +115,6 @@ fn has_extension(path: &Path, ext: &str) -> bool {
 /// Millimetres, rounded.
 fn mm(x: f64) -> f64 {
     (x * 1000.0).round()
-}
-
-fn round4(x: f64) -> f64 {
-    let r = (x * 1e4).round() / 1e4;
-    if r == 0.0 { 0.0 } else { r }
 }
 
 fn summary_text(s: &secc::segment::Segmentation) -> String {

@@ -1,9 +1,12 @@
 //! Where in an input a problem is, and the one error shape of the runtime: [`Located`], a cause
 //! (`kind`, one enum variant a cause with its code and help) at a place ([`Loc`]).
 //!
-//! The message text never repeats the place: miette draws it (the file, line and column above
-//! the source with the value underlined) and `--format json` gives it as fields. For one line
-//! of plain text (a log, a test) [`Located::one_line`] writes `file:line:column: message`.
+//! The message text never carries the place. Rendered, the place is shown exactly once: when it
+//! has text, miette draws it (the file, line and column above the source with the value
+//! underlined); when it has none (an unreadable file, binary data, a flag),
+//! [`render::human_at`](crate::render::human_at) writes it before the message. `--format json`
+//! gives it as fields. For one line of plain text (a log, a test) [`Located::one_line`] writes
+//! `file:line:column: message`.
 
 use std::fmt;
 use std::ops::Range;
@@ -163,8 +166,8 @@ impl<K: miette::Diagnostic + Send + Sync> miette::Diagnostic for Located<K> {
     }
 
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
-        // A place with text is drawn in it; one without has no source to draw, and the
-        // renderer shows `at` through `labels`' absence as the file in the header instead.
+        // A place with text is drawn in it; one without has no source to draw (the renderer
+        // writes the place before the message instead: `render::human_at`).
         self.span_and_text()
             .map(|_| self as &dyn miette::SourceCode)
     }

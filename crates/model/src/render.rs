@@ -41,6 +41,69 @@ pub fn human(diagnostic: &dyn miette::Diagnostic, style: Style) -> String {
     out
 }
 
+/// [`human`], for an error at `at`: when the error draws no source of its own (its place has no
+/// text: a file that could not be read, a byte of binary data, a command-line flag), the place
+/// is written before the message (`cloud.pcd (at point 12, field x): not a finite number`), so
+/// every rendered error says where it is, exactly once.
+#[cfg(feature = "render")]
+pub fn human_at(diagnostic: &dyn miette::Diagnostic, at: Option<&Loc>, style: Style) -> String {
+    match at {
+        Some(at) if diagnostic.labels().is_none() => human(&Placed { diagnostic, at }, style),
+        _ => human(diagnostic, style),
+    }
+}
+
+/// A diagnostic with its place written before its message.
+#[cfg(feature = "render")]
+struct Placed<'a> {
+    diagnostic: &'a dyn miette::Diagnostic,
+    at: &'a Loc,
+}
+
+#[cfg(feature = "render")]
+impl std::fmt::Debug for Placed<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.diagnostic, f)
+    }
+}
+
+#[cfg(feature = "render")]
+impl std::fmt::Display for Placed<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.at, self.diagnostic)
+    }
+}
+
+#[cfg(feature = "render")]
+impl std::error::Error for Placed<'_> {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.diagnostic.source()
+    }
+}
+
+#[cfg(feature = "render")]
+impl miette::Diagnostic for Placed<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+        self.diagnostic.code()
+    }
+
+    fn severity(&self) -> Option<miette::Severity> {
+        self.diagnostic.severity()
+    }
+
+    fn help<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+        self.diagnostic.help()
+    }
+
+    fn url<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+        self.diagnostic.url()
+    }
+
+    fn related<'b>(&'b self) -> Option<Box<dyn Iterator<Item = &'b dyn miette::Diagnostic> + 'b>> {
+        self.diagnostic.related()
+    }
+}
+
 /// One error as a JSON object for editors and CI: `code`, `severity`, `message`, `help`,
 /// `docs` (its section of `docs/errors.md`), and the place: `file`, `line`, `column` (1-based,
 /// `null` when the place has none) and `path` (into the input's structure, or `null`).

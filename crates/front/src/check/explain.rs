@@ -5,14 +5,19 @@
 const ERRORS_MD: &str = include_str!("../../../../docs/errors.md");
 
 /// The section of `docs/errors.md` that explains `code` (from its `## `code`` heading to the
-/// next heading), or `None` for a code that has none.
+/// next section, part heading (`# Runtime errors`) or marker comment), or `None` for a code
+/// that has none.
 pub fn explain(code: &str) -> Option<&'static str> {
     let heading = format!("## `{code}`\n");
     let start = ERRORS_MD.find(&heading)?;
     let body = &ERRORS_MD[start..];
-    let end = body[heading.len()..]
-        .find("\n## ")
-        .map_or(body.len(), |i| heading.len() + i + 1);
+    let mut end = heading.len();
+    for line in body[heading.len()..].split_inclusive('\n') {
+        if line.starts_with("## ") || line.starts_with("# ") || line.starts_with("<!--") {
+            break;
+        }
+        end += line.len();
+    }
     Some(body[..end].trim_end())
 }
 
@@ -33,10 +38,19 @@ mod tests {
         let text = explain("bad_cell").expect("bad_cell is documented");
         assert!(text.starts_with("## `bad_cell`\n"), "{text}");
         assert!(!text[3..].contains("\n## "), "{text}");
+        // The last section before a part heading stops before it.
+        let codes = codes();
+        for code in &codes {
+            let text = explain(code).expect("listed");
+            assert!(
+                !text.contains("\n# ") && !text.contains("<!--"),
+                "{code}: {text}"
+            );
+        }
         assert!(explain("no_such_code").is_none());
-        assert!(codes().contains(&"unused_role"));
+        assert!(codes.contains(&"unused_role"));
         // The last section ends at the end of the page.
-        let last = codes().last().copied().expect("codes");
+        let last = codes.last().copied().expect("codes");
         assert!(explain(last).is_some_and(|t| !t.is_empty()));
     }
 }
