@@ -5,6 +5,10 @@
 //! `estimates.json`). The cloud is sampled from a shaped scene built here: a table with 19
 //! objects (stacks, side contacts, free-standing ones), with 1 mm of noise.
 
+// The timed closures return the `Result`, error and all, so that nothing is optimised away; a
+// scene error is a cause at its place, larger than clippy likes, and never built here.
+#![allow(clippy::result_large_err)]
+
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::time::Duration;

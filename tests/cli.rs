@@ -953,7 +953,7 @@ fn clouds_that_cannot_be_segmented_say_why() {
     assert_eq!(code(&o), 2);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(
-        stderr.contains("secc::segment::no_plane") && stderr.contains("no support plane found"),
+        stderr.contains("segment_no_plane") && stderr.contains("no support plane found"),
         "{stderr}"
     );
     // Elsewhere no plane is a warning and +z.

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Point3, Vector3};
 use secc::cloud::{LabelNames, LabelledCloud, PcdData, read_path, write_pcd};
-use secc::scene::{CloudOptions, Scene, SceneError, add_noise};
+use secc::scene::{CloudOptions, Scene, SceneErrorKind, add_noise};
 use support::relations;
 
 /// One point per 6 mm × 6 mm of surface, 1 mm of noise: under 1 MB per file, and still more than
@@ -238,25 +238,25 @@ fn bad_clouds_and_options_are_errors() {
     let err = |cloud: &LabelledCloud, names_json: &str, options: &CloudOptions| {
         Scene::from_cloud(cloud, &names(names_json), options)
             .expect_err("an error")
-            .to_string()
+            .one_line()
     };
     let default = CloudOptions::default();
     assert_eq!(
         err(&cloud, r#"{"4": "jar"}"#, &default),
-        "segment 4 (`jar`) has no points"
+        "cloud: segment 4 (`jar`) has no points"
     );
     let mut nan = cloud.clone();
     nan.points.push(Point3::new(f64::NAN, 0.0, 0.0));
     nan.labels.push(9);
     assert_eq!(
         err(&nan, "{}", &default),
-        "segment 9 (`label_9`) has no points"
+        "cloud: segment 9 (`label_9`) has no points"
     );
     let mut ragged = cloud.clone();
     ragged.labels.pop();
     assert!(matches!(
-        Scene::from_cloud(&ragged, &names("{}"), &default),
-        Err(SceneError::RaggedCloud { .. })
+        Scene::from_cloud(&ragged, &names("{}"), &default).map_err(|e| e.kind),
+        Err(SceneErrorKind::RaggedCloud { .. })
     ));
     assert_eq!(
         err(&cloud, r#"{"1": "a b", "2": "a_b"}"#, &default),
@@ -269,19 +269,19 @@ fn bad_clouds_and_options_are_errors() {
     };
     assert_eq!(
         with(&|o| o.voxel = 0.0),
-        "cloud option `voxel` is `0`, expected a length > 0"
+        "cloud: cloud option `voxel` is `0`, expected a length > 0"
     );
     assert_eq!(
         with(&|o| o.contact_distance = f64::NAN),
-        "cloud option `contact_distance` is `NaN`, expected a length > 0"
+        "cloud: cloud option `contact_distance` is `NaN`, expected a length > 0"
     );
     assert_eq!(
         with(&|o| o.up = Vector3::zeros()),
-        "cloud option `up` is `[0, 0, 0]`, expected a direction [x, y, z] of length > 0"
+        "cloud: cloud option `up` is `[0, 0, 0]`, expected a direction [x, y, z] of length > 0"
     );
     assert_eq!(
         with(&|o| o.support_share = 0.0),
-        "cloud option `support_share` is `0`, expected a share greater than 0 and at most 1"
+        "cloud: cloud option `support_share` is `0`, expected a share greater than 0 and at most 1"
     );
     // Ignored labels are not objects, even when named.
     let ignore = CloudOptions {
@@ -320,10 +320,12 @@ fn sampling_is_deterministic_and_labels_objects_from_one() {
             shaped.id(o)
         );
     }
-    assert!(matches!(
-        shaped.sample_cloud(0.0, 1),
-        Err(SceneError::BadSpacing { .. })
-    ));
+    let err = shaped.sample_cloud(0.0, 1).expect_err("no spacing");
+    assert!(
+        matches!(err.kind, SceneErrorKind::BadSpacing { .. }),
+        "{err:?}"
+    );
+    assert_eq!(err.at, secc::loc::Loc::file(shaped.file()));
     assert!(shaped.sample_cloud(f64::NAN, 1).is_err());
     // Too many points: the error names the object with the most surface, before sampling any.
     let huge = Scene::from_json_str(
@@ -334,10 +336,15 @@ fn sampling_is_deterministic_and_labels_objects_from_one() {
         "huge.json",
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    match huge.sample_cloud(0.005, 1) {
-        Err(SceneError::TooManySamples { object, area, .. }) => {
+    match huge.sample_cloud(0.005, 1).map_err(|e| (e.kind, e.at)) {
+        Err((SceneErrorKind::TooManySamples { object, area, .. }, at)) => {
             assert_eq!(object, "cup");
             assert!((area - 6.0 * 800.0 * 800.0).abs() < 1e-6, "{area}");
+            // At the object to check, where it is declared.
+            assert_eq!(
+                at,
+                secc::loc::Loc::line_column("huge.json", 3, 13).with_path("objects[1]")
+            );
         }
         other => panic!("expected TooManySamples, got {other:?}"),
     }
@@ -358,8 +365,8 @@ fn up_directions_parse_like_a_command_line_gives_them() {
         Vector3::new(0.0, -1.0, 0.5)
     );
     assert_eq!(
-        up("up").expect_err("not an axis").to_string(),
-        "cloud option `up` is `up`, expected an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`"
+        up("up").expect_err("not an axis").one_line(),
+        "--up: cloud option `up` is `up`, expected an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`"
     );
     assert!(up("1,2").is_err() && up("").is_err());
 }
@@ -473,14 +480,15 @@ fn a_hull_that_swallows_a_neighbour_is_a_clear_error_when_read_back() {
     ];
     assert_eq!(relations(&scene), expected);
     let err = Scene::from_json_str(&scene.to_scene_json(), "arch.json")
-        .expect_err("the arch's hull holds the cube")
-        .to_string();
+        .expect_err("the arch's hull holds the cube");
+    assert_eq!(err.at.path.as_deref(), Some("objects[2].pose"));
+    let err = err.one_line();
     assert!(
         err.starts_with("arch.json:")
             && err.contains(": the shapes of `arch` and `cube` overlap by "),
         "{err}"
     );
-    assert!(err.ends_with(" m at `objects[2].pose`"), "{err}");
+    assert!(err.ends_with(" m"), "{err}");
     // Without hulls it reads back as it was.
     let graph_only = CloudOptions {
         shapes: false,

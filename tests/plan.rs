@@ -42,6 +42,8 @@ fn scene2_pick_and_place() -> Query {
 }
 
 /// A plan with the exact contact cones as the reasoner.
+// `PlanError` holds a located scene error (its place included): large, and rare.
+#[allow(clippy::result_large_err)]
 fn with_contacts(scene: &Scene, v: &ActionVerdict) -> Result<Plan, PlanError> {
     let world = plan::World::from_scene(scene);
     let contacts = plan::ContactCones::default();

@@ -6,7 +6,7 @@ mod support;
 use std::path::Path;
 
 use nalgebra::Vector3;
-use secc::scene::{Contact, ObjectIndex, Scene, SceneError, generate};
+use secc::scene::{Contact, ObjectIndex, Scene, SceneErrorKind, generate};
 use support::relations;
 
 fn example(name: &str) -> Scene {
@@ -14,11 +14,17 @@ fn example(name: &str) -> Scene {
     Scene::from_path(&path).expect("the example scenes are valid")
 }
 
-/// The error message for a scene text (file name `s.json`).
+/// Where and why a scene text (file name `s.json`) is rejected: `file:line:column path: message`,
+/// the error's place (its line, column and JSON path) and its message.
 fn error(json: &str) -> String {
-    Scene::from_json_str(json, "s.json")
-        .expect_err("an invalid scene")
-        .to_string()
+    let err = Scene::from_json_str(json, "s.json").expect_err("an invalid scene");
+    let path = err
+        .at
+        .path
+        .as_deref()
+        .expect("a scene-file error has a JSON path");
+    assert_eq!(err.one_line(), format!("{}: {err}", err.at));
+    format!("{} {path}: {err}", err.at)
 }
 
 fn ids<'a>(scene: &'a Scene, objects: &[ObjectIndex]) -> Vec<&'a str> {
@@ -164,31 +170,31 @@ fn dot_quotes_names_and_shows_attributes() {
 fn invalid_json_names_line_column_and_path() {
     assert_eq!(
         error("{\"name\": \"s\",\n \"objects\": [{\"id\": \"a\", \"on\": }]}"),
-        "s.json:2:32: invalid JSON at `objects[0].on`: unexpected close brace"
+        "s.json:2:32 objects[0].on: invalid JSON: unexpected close brace"
     );
     assert_eq!(
         error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\"},]}"),
-        "s.json:1:38: invalid JSON at `objects[0]`: trailing commas are not allowed"
+        "s.json:1:38 objects[0]: invalid JSON: trailing commas are not allowed"
     );
     assert_eq!(
         error("// scene\n{\"name\": \"s\", \"objects\": []}"),
-        "s.json:1:1: invalid JSON at `$`: comments are not allowed"
+        "s.json:1:1 $: invalid JSON: comments are not allowed"
     );
     assert_eq!(
         error(""),
-        "s.json:1:1: invalid JSON at `$`: the file holds no JSON value"
+        "s.json:1:1 $: invalid JSON: the file holds no JSON value"
     );
     assert_eq!(
         error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\\q\"}]}"),
-        "s.json:1:36: invalid JSON at `objects[0].id`: invalid escape"
+        "s.json:1:36 objects[0].id: invalid JSON: invalid escape"
     );
     assert_eq!(
         error("{\"name\": \"a\nb\", \"objects\": []}"),
-        "s.json:1:12: invalid JSON at `name`: control character in a string; write it as an escape (`\\n`, `\\t`)"
+        "s.json:1:12 name: invalid JSON: control character in a string; write it as an escape (`\\n`, `\\t`)"
     );
     assert_eq!(
         error("{\"name\": \"a\", \"objects\": []} {}"),
-        "s.json:1:30: invalid JSON at `$`: text cannot contain more than one JSON value"
+        "s.json:1:30 $: invalid JSON: text cannot contain more than one JSON value"
     );
     let deep = format!(
         "{{\"name\": \"s\", \"objects\": {}{}}}",
@@ -207,46 +213,49 @@ fn invalid_json_names_line_column_and_path() {
 fn wrong_types_missing_and_unknown_fields() {
     assert_eq!(
         error("[]"),
-        "s.json:1:1: expected an object at `$`, found an array"
+        "s.json:1:1 $: expected an object, found an array"
     );
     assert_eq!(
         error(r#"{"name": 2, "objects": []}"#),
-        "s.json:1:10: expected a string at `name`, found a number"
+        "s.json:1:10 name: expected a string, found a number"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "on": null}]}"#),
-        "s.json:1:45: expected a string at `objects[0].on`, found null"
+        "s.json:1:45 objects[0].on: expected a string, found null"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": {}}"#),
-        "s.json:1:26: expected an array of objects at `objects`, found an object"
+        "s.json:1:26 objects: expected an array of objects, found an object"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "attributes": "liquid"}]}"#),
-        "s.json:1:53: expected an array of attribute names at `objects[0].attributes`, found a string"
+        "s.json:1:53 objects[0].attributes: expected an array of attribute names, found a string"
     );
     assert_eq!(
         error(r#"{"name": "s"}"#),
-        "s.json:1:1: missing field `objects` in `$`"
+        "s.json:1:1 $: missing field `objects`"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"on": "b"}]}"#),
-        "s.json:1:27: missing field `id` in `objects[0]`"
+        "s.json:1:27 objects[0]: missing field `id`"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "oon": "b"}]}"#),
-        "s.json:1:39: unknown field `oon` at `objects[0].oon`"
+        "s.json:1:39 objects[0].oon: unknown field `oon`"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [], "name": "t"}"#),
-        "s.json:1:30: duplicate field `name` at `name`"
+        "s.json:1:30 name: duplicate field `name`"
     );
 }
 
 #[test]
 fn unknown_fields_get_help() {
     let help = |json: &str| match Scene::from_json_str(json, "s.json") {
-        Err(SceneError::UnknownField { help, .. }) => help,
+        Err(e) => match e.kind {
+            SceneErrorKind::UnknownField { help, .. } => help,
+            other => panic!("expected an unknown field, got {other:?}"),
+        },
         other => panic!("expected an unknown field, got {other:?}"),
     };
     assert_eq!(
@@ -267,26 +276,29 @@ fn unknown_fields_get_help() {
 fn id_errors() {
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "red cup"}]}"#),
-        "s.json:1:34: invalid object id `red cup` at `objects[0].id`"
+        "s.json:1:34 objects[0].id: invalid object id `red cup`"
     );
     assert_eq!(
         error("{\"name\": \"s\", \"objects\": [{\"id\": \"a\"},\n {\"id\": \"a\"}]}"),
-        "s.json:2:9: duplicate object id `a` at `objects[1].id` (first declared at 1:27)"
+        "s.json:2:9 objects[1].id: duplicate object id `a` (first declared at 1:27)"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "table"}, {"id": "a", "on": "tabel"}]}"#),
-        "s.json:1:62: unknown object `tabel` at `objects[1].on`"
+        "s.json:1:62 objects[1].on: unknown object `tabel`"
     );
     match Scene::from_json_str(
         r#"{"name": "s", "objects": [{"id": "table"}, {"id": "a", "on": "tabel"}]}"#,
         "s.json",
     ) {
-        Err(SceneError::UnknownId { help, .. }) => assert_eq!(help, "did you mean `table`?"),
+        Err(e) => match e.kind {
+            SceneErrorKind::UnknownId { help, .. } => assert_eq!(help, "did you mean `table`?"),
+            other => panic!("expected an unknown id, got {other:?}"),
+        },
         other => panic!("expected an unknown id, got {other:?}"),
     }
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a"}], "touches": [["a", "zzz"]]}"#),
-        "s.json:1:59: unknown object `zzz` at `touches[0][1]`"
+        "s.json:1:59 touches[0][1]: unknown object `zzz`"
     );
 }
 
@@ -294,13 +306,13 @@ fn id_errors() {
 fn support_errors() {
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "on": "a"}]}"#),
-        "s.json:1:45: object `a` rests on itself at `objects[0].on`"
+        "s.json:1:45 objects[0].on: object `a` rests on itself"
     );
     assert_eq!(
         error(
             r#"{"name": "s", "objects": [{"id": "t"}, {"id": "a", "on": "c"}, {"id": "b", "on": "a"}, {"id": "c", "on": "b"}]}"#
         ),
-        "s.json:1:58: support cycle `a` -> `c` -> `b` -> `a` at `objects[1].on`"
+        "s.json:1:58 objects[1].on: support cycle `a` -> `c` -> `b` -> `a`"
     );
 }
 
@@ -314,31 +326,31 @@ fn contact_errors() {
     };
     assert_eq!(
         with(r#"[["a", "a"]]"#),
-        "s.json:1:101: object `a` touches itself at `touches[0]`"
+        "s.json:1:101 touches[0]: object `a` touches itself"
     );
     assert_eq!(
         with(r#"[["a", "b", "t"]]"#),
-        "s.json:1:101: a contact has 3 ids at `touches[0]`, expected 2"
+        "s.json:1:101 touches[0]: a contact has 3 ids, expected 2"
     );
     assert_eq!(
         with(r#"["a"]"#),
-        "s.json:1:101: expected a pair of object ids at `touches[0]`, found a string"
+        "s.json:1:101 touches[0]: expected a pair of object ids, found a string"
     );
     assert_eq!(
         with(r#"[["a", 1]]"#),
-        "s.json:1:107: expected a string at `touches[0][1]`, found a number"
+        "s.json:1:107 touches[0][1]: expected a string, found a number"
     );
     assert_eq!(
         with(r#"[["a", "b"], ["b", "a"]]"#),
-        "s.json:1:113: contact `b`–`a` at `touches[1]` is already listed at `touches[0]`"
+        "s.json:1:113 touches[1]: contact `b`–`a` is already listed at `touches[0]`"
     );
     assert_eq!(
         with(r#"[["t", "a"]]"#),
-        "s.json:1:101: contact `t`–`a` at `touches[0]` is already implied by `objects[1].on`"
+        "s.json:1:101 touches[0]: contact `t`–`a` is already implied by `objects[1].on`"
     );
     assert_eq!(
         with(r#"{}"#),
-        "s.json:1:100: expected an array of contact pairs at `touches`, found an object"
+        "s.json:1:100 touches: expected an array of contact pairs, found an object"
     );
 }
 
@@ -346,11 +358,11 @@ fn contact_errors() {
 fn attribute_errors() {
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "attributes": ["liquid", "liquid"]}]}"#),
-        "s.json:1:64: duplicate attribute `liquid` at `objects[0].attributes[1]`"
+        "s.json:1:64 objects[0].attributes[1]: duplicate attribute `liquid`"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "attributes": [true]}]}"#),
-        "s.json:1:54: expected a string at `objects[0].attributes[0]`, found a boolean"
+        "s.json:1:54 objects[0].attributes[0]: expected a string, found a boolean"
     );
 }
 
@@ -358,16 +370,17 @@ fn attribute_errors() {
 fn columns_count_characters_not_bytes() {
     assert_eq!(
         error("{\"name\": \"äöü\", \"objects\": [{\"id\": \"ü\"}]}"),
-        "s.json:1:36: invalid object id `ü` at `objects[0].id`"
+        "s.json:1:36 objects[0].id: invalid object id `ü`"
     );
 }
 
 #[test]
 fn a_missing_file_is_an_io_error() {
     let err = Scene::from_path(Path::new("/nonexistent/scene.json")).expect_err("no such file");
-    assert!(matches!(err, SceneError::Io { .. }));
+    assert!(matches!(err.kind, SceneErrorKind::Io { .. }));
+    assert_eq!(err.at, secc::loc::Loc::file("/nonexistent/scene.json"));
     assert!(
-        err.to_string()
+        err.one_line()
             .starts_with("/nonexistent/scene.json: cannot read the scene file: "),
         "{err}"
     );
@@ -419,27 +432,28 @@ fn up_is_read_normalised_and_defaults_to_z() {
 fn up_errors_name_their_place() {
     assert_eq!(
         error(r#"{"name": "s", "up": [0, 1], "objects": []}"#),
-        "s.json:1:21: expected 3 numbers [x, y, z] at `up`, found 2 values"
+        "s.json:1:21 up: expected 3 numbers [x, y, z], found 2 values"
     );
     assert_eq!(
         error(r#"{"name": "s", "up": "-y", "objects": []}"#),
-        "s.json:1:21: expected 3 numbers [x, y, z] at `up`, found a string"
+        "s.json:1:21 up: expected 3 numbers [x, y, z], found a string"
     );
     assert_eq!(
         error(r#"{"name": "s", "up": [0, "1", 0], "objects": []}"#),
-        "s.json:1:25: expected a number at `up[1]`, found a string"
+        "s.json:1:25 up[1]: expected a number, found a string"
     );
     assert_eq!(
         error(r#"{"name": "s", "up": [0, 0, 1e999], "objects": []}"#),
-        "s.json:1:28: bad number `1e999` at `up[2]`: expected a finite number"
+        "s.json:1:28 up[2]: bad number `1e999`: expected a finite number"
     );
     assert_eq!(
         error("{\"name\": \"s\",\n \"up\": [0, -0, 0.0], \"objects\": []}"),
-        "s.json:2:8: the direction at `up` is the zero vector, expected [x, y, z] of length > 0"
+        "s.json:2:8 up: the direction is the zero vector, expected [x, y, z] of length > 0"
     );
     assert!(matches!(
-        Scene::from_json_str(r#"{"name": "s", "up": [0, 0, 0], "objects": []}"#, "s.json"),
-        Err(SceneError::ZeroDirection { .. })
+        Scene::from_json_str(r#"{"name": "s", "up": [0, 0, 0], "objects": []}"#, "s.json")
+            .map_err(|e| e.kind),
+        Err(SceneErrorKind::ZeroDirection)
     ));
 }
 
@@ -564,10 +578,8 @@ fn tools_are_listed_once_each_and_located() {
         "s.json",
     )
     .expect_err("duplicate");
-    assert_eq!(
-        err.to_string(),
-        "s.json:1:34: duplicate tool `knife` at `tools[1]`"
-    );
+    assert_eq!(err.one_line(), "s.json:1:34: duplicate tool `knife`");
+    assert_eq!(err.at.path.as_deref(), Some("tools[1]"));
     let err = Scene::from_json_str(
         r#"{"name": "s", "tools": "knife", "objects": []}"#,
         "s.json",

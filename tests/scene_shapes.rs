@@ -7,7 +7,7 @@ mod support;
 use std::path::Path;
 
 use secc::afford::{Engine, Query, VerdictKind};
-use secc::scene::{Scene, SceneError, Shape};
+use secc::scene::{Scene, SceneErrorKind, Shape};
 use support::{example_scene, relations, table2};
 
 fn shaped(name: &str) -> Scene {
@@ -19,11 +19,17 @@ fn shaped(name: &str) -> Scene {
     }
 }
 
-/// The error message for a scene text (file name `s.json`).
+/// Where and why a scene text (file name `s.json`) is rejected: `file:line:column path: message`,
+/// the error's place (its line, column and JSON path) and its message.
 fn error(json: &str) -> String {
-    Scene::from_json_str(json, "s.json")
-        .expect_err("an invalid scene")
-        .to_string()
+    let err = Scene::from_json_str(json, "s.json").expect_err("an invalid scene");
+    let path = err
+        .at
+        .path
+        .as_deref()
+        .expect("a scene-file error has a JSON path");
+    assert_eq!(err.one_line(), format!("{}: {err}", err.at));
+    format!("{} {path}: {err}", err.at)
 }
 
 fn scene(json: &str) -> Scene {
@@ -317,31 +323,31 @@ const AT_ORIGIN: &str = r#"{"position": [0, 0, 0]}"#;
 fn bad_numbers_and_sizes_name_their_place() {
     assert_eq!(
         error(&one(r#"{"sphere": -0.1}"#, AT_ORIGIN)),
-        "s.json:1:59: bad number `-0.1` at `objects[0].shape.sphere`: expected a length in metres from 1e-6 to 1000"
+        "s.json:1:59 objects[0].shape.sphere: bad number `-0.1`: expected a length in metres from 1e-6 to 1000"
     );
     assert_eq!(
         error(&one(r#"{"box": [0.1, 0, 0.1]}"#, AT_ORIGIN)),
-        "s.json:1:62: bad number `0` at `objects[0].shape.box[1]`: expected a length in metres from 1e-6 to 1000"
+        "s.json:1:62 objects[0].shape.box[1]: bad number `0`: expected a length in metres from 1e-6 to 1000"
     );
     assert_eq!(
         error(&one(r#"{"cylinder": {"radius": 0.1}}"#, AT_ORIGIN)),
-        "s.json:1:61: missing field `half_height` in `objects[0].shape.cylinder`"
+        "s.json:1:61 objects[0].shape.cylinder: missing field `half_height`"
     );
     assert_eq!(
         error(&one(r#"{"sphere": 1e400}"#, AT_ORIGIN)),
-        "s.json:1:59: bad number `1e400` at `objects[0].shape.sphere`: expected a finite number"
+        "s.json:1:59 objects[0].shape.sphere: bad number `1e400`: expected a finite number"
     );
     assert_eq!(
         error(&one(r#"{"sphere": "1"}"#, AT_ORIGIN)),
-        "s.json:1:59: expected a number at `objects[0].shape.sphere`, found a string"
+        "s.json:1:59 objects[0].shape.sphere: expected a number, found a string"
     );
     assert_eq!(
         error(&one(r#"{"sphere": 1}"#, r#"{"position": [0, 0]}"#)),
-        "s.json:1:84: expected 3 numbers [x, y, z] at `objects[0].pose.position`, found 2 values"
+        "s.json:1:84 objects[0].pose.position: expected 3 numbers [x, y, z], found 2 values"
     );
     assert_eq!(
         error(r#"{"name": "s", "tolerance": 0, "objects": []}"#),
-        "s.json:1:28: bad number `0` at `tolerance`: expected a length in metres from 1e-6 to 1000"
+        "s.json:1:28 tolerance: bad number `0`: expected a length in metres from 1e-6 to 1000"
     );
 }
 
@@ -349,39 +355,39 @@ fn bad_numbers_and_sizes_name_their_place() {
 fn shape_kinds_quaternions_and_hulls_are_checked() {
     assert_eq!(
         error(&one(r#"{}"#, AT_ORIGIN)),
-        "s.json:1:48: a shape names 0 kinds at `objects[0].shape`, expected 1"
+        "s.json:1:48 objects[0].shape: a shape names 0 kinds, expected 1"
     );
     assert_eq!(
         error(&one(r#"{"sphere": 1, "box": [1, 1, 1]}"#, AT_ORIGIN)),
-        "s.json:1:48: a shape names 2 kinds at `objects[0].shape`, expected 1"
+        "s.json:1:48 objects[0].shape: a shape names 2 kinds, expected 1"
     );
     assert_eq!(
         error(&one(
             r#"{"sphere": 1}"#,
             r#"{"position": [0, 0, 0], "orientation": [1, 1, 0, 0]}"#
         )),
-        "s.json:1:110: orientation at `objects[0].pose.orientation` has norm 1.4142, expected a unit quaternion [w, x, y, z]"
+        "s.json:1:110 objects[0].pose.orientation: orientation has norm 1.4142, expected a unit quaternion [w, x, y, z]"
     );
     assert_eq!(
         error(&one(
             r#"{"hull": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}"#,
             AT_ORIGIN
         )),
-        "s.json:1:57: degenerate hull at `objects[0].shape.hull`: 3 points, a hull needs at least 4"
+        "s.json:1:57 objects[0].shape.hull: degenerate hull: 3 points, a hull needs at least 4"
     );
     assert_eq!(
         error(&one(
             r#"{"hull": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]}"#,
             AT_ORIGIN
         )),
-        "s.json:1:57: degenerate hull at `objects[0].shape.hull`: all points lie in one plane"
+        "s.json:1:57 objects[0].shape.hull: degenerate hull: all points lie in one plane"
     );
     assert_eq!(
         error(&one(
             r#"{"hull": [[0, 0, 0], [1, 1, 1], [2, 2, 2], [3, 3, 3]]}"#,
             AT_ORIGIN
         )),
-        "s.json:1:57: degenerate hull at `objects[0].shape.hull`: all points lie on one line"
+        "s.json:1:57 objects[0].shape.hull: degenerate hull: all points lie on one line"
     );
 }
 
@@ -389,15 +395,15 @@ fn shape_kinds_quaternions_and_hulls_are_checked() {
 fn geometry_is_given_for_every_object_or_none() {
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "shape": {"sphere": 1}}]}"#),
-        "s.json:1:27: missing `pose` in `objects[0]`: `a` has a `shape`"
+        "s.json:1:27 objects[0]: missing `pose`: `a` has a `shape`"
     );
     assert_eq!(
         error(r#"{"name": "s", "objects": [{"id": "a", "pose": {"position": [0, 0, 0]}}]}"#),
-        "s.json:1:27: missing `shape` in `objects[0]`: `a` has a `pose`"
+        "s.json:1:27 objects[0]: missing `shape`: `a` has a `pose`"
     );
     assert_eq!(
         error(&with_table(&[r#"{"id": "cup"}"#.to_string()])),
-        "s.json:1:117: missing `shape` in `objects[1]`: `table` has geometry, and a scene gives it for every object or none"
+        "s.json:1:117 objects[1]: missing `shape`: `table` has geometry, and a scene gives it for every object or none"
     );
 }
 
@@ -408,7 +414,7 @@ fn contradictions_between_the_file_and_the_shapes_are_errors() {
 {"id": "apple", "on": "green_plate", "shape": {"sphere": 0.04}, "pose": {"position": [0.3, 0, 0.06]}}]}"#;
     assert_eq!(
         error(apart),
-        "s.json:3:23: `apple` is `on` `green_plate`, but their shapes are 0.140 m apart at `objects[1].on`"
+        "s.json:3:23 objects[1].on: `apple` is `on` `green_plate`, but their shapes are 0.140 m apart"
     );
     let beside = with_table(&[
         obj("a", CUBE, [0.0, 0.0, 0.05]),
@@ -416,7 +422,7 @@ fn contradictions_between_the_file_and_the_shapes_are_errors() {
     ]);
     let message = error(&beside);
     assert!(
-        message.contains("`b` is `on` `a`, but their contact is 90° from up (a support's is within 30°) at `objects[2].on`"),
+        message.contains(" objects[2].on: `b` is `on` `a`, but their contact is 90° from up (a support's is within 30°)"),
         "{message}"
     );
     let pair_apart = with_table(&[
@@ -426,7 +432,7 @@ fn contradictions_between_the_file_and_the_shapes_are_errors() {
     let pair_apart = with_touches(&pair_apart, r#"[["a", "b"]]"#);
     assert!(
         error(&pair_apart).ends_with(
-            "`touches` pairs `a` and `b`, but their shapes are 0.200 m apart at `touches[0]`"
+            " touches[0]: `touches` pairs `a` and `b`, but their shapes are 0.200 m apart"
         ),
         "{}",
         error(&pair_apart)
@@ -439,7 +445,7 @@ fn contradictions_between_the_file_and_the_shapes_are_errors() {
     let unlisted = with_touches(&unlisted, r#"[["a", "b"]]"#);
     assert!(
         error(&unlisted).ends_with(
-            "the shapes of `a` and `c` touch (0.000 m apart), but `touches` does not list them at `touches`"
+            " touches: the shapes of `a` and `c` touch (0.000 m apart), but `touches` does not list them"
         ),
         "{}",
         error(&unlisted)
@@ -453,23 +459,27 @@ fn interpenetrating_shapes_are_an_error() {
         obj("b", CUBE, [0.05, 0.0, 0.05]),
     ]);
     let err = Scene::from_json_str(&json, "s.json").expect_err("overlap");
-    assert!(matches!(err, SceneError::ShapesOverlap { .. }), "{err:?}");
+    assert!(
+        matches!(err.kind, SceneErrorKind::ShapesOverlap { .. }),
+        "{err:?}"
+    );
     assert!(
         err.to_string()
-            .contains("the shapes of `a` and `b` overlap by 0.050 m at `objects[2].pose`"),
+            .contains("the shapes of `a` and `b` overlap by 0.050 m"),
         "{err}"
     );
+    assert_eq!(err.at.path.as_deref(), Some("objects[2].pose"));
 }
 
 #[test]
 fn sizes_and_coordinates_stay_within_a_kilometre() {
     assert_eq!(
         error(&one(r#"{"sphere": 1e5}"#, AT_ORIGIN)),
-        "s.json:1:59: bad number `1e5` at `objects[0].shape.sphere`: expected a length in metres from 1e-6 to 1000"
+        "s.json:1:59 objects[0].shape.sphere: bad number `1e5`: expected a length in metres from 1e-6 to 1000"
     );
     assert_eq!(
         error(&one(r#"{"sphere": 1}"#, r#"{"position": [0, -2000, 0]}"#)),
-        "s.json:1:88: bad number `-2000` at `objects[0].pose.position[1]`: expected a coordinate in metres from -1000 to 1000"
+        "s.json:1:88 objects[0].pose.position[1]: bad number `-2000`: expected a coordinate in metres from -1000 to 1000"
     );
 }
 
@@ -477,6 +487,10 @@ fn sizes_and_coordinates_stay_within_a_kilometre() {
 fn sampling_refuses_absurd_point_counts() {
     let s = scene(&one(r#"{"box": [100, 100, 1]}"#, AT_ORIGIN));
     let err = s.sample_cloud(1e-4, 1).expect_err("too many points");
+    assert_eq!(
+        err.at,
+        secc::loc::Loc::line_column("s.json", 1, 27).with_path("objects[0]")
+    );
     assert!(
         err.to_string().starts_with(
             "sampling the shapes at 0.0001 m would give about 8.2e12 points, more than 5e7; `a` alone has 81600.0 m²"

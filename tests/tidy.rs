@@ -207,7 +207,20 @@ fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
 }
 
 /// Codes that cannot have a fixture, each with the reason.
-const NO_FIXTURE: &[(&str, &str)] = &[];
+const NO_FIXTURE: &[(&str, &str)] = &[
+    (
+        "scene_bad_spacing",
+        "the CLI samples scenes at a fixed 5 mm; only Rust callers choose a spacing",
+    ),
+    (
+        "scene_ragged_cloud",
+        "the cloud readers give every point one label; only Rust callers can build a ragged cloud",
+    ),
+    (
+        "scene_empty_segment",
+        "the readers drop non-finite points and the CLI checks label names against the cloud first (a cloud code), so no label reaches Scene::from_cloud without points",
+    ),
+];
 
 #[test]
 fn every_runtime_code_is_unique_documented_and_has_a_fixture() {

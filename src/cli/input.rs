@@ -240,10 +240,10 @@ fn prepare_cloud(
     let file = file.to_owned();
     say_read_warnings(&cloud, &file);
     if cloud.points.is_empty() {
-        return Err(fail(&secc::segment::SegmentError::NoPoints {
-            file: file.clone(),
-            points: 0,
-        }));
+        return Err(fail(&secc::segment::SegmentError::new(
+            secc::segment::SegmentErrorKind::NoPoints { points: 0 },
+            secc::loc::Loc::file(&file),
+        )));
     }
     let given_up = args.given_up()?;
     if args.segment {
@@ -670,11 +670,14 @@ impl CloudArgs {
             Some(up) if up.iter().all(|c| c.is_finite()) => Ok(Some(
                 nalgebra::Unit::new_unchecked(up.map(|c| if c == 0.0 { 0.0 } else { c })),
             )),
-            _ => Err(bad(&secc::scene::SceneError::BadCloudOption {
-                option: "up",
-                value: text.clone(),
-                expected: "a direction [x, y, z] of length > 0",
-            })),
+            _ => Err(bad(&secc::scene::SceneError::new(
+                secc::scene::SceneErrorKind::BadCloudOption {
+                    option: "up",
+                    value: text.clone(),
+                    expected: "a direction [x, y, z] of length > 0",
+                },
+                secc::loc::Loc::file("--up"),
+            ))),
         }
     }
 

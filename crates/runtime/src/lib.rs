@@ -7,6 +7,9 @@
 //! [`report`] draws all of it on one HTML page. The geometric reasoner is `secc-geometry`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// Every runtime error is a cause at its place (`secc_model::loc::Located`), about 150 bytes:
+// errors are rare and end the operation, so the size of an `Err` costs nothing worth a box.
+#![allow(clippy::result_large_err)]
 
 pub mod afford;
 pub mod cloud;

@@ -217,6 +217,17 @@ impl LabelNames {
         }
     }
 
+    /// Where `label` is named, as a place: its key's line and column in the label-name file,
+    /// or the file (or origin) alone, as [`LabelNames::place`] says it.
+    pub fn loc(&self, label: u32) -> secc_model::loc::Loc {
+        match self.places.get(&label) {
+            Some(Location::Line { line, column }) => {
+                secc_model::loc::Loc::line_column(&self.file, *line, *column)
+            }
+            _ => secc_model::loc::Loc::file(&self.file),
+        }
+    }
+
     /// The labels that have names, ascending, with their names.
     pub fn named(&self) -> &BTreeMap<u32, String> {
         &self.names

@@ -139,13 +139,7 @@ impl CloudReasoner {
         seed: u64,
         config: ReasonerConfig,
     ) -> Result<CloudReasoner, PlanError> {
-        if !(spacing.is_finite() && spacing > 0.0) {
-            return Err(crate::scene::SceneError::BadSpacing {
-                spacing,
-                reason: "it is not a length > 0 in metres".into(),
-            }
-            .into());
-        }
+        crate::scene::check_spacing(scene, spacing)?;
         config.validate()?;
         Ok(CloudReasoner {
             config,

@@ -6,9 +6,10 @@
 use nalgebra::{Isometry3, Point3, Unit, Vector3};
 use parry3d::query::Ray;
 
-use super::{Scene, SceneError};
+use super::{Scene, SceneError, SceneErrorKind};
 use crate::cloud::LabelledCloud;
 use secc_geometry::rng::SplitMix64;
+use secc_model::loc::Loc;
 
 /// A pinhole depth camera.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,23 +60,29 @@ pub(super) fn render_depth(
 ) -> Result<LabelledCloud, SceneError> {
     let (width, height) = camera.size;
     if width == 0 || height == 0 || width.saturating_mul(height) > 10_000_000 {
-        return Err(SceneError::BadCloudOption {
-            option: "size",
-            value: format!("{width} × {height}"),
-            expected: "an image of 1 to 10 million pixels",
-        });
+        return Err(SceneError::new(
+            SceneErrorKind::BadCloudOption {
+                option: "size",
+                value: format!("{width} × {height}"),
+                expected: "an image of 1 to 10 million pixels",
+            },
+            Loc::file(scene.file()),
+        ));
     }
     let valid = |x: f64| x.is_finite() && x > 0.0;
     let noise_ok = camera.noise.is_finite() && camera.noise >= 0.0;
     if !(valid(camera.focal) && valid(camera.range) && noise_ok) {
-        return Err(SceneError::BadCloudOption {
-            option: "camera",
-            value: format!(
-                "focal {}, range {}, noise {}",
-                camera.focal, camera.range, camera.noise
-            ),
-            expected: "a focal length and range > 0 and a noise >= 0",
-        });
+        return Err(SceneError::new(
+            SceneErrorKind::BadCloudOption {
+                option: "camera",
+                value: format!(
+                    "focal {}, range {}, noise {}",
+                    camera.focal, camera.range, camera.noise
+                ),
+                expected: "a focal length and range > 0 and a noise >= 0",
+            },
+            Loc::file(scene.file()),
+        ));
     }
     let bodies: Vec<(u32, parry3d::shape::SharedShape, nalgebra::Isometry3<f32>)> = scene
         .indices()

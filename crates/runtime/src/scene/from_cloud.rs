@@ -28,9 +28,10 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use nalgebra::{Point3, Vector3};
 
-use super::{Location, Object, ObjectIndex, Parts, Scene, SceneError, Shape};
+use super::{Location, Object, ObjectIndex, Parts, Scene, SceneError, SceneErrorKind, Shape};
 use crate::cloud::{LabelNames, LabelledCloud};
 use secc_geometry::{PointGrid, voxel_downsample};
+use secc_model::loc::Loc;
 
 /// How [`Scene::from_cloud`] reads a cloud. Lengths in the cloud's units (metres for PCL).
 #[derive(Clone, Debug, PartialEq)]
@@ -77,12 +78,17 @@ impl Default for CloudOptions {
 impl CloudOptions {
     /// Parses an up direction as a command line gives it: an axis (`z`, `+z`, `-y`, ...) or three
     /// comma-separated numbers (`0,-1,0`). The length is not checked here: [`Scene::from_cloud`]
-    /// rejects a zero vector.
+    /// rejects a zero vector. The error is at `--up`, the flag that gives the text.
     pub fn parse_up(text: &str) -> Result<Vector3<f64>, SceneError> {
-        let bad = || SceneError::BadCloudOption {
-            option: "up",
-            value: text.to_string(),
-            expected: "an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`",
+        let bad = || {
+            SceneError::new(
+                SceneErrorKind::BadCloudOption {
+                    option: "up",
+                    value: text.to_string(),
+                    expected: "an axis (`x`, `+y`, `-z`, ...) or three numbers `x,y,z`",
+                },
+                Loc::file("--up"),
+            )
         };
         let trimmed = text.trim();
         let (sign, axis) = match trimmed.strip_prefix('-') {
@@ -108,13 +114,18 @@ impl CloudOptions {
         }
     }
 
+    /// The up direction, unit length, once every option is in range; an error is at the
+    /// cloud (`name`), the option named in its message.
     fn check(&self) -> Result<Vector3<f64>, SceneError> {
         let bad = |option: &'static str, value: String, expected: &'static str| {
-            Err(SceneError::BadCloudOption {
-                option,
-                value,
-                expected,
-            })
+            Err(SceneError::new(
+                SceneErrorKind::BadCloudOption {
+                    option,
+                    value,
+                    expected,
+                },
+                Loc::file(&self.name),
+            ))
         };
         let length = |x: f64| x.is_finite() && x > 0.0;
         if !length(self.voxel) {
@@ -171,10 +182,13 @@ pub(super) fn from_cloud(
 ) -> Result<Scene, SceneError> {
     let up = options.check()?;
     if cloud.points.len() != cloud.labels.len() {
-        return Err(SceneError::RaggedCloud {
-            points: cloud.points.len(),
-            labels: cloud.labels.len(),
-        });
+        return Err(SceneError::new(
+            SceneErrorKind::RaggedCloud {
+                points: cloud.points.len(),
+                labels: cloud.labels.len(),
+            },
+            Loc::file(&options.name),
+        ));
     }
     let segments = segments(cloud, names, options, &up)?;
     let objects = objects(&segments, names, &up, options.voxel, options.shapes)?;
@@ -417,10 +431,13 @@ fn segments(
         .into_par_iter()
         .map(|(label, points)| {
             if points.is_empty() {
-                return Err(SceneError::EmptySegment {
-                    label,
-                    name: names.name(label),
-                });
+                return Err(SceneError::new(
+                    SceneErrorKind::EmptySegment {
+                        label,
+                        name: names.name(label),
+                    },
+                    Loc::file(&options.name),
+                ));
             }
             let voxels = downsample(&points, options.voxel);
             let height = voxels
@@ -480,12 +497,14 @@ fn objects(
                 })
                 .collect();
             if let Some(&first) = seen.get(&id) {
-                return Err(SceneError::LabelIdClash {
-                    place: names.place(s.label),
-                    id,
-                    first,
-                    second: s.label,
-                });
+                return Err(SceneError::new(
+                    SceneErrorKind::LabelIdClash {
+                        id,
+                        first,
+                        second: s.label,
+                    },
+                    names.loc(s.label),
+                ));
             }
             seen.insert(id.clone(), s.label);
             Ok(Object {

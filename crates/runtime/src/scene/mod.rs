@@ -31,12 +31,13 @@ use parse::Parts;
 
 pub use contacts::SUPPORT_CONE_DEG;
 pub use depth::DepthCamera;
-pub use error::SceneError;
+pub use error::{SceneError, SceneErrorKind};
 pub use from_cloud::CloudOptions;
 pub use graph::{Contact, TouchGraph};
 /// Gaussian noise on a cloud, seeded (feature `testkit`): not API.
 #[cfg(feature = "testkit")]
 pub use sample::add_noise;
+pub(crate) use sample::check_spacing;
 pub use shape::Shape;
 
 /// Contacts are derived between shapes at most this far apart (metres) unless the file sets
@@ -138,10 +139,10 @@ impl Scene {
         let file = path.display().to_string();
         let text =
             secc_model::limits::read_json(path, secc_model::limits::SCENE).map_err(|source| {
-                SceneError::Io {
-                    file: file.clone(),
-                    source,
-                }
+                SceneError::new(
+                    SceneErrorKind::Io { source },
+                    secc_model::loc::Loc::file(&file),
+                )
             })?;
         Scene::from_json_str(&text, &file)
     }

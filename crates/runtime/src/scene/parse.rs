@@ -11,12 +11,15 @@ use shapes::Shapes;
 
 use std::collections::HashMap;
 use std::fmt;
+use std::ops::Range;
+use std::sync::{Arc, OnceLock};
 
 use jsonc_parser::CollectOptions;
 use jsonc_parser::ast::{self, Value};
 use jsonc_parser::common::Ranged;
 
-use super::{Attribute, Location, Object, ObjectIndex, SceneError};
+use super::{Attribute, Location, Object, ObjectIndex, SceneError, SceneErrorKind};
+use secc_model::loc::{Loc, Located};
 use secc_model::suggest::closest;
 
 /// A scene file's content, validated, before the graph is built.
@@ -77,6 +80,9 @@ fn write_key(f: &mut fmt::Formatter<'_>, key: &str, dot: bool) -> fmt::Result {
 struct Ctx<'t> {
     file: &'t str,
     text: &'t str,
+    /// The text shared by the error's place, made on the first error only: a valid file is
+    /// never copied, and however many values are checked it is copied at most once.
+    shared: OnceLock<Arc<str>>,
     line_starts: Vec<usize>,
     /// The last location asked for, (byte offset, column): locations come mostly in file
     /// order, so counting on from there keeps a scene written on one line linear.
@@ -91,6 +97,7 @@ impl<'t> Ctx<'t> {
         Ctx {
             file,
             text,
+            shared: OnceLock::new(),
             line_starts,
             last: std::cell::Cell::new((0, 1)),
         }
@@ -122,23 +129,21 @@ impl<'t> Ctx<'t> {
             &secc_model::limits::strict_json(),
         )
         .map_err(|e| {
-            let offset = e.range().start;
-            self.invalid_json(offset, lowercase_first(&e.kind().to_string()))
+            let range = e.range();
+            self.invalid_json(
+                range.start..range.end,
+                lowercase_first(&e.kind().to_string()),
+            )
         })?;
         parsed.value.ok_or_else(|| {
-            self.invalid_json(self.text.len(), "the file holds no JSON value".into())
+            let end = self.text.len();
+            self.invalid_json(end..end, "the file holds no JSON value".into())
         })
     }
 
-    fn invalid_json(&self, offset: usize, message: String) -> SceneError {
-        let Location { line, column } = self.loc(offset);
-        SceneError::InvalidJson {
-            file: self.file.to_string(),
-            line,
-            column,
-            path: path_at(self.text, offset),
-            message,
-        }
+    fn invalid_json(&self, span: Range<usize>, message: String) -> SceneError {
+        let path = path_at(self.text, span.start);
+        self.located(span, path, SceneErrorKind::InvalidJson { message })
     }
 
     fn scene(&self, root: &Value<'t>) -> Result<Parts, SceneError> {
@@ -221,15 +226,9 @@ impl<'t> Ctx<'t> {
         let id = self.string(id_value, id_path)?;
         if !valid_id(id) {
             return Err(self.at(
-                id_value.range().start,
+                span(id_value),
                 id_path,
-                |file, line, column, path| SceneError::InvalidId {
-                    file,
-                    line,
-                    column,
-                    path,
-                    id: id.to_string(),
-                },
+                SceneErrorKind::InvalidId { id: id.to_string() },
             ));
         }
         let name = name
@@ -241,7 +240,7 @@ impl<'t> Ctx<'t> {
         let on = on
             .map(|v| {
                 self.string(v, JsonPath::Field(&path, "on"))
-                    .map(|s| (s, v.range().start))
+                    .map(|s| (s, span(v)))
             })
             .transpose()?;
         let attributes = attributes
@@ -250,7 +249,7 @@ impl<'t> Ctx<'t> {
         let shape = shape
             .map(|v| self.shape(v, JsonPath::Field(&path, "shape")))
             .transpose()?;
-        let pose_offset = pose.map_or(obj.range.start, |v| v.range().start);
+        let pose_span = pose.map_or_else(|| span(obj), span);
         let pose = pose
             .map(|v| self.pose(v, JsonPath::Field(&path, "pose")))
             .transpose()?;
@@ -263,9 +262,9 @@ impl<'t> Ctx<'t> {
                 pose,
                 at: self.loc(obj.range.start),
             },
-            offset: obj.range.start,
-            id_offset: id_value.range().start,
-            pose_offset,
+            span: span(obj),
+            id_span: span(id_value),
+            pose_span,
             on,
         })
     }
@@ -292,18 +291,14 @@ impl<'t> Ctx<'t> {
             let item_path = JsonPath::Index(&path, i);
             let name = self.string(v, item_path)?;
             if list.iter().any(|a| a.name == name) {
-                return Err(
-                    self.at(v.range().start, item_path, |file, line, column, path| {
-                        SceneError::DuplicateAttribute {
-                            kind,
-                            file,
-                            line,
-                            column,
-                            path,
-                            attribute: name.to_string(),
-                        }
-                    }),
-                );
+                return Err(self.at(
+                    span(v),
+                    item_path,
+                    SceneErrorKind::DuplicateAttribute {
+                        kind,
+                        attribute: name.to_string(),
+                    },
+                ));
             }
             list.push(Attribute {
                 name: name.to_string(),
@@ -326,17 +321,15 @@ impl<'t> Ctx<'t> {
                 let first = declared[first.get()].object.at;
                 let object_path = JsonPath::Index(&path, i);
                 let id_path = JsonPath::Field(&object_path, "id");
-                return Err(self.at(d.id_offset, id_path, |file, line, column, path| {
-                    SceneError::DuplicateId {
-                        file,
-                        line,
-                        column,
-                        path,
+                return Err(self.at(
+                    d.id_span.clone(),
+                    id_path,
+                    SceneErrorKind::DuplicateId {
                         id: d.object.id.clone(),
                         first_line: first.line,
                         first_column: first.column,
-                    }
-                }));
+                    },
+                ));
             }
         }
         Ok(ids)
@@ -351,23 +344,19 @@ impl<'t> Ctx<'t> {
     ) -> Result<Vec<Option<ObjectIndex>>, SceneError> {
         let mut supports = Vec::with_capacity(declared.len());
         for (i, d) in declared.iter().enumerate() {
-            let Some((on, offset)) = d.on else {
+            let Some((on, on_span)) = d.on.clone() else {
                 supports.push(None);
                 continue;
             };
             let object_path = JsonPath::Index(&path, i);
             let on_path = JsonPath::Field(&object_path, "on");
-            let support = self.resolve(on, offset, on_path, ids)?;
+            let support = self.resolve(on, on_span.clone(), on_path, ids)?;
             if support.get() == i {
-                return Err(self.at(offset, on_path, |file, line, column, path| {
-                    SceneError::SelfSupport {
-                        file,
-                        line,
-                        column,
-                        path,
-                        id: on.to_string(),
-                    }
-                }));
+                return Err(self.at(
+                    on_span,
+                    on_path,
+                    SceneErrorKind::SelfSupport { id: on.to_string() },
+                ));
             }
             supports.push(Some(support));
         }
@@ -380,17 +369,11 @@ impl<'t> Ctx<'t> {
                 .collect::<Vec<_>>()
                 .join(" -> ");
             let object_path = JsonPath::Index(&path, first);
-            let offset = declared[first].on.map_or(0, |(_, offset)| offset);
+            let on_span = declared[first].on.clone().map_or(0..0, |(_, s)| s);
             return Err(self.at(
-                offset,
+                on_span,
                 JsonPath::Field(&object_path, "on"),
-                |file, line, column, path| SceneError::SupportCycle {
-                    file,
-                    line,
-                    column,
-                    path,
-                    cycle: text,
-                },
+                SceneErrorKind::SupportCycle { cycle: text },
             ));
         }
         Ok(supports)
@@ -410,36 +393,30 @@ impl<'t> Ctx<'t> {
         for (i, pair) in pairs.iter().enumerate() {
             let pair_path = JsonPath::Index(&path, i);
             let items = self.array(pair, pair_path, "a pair of object ids")?;
-            let start = pair.range().start;
+            let pair_span = span(pair);
             if items.len() != 2 {
-                return Err(self.at(start, pair_path, |file, line, column, path| {
-                    SceneError::ContactArity {
-                        file,
-                        line,
-                        column,
-                        path,
-                        len: items.len(),
-                    }
-                }));
+                return Err(self.at(
+                    pair_span,
+                    pair_path,
+                    SceneErrorKind::ContactArity { len: items.len() },
+                ));
             }
             let mut ends = [ObjectIndex(0); 2];
             let mut names = [""; 2];
             for (j, item) in items.iter().enumerate() {
                 let item_path = JsonPath::Index(&pair_path, j);
                 names[j] = self.string(item, item_path)?;
-                ends[j] = self.resolve(names[j], item.range().start, item_path, ids)?;
+                ends[j] = self.resolve(names[j], span(item), item_path, ids)?;
             }
             let [a, b] = ends;
             if a == b {
-                return Err(self.at(start, pair_path, |file, line, column, path| {
-                    SceneError::SelfContact {
-                        file,
-                        line,
-                        column,
-                        path,
+                return Err(self.at(
+                    pair_span,
+                    pair_path,
+                    SceneErrorKind::SelfContact {
                         id: names[0].to_string(),
-                    }
-                }));
+                    },
+                ));
             }
             let earlier = if let Some(&k) = seen.get(&(a.min(b), a.max(b))) {
                 Some(format!("listed at `{}`", JsonPath::Index(&path, k)))
@@ -450,21 +427,19 @@ impl<'t> Ctx<'t> {
                 None
             };
             if let Some(earlier) = earlier {
-                return Err(self.at(start, pair_path, |file, line, column, path| {
-                    SceneError::DuplicateContact {
-                        file,
-                        line,
-                        column,
-                        path,
+                return Err(self.at(
+                    pair_span,
+                    pair_path,
+                    SceneErrorKind::DuplicateContact {
                         pair: format!("`{}`–`{}`", names[0], names[1]),
                         earlier,
-                    }
-                }));
+                    },
+                ));
             }
             seen.insert((a.min(b), a.max(b)), i);
             contacts.push(Listed {
                 pair: (a, b),
-                offset: start,
+                span: pair_span,
             });
         }
         Ok(contacts)
@@ -473,7 +448,7 @@ impl<'t> Ctx<'t> {
     fn resolve(
         &self,
         id: &str,
-        offset: usize,
+        span: Range<usize>,
         path: JsonPath,
         ids: &HashMap<&str, ObjectIndex>,
     ) -> Result<ObjectIndex, SceneError> {
@@ -481,20 +456,18 @@ impl<'t> Ctx<'t> {
             // Sorted, so the suggestion does not depend on hash order.
             let mut known: Vec<&str> = ids.keys().copied().collect();
             known.sort_unstable();
-            let help = match closest(id, known.into_iter()) {
+            let help = match closest(id, known) {
                 Some(near) => format!("did you mean `{near}`?"),
                 None => format!("declare `{id}` in `objects`, or fix the spelling"),
             };
-            self.at(offset, path, |file, line, column, path| {
-                SceneError::UnknownId {
-                    file,
-                    line,
-                    column,
-                    path,
+            self.at(
+                span,
+                path,
+                SceneErrorKind::UnknownId {
                     id: id.to_string(),
                     help,
-                }
-            })
+                },
+            )
         })
     }
 
@@ -508,32 +481,28 @@ impl<'t> Ctx<'t> {
         let mut found: [Option<&'v Value<'t>>; N] = [None; N];
         for prop in &obj.properties {
             let key = prop.name.as_str();
-            let key_start = prop.name.range().start;
+            let key_span = span(&prop.name);
             let field_path = JsonPath::Field(&path, key);
-            self.no_control_characters(key_start, prop.name.range().end, field_path)?;
+            self.no_control_characters(key_span.clone(), field_path)?;
             let Some(slot) = names.iter().position(|&n| n == key) else {
                 let help = unknown_field_help(key, &names);
-                return Err(self.at(key_start, field_path, |file, line, column, path| {
-                    SceneError::UnknownField {
-                        file,
-                        line,
-                        column,
-                        path,
+                return Err(self.at(
+                    key_span,
+                    field_path,
+                    SceneErrorKind::UnknownField {
                         field: key.to_string(),
                         help,
-                    }
-                }));
+                    },
+                ));
             };
             if found[slot].is_some() {
-                return Err(self.at(key_start, field_path, |file, line, column, path| {
-                    SceneError::DuplicateField {
-                        file,
-                        line,
-                        column,
-                        path,
+                return Err(self.at(
+                    key_span,
+                    field_path,
+                    SceneErrorKind::DuplicateField {
                         field: key.to_string(),
-                    }
-                }));
+                    },
+                ));
             }
             found[slot] = Some(&prop.value);
         }
@@ -547,17 +516,7 @@ impl<'t> Ctx<'t> {
         path: JsonPath,
         field: &'static str,
     ) -> Result<&'v Value<'t>, SceneError> {
-        value.ok_or_else(|| {
-            self.at(obj.range.start, path, |file, line, column, path| {
-                SceneError::MissingField {
-                    file,
-                    line,
-                    column,
-                    path,
-                    field,
-                }
-            })
-        })
+        value.ok_or_else(|| self.at(span(obj), path, SceneErrorKind::MissingField { field }))
     }
 
     fn object<'v>(
@@ -586,7 +545,7 @@ impl<'t> Ctx<'t> {
     fn string<'v>(&self, value: &'v Value<'t>, path: JsonPath) -> Result<&'v str, SceneError> {
         match value {
             Value::StringLit(s) => {
-                self.no_control_characters(s.range.start, s.range.end, path)?;
+                self.no_control_characters(span(s), path)?;
                 Ok(s.value.as_ref())
             }
             other => Err(self.wrong_type(other, path, "a string")),
@@ -594,71 +553,80 @@ impl<'t> Ctx<'t> {
     }
 
     /// JSON forbids raw control characters in strings; the parser lets them through.
-    fn no_control_characters(
-        &self,
-        start: usize,
-        end: usize,
-        path: JsonPath,
-    ) -> Result<(), SceneError> {
-        let raw = self.text.get(start..end).unwrap_or("");
+    fn no_control_characters(&self, span: Range<usize>, path: JsonPath) -> Result<(), SceneError> {
+        let raw = self.text.get(span.clone()).unwrap_or("");
         match raw.bytes().position(|b| b < 0x20) {
             None => Ok(()),
             Some(i) => {
-                let Location { line, column } = self.loc(start + i);
-                Err(SceneError::InvalidJson {
-                    file: self.file.to_string(),
-                    line,
-                    column,
-                    path: path.to_string(),
-                    message: "control character in a string; write it as an escape (`\\n`, `\\t`)"
-                        .into(),
-                })
+                // The character itself: one byte, as every control character is.
+                let at = span.start + i;
+                Err(self.at(
+                    at..at + 1,
+                    path,
+                    SceneErrorKind::InvalidJson {
+                        message:
+                            "control character in a string; write it as an escape (`\\n`, `\\t`)"
+                                .into(),
+                    },
+                ))
             }
         }
     }
 
     fn wrong_type(&self, value: &Value<'t>, path: JsonPath, expected: &'static str) -> SceneError {
         let found = type_name(value);
-        self.at(value.range().start, path, |file, line, column, path| {
-            SceneError::WrongType {
-                file,
-                line,
-                column,
-                path,
-                expected,
-                found,
-            }
-        })
+        self.at(
+            span(value),
+            path,
+            SceneErrorKind::WrongType { expected, found },
+        )
     }
 
-    /// Builds an error at a byte offset and path.
-    fn at(
-        &self,
-        offset: usize,
-        path: JsonPath,
-        make: impl FnOnce(String, usize, usize, String) -> SceneError,
-    ) -> SceneError {
-        let Location { line, column } = self.loc(offset);
-        make(self.file.to_string(), line, column, path.to_string())
+    /// `kind` at the value spanning `span` (byte range), whose JSON path is `path`.
+    fn at(&self, span: Range<usize>, path: JsonPath, kind: SceneErrorKind) -> SceneError {
+        self.located(span, path.to_string(), kind)
+    }
+
+    /// `kind` at `span` with the text drawn under it. Only the span's first line is
+    /// underlined: an object or array that spans lines is marked where it opens, not drawn
+    /// whole.
+    fn located(&self, span: Range<usize>, path: String, kind: SceneErrorKind) -> SceneError {
+        let text = self.shared.get_or_init(|| Arc::from(self.text)).clone();
+        let end = self
+            .text
+            .get(span.start..span.end)
+            .and_then(|s| s.find('\n'))
+            .map_or(span.end, |newline| span.start + newline);
+        Located::new(
+            kind,
+            Loc::in_text(self.file, text, span.start..end).with_path(path),
+        )
     }
 }
 
-/// A `touches` pair as listed, with the offset of its `[`.
+/// A `touches` pair as listed, with the byte range of the pair.
 struct Listed {
     pair: (ObjectIndex, ObjectIndex),
-    offset: usize,
+    span: Range<usize>,
 }
 
-/// An object as declared, with the offsets its references are checked against.
+/// An object as declared, with the byte ranges its errors point at.
 struct Declared<'v> {
     object: Object,
-    /// Offset of the object's `{`.
-    offset: usize,
-    id_offset: usize,
-    /// Offset of the `pose` value (of the object when it has none).
-    pose_offset: usize,
-    /// The `on` id and the offset of its value.
-    on: Option<(&'v str, usize)>,
+    /// The object's `{...}`.
+    span: Range<usize>,
+    /// Its `id` value.
+    id_span: Range<usize>,
+    /// Its `pose` value (the object when it has none).
+    pose_span: Range<usize>,
+    /// The `on` id and its value's range.
+    on: Option<(&'v str, Range<usize>)>,
+}
+
+/// The byte range of a value (or a key) in the text.
+fn span(value: &impl Ranged) -> Range<usize> {
+    let range = value.range();
+    range.start..range.end
 }
 
 fn valid_id(id: &str) -> bool {

@@ -7,9 +7,10 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d::shape::ConvexPolyhedron;
 
-use super::{ObjectIndex, Scene, SceneError, Shape};
+use super::{ObjectIndex, Scene, SceneError, SceneErrorKind, Shape};
 use crate::cloud::LabelledCloud;
 use secc_geometry::rng::SplitMix64;
+use secc_model::loc::Loc;
 
 /// The surface points of every shaped object of `scene`, labelled object index + 1.
 pub(super) fn sample_cloud(
@@ -39,6 +40,31 @@ pub(super) fn sample_cloud_near(
     sample(scene, spacing, seed, region.map(|r| (main, r)))
 }
 
+/// Rejects a spacing that is not a length > 0, at the scene asked to be sampled (the spacing
+/// is no part of the scene file: the message names it).
+pub(crate) fn check_spacing(scene: &Scene, spacing: f64) -> Result<(), SceneError> {
+    if spacing.is_finite() && spacing > 0.0 {
+        return Ok(());
+    }
+    Err(SceneError::new(
+        SceneErrorKind::BadSpacing {
+            spacing,
+            reason: "it is not a length > 0 in metres".into(),
+        },
+        Loc::file(scene.file()),
+    ))
+}
+
+/// Where `object` was declared: its `{` in the scene file and its JSON path, or the scene
+/// alone when it was made from a cloud (no line: its place is `0:0`).
+fn object_place(scene: &Scene, object: ObjectIndex) -> Loc {
+    let at = scene.object(object).at;
+    if at.line == 0 {
+        return Loc::file(scene.file());
+    }
+    Loc::line_column(scene.file(), at.line, at.column).with_path(format!("objects[{}]", object.0))
+}
+
 /// Samples every object; with a region, every object but the one named only inside it.
 fn sample(
     scene: &Scene,
@@ -46,12 +72,7 @@ fn sample(
     seed: u64,
     region: Option<(ObjectIndex, Region)>,
 ) -> Result<LabelledCloud, SceneError> {
-    if !(spacing.is_finite() && spacing > 0.0) {
-        return Err(SceneError::BadSpacing {
-            spacing,
-            reason: "it is not a length > 0 in metres".into(),
-        });
-    }
+    check_spacing(scene, spacing)?;
     // What each object is sampled within (`None`: all of it; objects outside the region are
     // left out).
     let within = |o: ObjectIndex, shape: &Shape, pose: &Isometry3<f64>| match region {
@@ -77,13 +98,16 @@ fn sample(
     });
     let estimate = total / (spacing * spacing);
     if let (true, Some((object, area))) = (estimate > MAX_SAMPLES, largest) {
-        return Err(SceneError::TooManySamples {
-            spacing,
-            estimate,
-            cap: MAX_SAMPLES,
-            object: scene.object(object).id.clone(),
-            area,
-        });
+        return Err(SceneError::new(
+            SceneErrorKind::TooManySamples {
+                spacing,
+                estimate,
+                cap: MAX_SAMPLES,
+                object: scene.object(object).id.clone(),
+                area,
+            },
+            object_place(scene, object),
+        ));
     }
     let mut cloud = LabelledCloud {
         labelled: true,

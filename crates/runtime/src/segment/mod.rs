@@ -24,6 +24,7 @@ pub use cluster::euclidean_components;
 pub use plane::{Facing, NoPlane, Plane, PlaneFit, PlaneOptions, fit_plane, plane_axes};
 
 use crate::cloud::{LabelNames, LabelledCloud};
+use secc_model::loc::{Loc, Located};
 
 /// The label of the plane in a segmented cloud.
 pub const TABLE_LABEL: u32 = 1;
@@ -144,12 +145,16 @@ impl std::fmt::Display for SegmentWarning {
     }
 }
 
-/// Why a cloud could not be segmented.
+/// Why a cloud could not be segmented: a cause at the cloud (the file [`segment`] was given).
+pub type SegmentError = Located<SegmentErrorKind>;
+
+/// What can stop segmentation: one variant a cause, each with its code and help.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
-pub enum SegmentError {
+#[non_exhaustive]
+pub enum SegmentErrorKind {
     /// An option is out of range.
     #[error("segmentation option `{option}` is `{value}`, expected {expected}")]
-    #[diagnostic(code(secc::segment::bad_option), help("give `{option}` {expected}"))]
+    #[diagnostic(code(segment_bad_option), help("give `{option}` {expected}"))]
     BadOption {
         /// The option.
         option: &'static str,
@@ -160,33 +165,29 @@ pub enum SegmentError {
     },
 
     /// The cloud has (almost) no finite points.
-    #[error("`{file}` has {points} finite point(s): nothing to segment")]
+    #[error("the cloud has {points} finite point(s): nothing to segment")]
     #[diagnostic(
-        code(secc::segment::no_points),
+        code(segment_no_points),
         help(
             "every point is NaN or infinite (no depth anywhere?); check the sensor or the export"
         )
     )]
     NoPoints {
-        /// The cloud file.
-        file: String,
         /// Its finite points.
         points: usize,
     },
 
     /// No plane holds enough of the cloud to be its support.
     #[error(
-        "`{file}`: no support plane found: the best plane holds {best} of {points} points, a plane needs {needed} (and {min_voxels} cm² at 1 cm voxels)"
+        "no support plane found: the best plane holds {best} of {points} points, a plane needs {needed} (and {min_voxels} cm² at 1 cm voxels)"
     )]
     #[diagnostic(
-        code(secc::segment::no_plane),
+        code(segment_no_plane),
         help(
             "segmentation needs the table (or floor) in view; crop the cloud to the work space, or segment it with another tool and pass the labelled cloud with `--labels`"
         )
     )]
     NoPlane {
-        /// The cloud file.
-        file: String,
         /// Points near the best plane.
         best: usize,
         /// Finite points searched.
@@ -198,20 +199,16 @@ pub enum SegmentError {
     },
 }
 
-impl SegmentError {
-    fn from_no_plane(file: &str, no: NoPlane) -> Self {
+impl SegmentErrorKind {
+    fn from_no_plane(no: NoPlane) -> Self {
         match no {
-            NoPlane::TooFewPoints { points } => Self::NoPoints {
-                file: file.to_owned(),
-                points,
-            },
+            NoPlane::TooFewPoints { points } => Self::NoPoints { points },
             NoPlane::TooSmall {
                 best,
                 points,
                 needed,
                 min_voxels,
             } => Self::NoPlane {
-                file: file.to_owned(),
                 best,
                 points,
                 needed,
@@ -221,9 +218,9 @@ impl SegmentError {
     }
 }
 
-fn check(options: &SegmentOptions) -> Result<(), SegmentError> {
+fn check(options: &SegmentOptions) -> Result<(), SegmentErrorKind> {
     let bad = |option, value, expected| {
-        Err(SegmentError::BadOption {
+        Err(SegmentErrorKind::BadOption {
             option,
             value,
             expected,
@@ -264,13 +261,14 @@ pub fn segment(
     options: &SegmentOptions,
     file: &str,
 ) -> Result<Segmentation, SegmentError> {
-    check(options)?;
+    let at = || Loc::file(file);
+    check(options).map_err(|kind| SegmentError::new(kind, at()))?;
     let finite: Vec<usize> = (0..cloud.points.len())
         .filter(|&i| cloud.points[i].coords.iter().all(|c| c.is_finite()))
         .collect();
     let finite_points: Vec<Point3<f64>> = finite.iter().map(|&i| cloud.points[i]).collect();
     let fit = fit_plane(&finite_points, sensor(cloud).as_ref(), &options.plane)
-        .map_err(|no| SegmentError::from_no_plane(file, no))?;
+        .map_err(|no| SegmentError::new(SegmentErrorKind::from_no_plane(no), at()))?;
     let plane = fit.plane;
     let distance = options.plane.distance;
     let mut table: Vec<usize> = Vec::new();

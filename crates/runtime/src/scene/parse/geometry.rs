@@ -2,11 +2,11 @@
 //! `up`.
 
 use jsonc_parser::ast::Value;
-use jsonc_parser::common::Ranged;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
+use super::span;
 use super::{Ctx, JsonPath};
-use crate::scene::{SceneError, Shape};
+use crate::scene::{SceneError, SceneErrorKind, Shape};
 
 const SHAPE_KINDS: [&str; 4] = ["box", "sphere", "cylinder", "hull"];
 const CYLINDER_FIELDS: [&str; 2] = ["radius", "half_height"];
@@ -67,16 +67,14 @@ impl<'t> Ctx<'t> {
         path: JsonPath,
         expected: &'static str,
     ) -> SceneError {
-        self.at(value.range().start, path, |file, line, column, path| {
-            SceneError::BadNumber {
-                file,
-                line,
-                column,
-                path,
+        self.at(
+            span(value),
+            path,
+            SceneErrorKind::BadNumber {
                 value: text.to_string(),
                 expected,
-            }
-        })
+            },
+        )
     }
 
     /// An array of exactly `N` finite numbers.
@@ -99,18 +97,14 @@ impl<'t> Ctx<'t> {
     ) -> Result<[f64; N], SceneError> {
         let items = self.array(value, path, expected)?;
         if items.len() != N {
-            return Err(
-                self.at(value.range().start, path, |file, line, column, path| {
-                    SceneError::WrongLength {
-                        file,
-                        line,
-                        column,
-                        path,
-                        expected,
-                        len: items.len(),
-                    }
-                }),
-            );
+            return Err(self.at(
+                span(value),
+                path,
+                SceneErrorKind::WrongLength {
+                    expected,
+                    len: items.len(),
+                },
+            ));
         }
         let mut out = [0.0; N];
         for (i, value) in items.iter().enumerate() {
@@ -132,16 +126,7 @@ impl<'t> Ctx<'t> {
         // underflows on the way to unit length.
         let scale = v.amax();
         if scale == 0.0 {
-            return Err(
-                self.at(value.range().start, path, |file, line, column, path| {
-                    SceneError::ZeroDirection {
-                        file,
-                        line,
-                        column,
-                        path,
-                    }
-                }),
-            );
+            return Err(self.at(span(value), path, SceneErrorKind::ZeroDirection));
         }
         Ok((v / scale).normalize())
     }
@@ -153,15 +138,7 @@ impl<'t> Ctx<'t> {
         let kinds = self.fields(obj, path, SHAPE_KINDS)?;
         let count = kinds.iter().flatten().count();
         if count != 1 {
-            return Err(self.at(obj.range.start, path, |file, line, column, path| {
-                SceneError::ShapeKindCount {
-                    file,
-                    line,
-                    column,
-                    path,
-                    count,
-                }
-            }));
+            return Err(self.at(span(obj), path, SceneErrorKind::ShapeKindCount { count }));
         }
         let [cuboid, sphere, cylinder, hull] = kinds;
         if let Some(v) = cuboid {
@@ -206,15 +183,7 @@ impl<'t> Ctx<'t> {
             })
             .collect::<Result<Vec<_>, _>>()?;
         if let Some(reason) = hull_degeneracy(&points) {
-            return Err(self.at(v.range().start, p, |file, line, column, path| {
-                SceneError::DegenerateHull {
-                    file,
-                    line,
-                    column,
-                    path,
-                    reason,
-                }
-            }));
+            return Err(self.at(span(v), p, SceneErrorKind::DegenerateHull { reason }));
         }
         Ok(Shape::ConvexHull { points })
     }
@@ -244,15 +213,13 @@ impl<'t> Ctx<'t> {
                 let q = Quaternion::new(w, i, j, k);
                 let norm = q.norm();
                 if (norm - 1.0).abs() > QUATERNION_SLACK {
-                    return Err(self.at(v.range().start, p, |file, line, column, path| {
-                        SceneError::BadQuaternion {
-                            file,
-                            line,
-                            column,
-                            path,
+                    return Err(self.at(
+                        span(v),
+                        p,
+                        SceneErrorKind::BadQuaternion {
                             norm: format!("{norm:.4}"),
-                        }
-                    }));
+                        },
+                    ));
                 }
                 UnitQuaternion::from_quaternion(q)
             }

@@ -4,11 +4,10 @@
 use std::collections::BTreeSet;
 
 use jsonc_parser::ast::Value;
-use jsonc_parser::common::Ranged;
 
-use super::{Ctx, Declared, JsonPath, Listed};
+use super::{Ctx, Declared, JsonPath, Listed, span};
 use crate::scene::contacts::{self, Overlap, Placed, Touching};
-use crate::scene::{ObjectIndex, SceneError};
+use crate::scene::{ObjectIndex, SceneError, SceneErrorKind};
 
 /// What the shape checks need to know about the document.
 pub(super) struct Shapes<'d, 'v, 't> {
@@ -48,16 +47,11 @@ impl<'t> Ctx<'t> {
                 ),
             };
             let object_path = JsonPath::Index(&path, i);
-            return Err(self.at(d.offset, object_path, |file, line, column, path| {
-                SceneError::MissingGeometry {
-                    file,
-                    line,
-                    column,
-                    path,
-                    field,
-                    why,
-                }
-            }));
+            return Err(self.at(
+                d.span.clone(),
+                object_path,
+                SceneErrorKind::MissingGeometry { field, why },
+            ));
         }
         Ok(true)
     }
@@ -86,7 +80,7 @@ impl<'t> Ctx<'t> {
             .map_err(|Overlap(a, b, depth)| self.overlap(shapes, a, b, depth))?;
         let id = |i: usize| declared[i].object.id.as_str();
         for (i, d) in declared.iter().enumerate() {
-            let (Some(s), Some((_, offset))) = (supports[i], d.on) else {
+            let (Some(s), Some((_, on_span))) = (supports[i], &d.on) else {
                 continue;
             };
             let s = s.get();
@@ -107,7 +101,7 @@ impl<'t> Ctx<'t> {
                     "fix the poses (contacts are within {tolerance} m), or drop `on` to derive the support from the shapes"
                 );
                 return Err(self.contradiction(
-                    offset,
+                    on_span.clone(),
                     JsonPath::Field(&object_path, "on"),
                     message,
                     help,
@@ -136,7 +130,7 @@ impl<'t> Ctx<'t> {
                         "fix the poses (contacts are within {tolerance} m), or drop the pair"
                     );
                     return Err(self.contradiction(
-                        l.offset,
+                        l.span.clone(),
                         JsonPath::Index(&touches_path, k),
                         message,
                         help,
@@ -174,12 +168,7 @@ impl<'t> Ctx<'t> {
                         id(a),
                         id(b)
                     );
-                    return Err(self.contradiction(
-                        value.range().start,
-                        touches_path,
-                        message,
-                        help,
-                    ));
+                    return Err(self.contradiction(span(value), touches_path, message, help));
                 }
                 Ok(listed.iter().map(|l| l.pair).collect())
             }
@@ -194,13 +183,9 @@ impl<'t> Ctx<'t> {
         let d = &shapes.declared[b];
         let object_path = JsonPath::Index(&shapes.objects, b);
         self.at(
-            d.pose_offset,
+            d.pose_span.clone(),
             JsonPath::Field(&object_path, "pose"),
-            |file, line, column, path| SceneError::ShapesOverlap {
-                file,
-                line,
-                column,
-                path,
+            SceneErrorKind::ShapesOverlap {
                 a: shapes.declared[a].object.id.clone(),
                 b: d.object.id.clone(),
                 depth,
@@ -210,20 +195,15 @@ impl<'t> Ctx<'t> {
 
     fn contradiction(
         &self,
-        offset: usize,
+        span: std::ops::Range<usize>,
         path: JsonPath,
         message: String,
         help: String,
     ) -> SceneError {
-        self.at(offset, path, |file, line, column, path| {
-            SceneError::ContradictsShapes {
-                file,
-                line,
-                column,
-                path,
-                message,
-                help,
-            }
-        })
+        self.at(
+            span,
+            path,
+            SceneErrorKind::ContradictsShapes { message, help },
+        )
     }
 }
