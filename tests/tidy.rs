@@ -225,7 +225,19 @@ const NO_FIXTURE: &[(&str, &str)] = &[
     ),
     (
         "cli_man_page",
-        "rendering the manual page from secc's own clap definitions does not fail",
+        "rendering the manual page from secc's own clap definitions does not fail"
+    ),
+    (
+        "scene_bad_spacing",
+        "the CLI samples scenes at a fixed 5 mm; only Rust callers choose a spacing",
+    ),
+    (
+        "scene_ragged_cloud",
+        "the cloud readers give every point one label; only Rust callers can build a ragged cloud",
+    ),
+    (
+        "scene_empty_segment",
+        "the readers drop non-finite points and the CLI checks label names against the cloud first (a cloud code), so no label reaches Scene::from_cloud without points",
     ),
 ];
 
