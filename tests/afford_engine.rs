@@ -361,6 +361,13 @@ fn engine_errors_name_the_problem() {
     assert!(
         matches!(&err, AffordError::UnknownAttribute { help, .. } if help == "did you mean `liquid`?")
     );
+    let at = err.at().expect("placed in the scene file");
+    assert_eq!(
+        (at.to_string(), at.path.as_deref()),
+        ("test.json:1:71".to_string(), Some("objects[0].attributes[1]"))
+    );
+    let code = miette::Diagnostic::code(&err).map(|c| c.to_string());
+    assert_eq!(code.as_deref(), Some("afford_unknown_attribute"));
 
     let err = afford_one(&ontology, &scene1, &Query::main("cup"), ActionId(99))
         .expect_err("no action 99");
@@ -802,6 +809,8 @@ fn tools_the_scene_lists_decide_tool_actions() {
         err.to_string(),
         "test.json:1:37: unknown tool `knive` at `tools[0]`"
     );
+    let at = err.at().expect("placed in the scene file");
+    assert_eq!((at.line(), at.path.as_deref()), (Some(1), Some("tools[0]")));
 }
 
 #[test]

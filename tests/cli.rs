@@ -1181,7 +1181,10 @@ fn plan_exit_codes_follow_the_table() {
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(code(&o), 1, "{err}");
-    assert!(err.contains("secc::plan::no_room_to_push"), "{err}");
+    assert!(
+        err.contains("plan_no_room_to_push (docs/errors.md#plan_no_room_to_push)"),
+        "{err}"
+    );
 }
 
 #[test]

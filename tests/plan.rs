@@ -275,16 +275,15 @@ fn lwr_errors_name_line_and_column() {
         + 1;
     let broken = text.replace("move main lift pos", "move main lift pose");
     let err = Plan::from_lwr(&broken).expect_err("`pose` is no keyword");
-    assert_eq!(
-        err.to_string(),
-        format!("{line}:16: expected `pos`, found `pose`")
-    );
+    assert_eq!(err.to_string(), "expected `pos`, found `pose`");
+    assert_eq!(err.line_column(), Some((line, 16)));
     let unbound = text.replace("grasp main", "grasp load");
     let err = Plan::from_lwr(&unbound).expect_err("`load` is not bound");
     assert!(
         matches!(err, PlanError::LwrUnbound { ref role, column: 7, .. } if role == "load"),
         "{err}"
     );
+    assert_eq!(err.to_string(), "role `load` is not bound by a `bind` line");
     let bad_quat = text.replace("grasp main", "home pos 0 0 1 quat 0 1 0 1");
     assert!(matches!(
         Plan::from_lwr(&bad_quat),

@@ -1,12 +1,17 @@
 //! The errors of the geometric reasoner: bad configuration values and unusable points.
 
 /// Why the reasoner refused its input.
+///
+/// A plain enum: the reasoner reads no file (its points and configuration come from the
+/// caller), so the caller gives the place.
 #[derive(Debug, Clone, PartialEq, thiserror::Error, miette::Diagnostic)]
+#[non_exhaustive]
 pub enum GeometryError {
     /// A length, share or angle in the configuration is out of its range.
     #[error("config field `{field}` is `{value}`, expected {expected}")]
     #[diagnostic(
-        code(secc::geometry::bad_config),
+        code(geometry_bad_config),
+        url("docs/errors.md#geometry_bad_config"),
         help("start from `ReasonerConfig::default()` and change `{field}` to a value in range")
     )]
     BadConfig {
@@ -20,7 +25,8 @@ pub enum GeometryError {
     /// A point has a NaN or infinite coordinate.
     #[error("point {index} of {object} has a non-finite coordinate `{coords}`")]
     #[diagnostic(
-        code(secc::geometry::non_finite_point),
+        code(geometry_non_finite_point),
+        url("docs/errors.md#geometry_non_finite_point"),
         help("drop invalid (NaN) measurements when loading the cloud, before reasoning")
     )]
     NonFinitePoint {

@@ -13,6 +13,9 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use secc_model::loc::{Loc, Located};
 
 use serde::Deserialize;
 
@@ -143,57 +146,51 @@ struct RawFile {
     cases: Vec<Case>,
 }
 
-/// Why a cases file could not be read.
+/// Why a cases file could not be read: a cause at a place in it.
+pub type CaseFileError = Located<CaseFileErrorKind>;
+
+/// What can be wrong with a cases file: one variant a cause.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
-pub enum CaseFileError {
+#[non_exhaustive]
+pub enum CaseFileErrorKind {
     /// The file could not be read.
+    // The file is named in the message too: an unread file has no text to draw the place in.
     #[error("cannot read `{file}`: {source}")]
-    #[diagnostic(code(secc::cases::io), help("{}", secc_model::limits::hint(.source)))]
+    #[diagnostic(code(cases_io), help("{}", secc_model::limits::hint(.source)))]
     Io {
-        /// The file.
+        /// The file, as given.
         file: String,
         /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
     /// The file is not a cases file.
-    #[error("{file}:{line}:{column}: {message}")]
+    #[error("{message}")]
     #[diagnostic(
-        code(secc::cases::bad_file),
+        code(cases_bad_file),
         help(
             "a cases file is `{{\"cases\": [{{\"scene\": \"s.json\", \"main\": \"cup\", \"action\": \"push\", \"expect\": \"permitted\"}}]}}`; see docs/authoring.md, \"Test it\""
         )
     )]
     Json {
-        /// The file.
-        file: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What is wrong.
+        /// What is wrong, as the JSON reader says it (without its position).
         message: String,
     },
     /// A case gives a `layer` but does not expect a denial.
-    #[error("{file}: `cases[{index}]` gives a `layer` but does not expect `denied`")]
+    #[error("`cases[{index}]` gives a `layer` but does not expect `denied`")]
     #[diagnostic(
-        code(secc::cases::layer_without_denial),
+        code(cases_layer_without_denial),
         help("a layer says where a denial comes from: drop it, or expect `denied`")
     )]
     LayerWithoutDenial {
-        /// The file.
-        file: String,
         /// The case, from 0.
         index: usize,
     },
 
     /// The file lists no case: a test that tests nothing would pass.
-    #[error("{file}: no cases")]
-    #[diagnostic(code(secc::cases::empty), help("add a case to `cases`"))]
-    Empty {
-        /// The file.
-        file: String,
-    },
+    #[error("no cases")]
+    #[diagnostic(code(cases_empty), help("add a case to `cases`"))]
+    Empty,
 }
 
 impl CaseFile {
@@ -202,10 +199,13 @@ impl CaseFile {
         let file = path.display().to_string();
         let text =
             secc_model::limits::read_json(path, secc_model::limits::SCENE).map_err(|source| {
-                CaseFileError::Io {
-                    file: file.clone(),
-                    source,
-                }
+                Located::new(
+                    CaseFileErrorKind::Io {
+                        file: file.clone(),
+                        source,
+                    },
+                    Loc::file(&file),
+                )
             })?;
         let base = path.parent().unwrap_or(Path::new(""));
         CaseFile::from_json_str(&text, &file, base)
@@ -214,30 +214,41 @@ impl CaseFile {
     /// Parses a cases file's text; `file` names it in errors, `base` is the folder its paths
     /// are relative to.
     pub fn from_json_str(text: &str, file: &str, base: &Path) -> Result<CaseFile, CaseFileError> {
+        // Shared by the error's place, so the renderer draws the value in the file's lines.
+        let shared = || Arc::<str>::from(text);
+        // A value found again in the text, or (never for a file serde accepted) the file.
+        let place = |span: Option<std::ops::Range<usize>>| match span {
+            Some(span) => Loc::in_text(file, shared(), span),
+            None => Loc::file(file),
+        };
         let raw: RawFile = serde_json::from_str(text).map_err(|e| {
             let message = e.to_string();
             let suffix = format!(" at line {} column {}", e.line(), e.column());
-            CaseFileError::Json {
-                file: file.to_owned(),
-                line: e.line().max(1),
-                column: e.column().max(1),
-                message: message.strip_suffix(&suffix).unwrap_or(&message).to_owned(),
-            }
+            let offset = offset_of(text, e.line(), e.column());
+            Located::new(
+                CaseFileErrorKind::Json {
+                    message: message.strip_suffix(&suffix).unwrap_or(&message).to_owned(),
+                },
+                Loc::in_text(file, shared(), offset..offset),
+            )
         })?;
         if raw.cases.is_empty() {
-            return Err(CaseFileError::Empty {
-                file: file.to_owned(),
-            });
+            let span = span_at(text, &[Step::Key("cases")]);
+            return Err(Located::new(
+                CaseFileErrorKind::Empty,
+                place(span).with_path("cases"),
+            ));
         }
         if let Some(index) = raw
             .cases
             .iter()
             .position(|c| c.layer.is_some() && c.expect != Expect::Denied)
         {
-            return Err(CaseFileError::LayerWithoutDenial {
-                file: file.to_owned(),
-                index,
-            });
+            let steps = [Step::Key("cases"), Step::Index(index), Step::Key("layer")];
+            return Err(Located::new(
+                CaseFileErrorKind::LayerWithoutDenial { index },
+                place(span_at(text, &steps)).with_path(format!("cases[{index}].layer")),
+            ));
         }
         let at = |p: PathBuf| if p.is_absolute() { p } else { base.join(p) };
         Ok(CaseFile {
@@ -253,6 +264,46 @@ impl CaseFile {
                 .collect(),
         })
     }
+}
+
+/// The byte offset of serde_json's 1-based `line` and `column` (a column counts bytes; 0 is
+/// before the line's first byte, as serde_json reports an error at a line's end).
+fn offset_of(text: &str, line: usize, column: usize) -> usize {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    (start + column.saturating_sub(1)).min(text.len())
+}
+
+/// One step of a path into a JSON document.
+enum Step<'s> {
+    Key(&'s str),
+    Index(usize),
+}
+
+/// The byte range of the value at `steps` in `text`, read again with byte ranges (serde_json
+/// keeps none) once serde has accepted it; `None` if it is not there.
+fn span_at(text: &str, steps: &[Step<'_>]) -> Option<std::ops::Range<usize>> {
+    use jsonc_parser::ast::Value;
+    use jsonc_parser::common::Ranged;
+    let parsed = jsonc_parser::parse_to_ast(
+        text,
+        &jsonc_parser::CollectOptions::default(),
+        &secc_model::limits::strict_json(),
+    )
+    .ok()?;
+    let mut value = parsed.value.as_ref()?;
+    for step in steps {
+        value = match (step, value) {
+            (Step::Key(key), Value::Object(object)) => &object.get(key)?.value,
+            (Step::Index(i), Value::Array(array)) => array.elements.get(*i)?,
+            _ => return None,
+        };
+    }
+    let range = value.range();
+    Some(range.start..range.end)
 }
 
 /// How a verdict measured up to its case.
@@ -297,4 +348,60 @@ pub fn judge(case: &Case, verdict: &ActionVerdict<'_>) -> Judgement {
         }
     }
     Judgement::Passed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn error(text: &str) -> CaseFileError {
+        CaseFile::from_json_str(text, "c.json", Path::new("")).expect_err("refused")
+    }
+
+    #[test]
+    fn a_bad_field_is_placed_where_serde_stopped() {
+        let err = error("{\"cases\": [\n  {\"scene\": \"s.json\", \"expcet\": 1}]}");
+        assert!(
+            matches!(&err.kind, CaseFileErrorKind::Json { message } if message.starts_with("unknown field `expcet`")),
+            "{err:?}"
+        );
+        assert_eq!(err.at.line(), Some(2));
+        assert!(err.one_line().starts_with("c.json:2:"), "{}", err.one_line());
+        // The message is the cause alone: the place is `at`'s.
+        assert!(!err.to_string().contains("line"), "{err}");
+    }
+
+    #[test]
+    fn an_empty_list_and_a_stray_layer_are_placed_at_their_values() {
+        let err = error("{\"cases\":\n  []}");
+        assert!(matches!(err.kind, CaseFileErrorKind::Empty));
+        assert_eq!(err.one_line(), "c.json:2:3: no cases");
+        assert_eq!(err.at.path.as_deref(), Some("cases"));
+        assert_eq!(err.at.span, Some(12..14));
+
+        let case = r#"{"scene": "s.json", "main": "cup", "action": "push", "expect": "#;
+        let text = format!(
+            "{{\"cases\": [\n{case}\"denied\", \"layer\": 1}},\n{case}\"permitted\", \"layer\": 2}}]}}"
+        );
+        let err = error(&text);
+        assert!(matches!(
+            err.kind,
+            CaseFileErrorKind::LayerWithoutDenial { index: 1 }
+        ));
+        let column = case.len() + r#""permitted", "layer": "#.len() + 1;
+        assert_eq!(
+            err.one_line(),
+            format!("c.json:3:{column}: `cases[1]` gives a `layer` but does not expect `denied`")
+        );
+        assert_eq!(err.at.path.as_deref(), Some("cases[1].layer"));
+    }
+
+    #[test]
+    fn an_unreadable_file_names_itself() {
+        let err = CaseFile::from_path(Path::new("no/such/cases.json")).expect_err("no file");
+        assert!(matches!(err.kind, CaseFileErrorKind::Io { .. }));
+        assert_eq!(err.at, Loc::file("no/such/cases.json"));
+        let code = miette::Diagnostic::code(&err).map(|c| c.to_string());
+        assert_eq!(code.as_deref(), Some("cases_io"));
+    }
 }

@@ -1,12 +1,20 @@
 //! Why an affordance query could not be answered (a verdict, even "denied", is an answer).
 
+use secc_model::loc::Loc;
+
 /// An ontology the engine cannot use, or a query that does not fit the scene.
+///
+/// A plain enum, not a [`secc_model::loc::Located`]: most causes are in no input file (an
+/// ontology's action, a query's object), so the caller gives the place. The two that are in
+/// the scene file carry it ([`AffordError::at`]).
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[non_exhaustive]
 pub enum AffordError {
     /// The ontology lacks a role the engine binds queries to.
     #[error("the ontology declares no role `{role}`")]
     #[diagnostic(
-        code(secc::afford::missing_role),
+        code(afford_missing_role),
+        url("docs/errors.md#afford_missing_role"),
         help("declare `role {role}` in the ontology")
     )]
     MissingRole {
@@ -17,7 +25,8 @@ pub enum AffordError {
     /// An action does not bind the main object.
     #[error("action `{action}` (line {line}) binds no `main`")]
     #[diagnostic(
-        code(secc::afford::action_without_main),
+        code(afford_action_without_main),
+        url("docs/errors.md#afford_action_without_main"),
         help("every action is performed on a main object: add `main` to its roles")
     )]
     ActionWithoutMain {
@@ -32,7 +41,8 @@ pub enum AffordError {
         "action `{action}` (line {line}) binds {count} scene objects, at most {max} are supported"
     )]
     #[diagnostic(
-        code(secc::afford::too_many_roles),
+        code(afford_too_many_roles),
+        url("docs/errors.md#afford_too_many_roles"),
         help("split the action, or mark roles the robot brings as robot roles")
     )]
     TooManyRoles {
@@ -49,7 +59,8 @@ pub enum AffordError {
     /// An action's rule names a role the action does not bind.
     #[error("action `{action}` uses role `{role}` at line {line}, but does not bind it")]
     #[diagnostic(
-        code(secc::afford::role_not_bound),
+        code(afford_role_not_bound),
+        url("docs/errors.md#afford_role_not_bound"),
         help("add `{role}` to the action's roles")
     )]
     RoleNotBound {
@@ -63,7 +74,8 @@ pub enum AffordError {
 
     /// The query names an object the scene does not have.
     #[error("scene `{scene}` has no object `{id}` (given as {role})")]
-    #[diagnostic(code(secc::afford::unknown_object), help("{help}"))]
+    #[diagnostic(code(afford_unknown_object),
+        url("docs/errors.md#afford_unknown_object"), help("{help}"))]
     UnknownObject {
         /// The scene.
         scene: String,
@@ -78,7 +90,8 @@ pub enum AffordError {
     /// The query gives one object for two roles.
     #[error("`{id}` is given as both {first} and {second}")]
     #[diagnostic(
-        code(secc::afford::same_object),
+        code(afford_same_object),
+        url("docs/errors.md#afford_same_object"),
         help("the main, primary and secondary objects are different objects")
     )]
     SameObject {
@@ -93,7 +106,8 @@ pub enum AffordError {
     /// The query gives an object for a role the ontology does not declare.
     #[error("the query gives a {role} object, but the ontology declares no role `{role}`")]
     #[diagnostic(
-        code(secc::afford::unknown_query_role),
+        code(afford_unknown_query_role),
+        url("docs/errors.md#afford_unknown_query_role"),
         help("drop the {role} object from the query")
     )]
     UnknownQueryRole {
@@ -102,17 +116,14 @@ pub enum AffordError {
     },
 
     /// A scene object lists an attribute that is no property of the ontology.
-    #[error("{file}:{line}:{column}: unknown attribute `{attribute}` at `{path}`")]
-    #[diagnostic(code(secc::afford::unknown_attribute), help("{help}"))]
+    ///
+    /// The message keeps the place: a [`crate::scene::Scene`] keeps no text to draw it in.
+    #[error("{at}: unknown attribute `{attribute}` at `{}`", path_of(.at))]
+    #[diagnostic(code(afford_unknown_attribute),
+        url("docs/errors.md#afford_unknown_attribute"), help("{help}"))]
     UnknownAttribute {
-        /// The scene file.
-        file: String,
-        /// Line of the attribute.
-        line: usize,
-        /// Column of the attribute.
-        column: usize,
-        /// JSON path of the attribute.
-        path: String,
+        /// Where: the scene file, the attribute's line and column and JSON path.
+        at: Loc,
         /// The attribute.
         attribute: String,
         /// A did-you-mean, or the properties the ontology knows.
@@ -120,17 +131,14 @@ pub enum AffordError {
     },
 
     /// The scene's `tools` names a tool kind the ontology does not declare.
-    #[error("{file}:{line}:{column}: unknown tool `{tool}` at `{path}`")]
-    #[diagnostic(code(secc::afford::unknown_tool), help("{help}"))]
+    ///
+    /// The message keeps the place, as for [`AffordError::UnknownAttribute`].
+    #[error("{at}: unknown tool `{tool}` at `{}`", path_of(.at))]
+    #[diagnostic(code(afford_unknown_tool),
+        url("docs/errors.md#afford_unknown_tool"), help("{help}"))]
     UnknownTool {
-        /// The scene file.
-        file: String,
-        /// Line of the tool.
-        line: usize,
-        /// Column of the tool.
-        column: usize,
-        /// JSON path of the tool.
-        path: String,
+        /// Where: the scene file, the tool's line and column and JSON path.
+        at: Loc,
         /// The tool as written.
         tool: String,
         /// A did-you-mean, or the tools the ontology knows.
@@ -139,11 +147,29 @@ pub enum AffordError {
 
     /// An action id is out of range.
     #[error("the ontology has {count} actions, there is no action {index}")]
-    #[diagnostic(code(secc::afford::unknown_action), help("look the action up by name"))]
+    #[diagnostic(code(afford_unknown_action),
+        url("docs/errors.md#afford_unknown_action"), help("look the action up by name"))]
     UnknownAction {
         /// The index given.
         index: u32,
         /// How many actions there are.
         count: usize,
     },
+}
+
+impl AffordError {
+    /// Where in the scene file the cause is, for the two causes that are in it (an unknown
+    /// attribute or tool); `None` for the others, whose place the caller knows.
+    pub fn at(&self) -> Option<&Loc> {
+        match self {
+            AffordError::UnknownAttribute { at, .. } | AffordError::UnknownTool { at, .. } => {
+                Some(at)
+            }
+            _ => None,
+        }
+    }
+}
+
+fn path_of(at: &Loc) -> &str {
+    at.path.as_deref().unwrap_or_default()
 }

@@ -31,6 +31,7 @@ pub mod topology;
 mod verdict;
 
 use crate::scene::{ObjectIndex, Scene};
+use secc_model::loc::Loc;
 use secc_model::ontology::{ActionId, Ontology, RoleId};
 
 pub use error::AffordError;
@@ -150,10 +151,8 @@ impl<'o> Engine<'o> {
                         ),
                     };
                 return Err(AffordError::UnknownAttribute {
-                    file: scene.file().to_string(),
-                    line: attribute.at.line,
-                    column: attribute.at.column,
-                    path: format!("objects[{i}].attributes[{j}]"),
+                    at: scene_loc(scene, attribute.at)
+                        .with_path(format!("objects[{i}].attributes[{j}]")),
                     attribute: attribute.name.clone(),
                     help,
                 });
@@ -183,10 +182,8 @@ impl<'o> Engine<'o> {
                 ),
             };
             return Err(AffordError::UnknownTool {
-                file: scene.file().to_string(),
-                line: tool.at.line,
-                column: tool.at.column,
-                path: format!("tools[{i}]"),
+                at: scene_loc(scene, tool.at)
+                    .with_path(format!("tools[{i}]")),
                 tool: tool.name.clone(),
                 help,
             });
@@ -387,6 +384,16 @@ impl<'o> Engine<'o> {
             given: [Some(main), primary, secondary],
             mask: usize::from(primary.is_some()) | (usize::from(secondary.is_some()) << 1),
         })
+    }
+}
+
+/// Where a value of the scene file is, for an error; a value with no line (0:0, as the objects
+/// made from a cloud have) is placed at the file as a whole.
+fn scene_loc(scene: &Scene, at: crate::scene::Location) -> Loc {
+    if at.line == 0 {
+        Loc::file(scene.file())
+    } else {
+        Loc::line_column(scene.file(), at.line, at.column)
     }
 }
 

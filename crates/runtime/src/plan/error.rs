@@ -2,12 +2,19 @@
 
 /// A plan that cannot be made (no free direction, a collision), or an lwr script that cannot be
 /// read.
+///
+/// A plain enum, not a [`secc_model::loc::Located`]: a plan is made from a scene and a verdict,
+/// not read from a file, so the caller gives the place. An lwr script is text without a name:
+/// its errors give their line and column as fields ([`PlanError::line_column`]), not in the
+/// message.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[non_exhaustive]
 pub enum PlanError {
     /// The verdict is not "permitted": there is nothing to plan.
     #[error("action `{action}` is not permitted here: {reason}")]
     #[diagnostic(
-        code(secc::plan::not_permitted),
+        code(plan_not_permitted),
+        url("docs/errors.md#plan_not_permitted"),
         help("only permitted actions can be planned; `secc afford` says why this one is not")
     )]
     NotPermitted {
@@ -20,7 +27,8 @@ pub enum PlanError {
     /// An object the action uses has no shape or pose in the scene.
     #[error("object `{object}` ({role}) has no shape or pose")]
     #[diagnostic(
-        code(secc::plan::no_shape),
+        code(plan_no_shape),
+        url("docs/errors.md#plan_no_shape"),
         help("give `{object}` a `shape` and a `pose` in the scene file")
     )]
     NoShape {
@@ -33,7 +41,8 @@ pub enum PlanError {
     /// A primitive names a role the binding has no object for.
     #[error("primitive `{primitive}` of `{action}` names role `{role}`, which is not bound")]
     #[diagnostic(
-        code(secc::plan::unbound_role),
+        code(plan_unbound_role),
+        url("docs/errors.md#plan_unbound_role"),
         help("bind `{role}` in the query, or fix the action's primitives")
     )]
     UnboundRole {
@@ -48,7 +57,8 @@ pub enum PlanError {
     /// The reasoner leaves no direction free to approach or push the object.
     #[error("no free direction to {purpose} `{object}`")]
     #[diagnostic(
-        code(secc::plan::no_free_direction),
+        code(plan_no_free_direction),
+        url("docs/errors.md#plan_no_free_direction"),
         help("every direction around `{object}` is blocked by its neighbours; clear some room")
     )]
     NoFreeDirection {
@@ -63,7 +73,8 @@ pub enum PlanError {
         "step {step} `{primitive}`, segment {segment}: the {moving} runs {depth_mm:.1} mm into `{obstacle}` ({tried} direction(s) tried)"
     )]
     #[diagnostic(
-        code(secc::plan::collision),
+        code(plan_collision),
+        url("docs/errors.md#plan_collision"),
         help("move `{obstacle}` out of the way, or give the hand more room")
     )]
     Collision {
@@ -86,7 +97,8 @@ pub enum PlanError {
     /// A motion that must end in contact never reaches its target.
     #[error("step {step} `{primitive}`: `{object}` never reaches `{target}`")]
     #[diagnostic(
-        code(secc::plan::no_contact),
+        code(plan_no_contact),
+        url("docs/errors.md#plan_no_contact"),
         help("`{target}` is not in line with `{object}` along the motion")
     )]
     NoContact {
@@ -107,7 +119,8 @@ pub enum PlanError {
          the hand pushes with its lower face {clearance_mm:.1} mm above it: it would graze the top"
     )]
     #[diagnostic(
-        code(secc::plan::too_low_to_push),
+        code(plan_too_low_to_push),
+        url("docs/errors.md#plan_too_low_to_push"),
         help(
             "the face must cover at least {bite_mm:.1} mm of the side; lower the push \
              clearance (it stays above the scene's touching tolerance) or choose an action \
@@ -137,7 +150,8 @@ pub enum PlanError {
          would leave `{support}`"
     )]
     #[diagnostic(
-        code(secc::plan::no_room_to_push),
+        code(plan_no_room_to_push),
+        url("docs/errors.md#plan_no_room_to_push"),
         help(
             "a push must move `{object}` at least {needed_mm:.0} mm; give it room on \
              `{support}`, or choose an action that takes it off"
@@ -161,7 +175,8 @@ pub enum PlanError {
     /// No spot beside an object on its support is free for the held object.
     #[error("no free spot for `{object}` beside `{beside}` on `{support}`")]
     #[diagnostic(
-        code(secc::plan::no_place_spot),
+        code(plan_no_place_spot),
+        url("docs/errors.md#plan_no_place_spot"),
         help("clear some room around `{beside}` on `{support}`")
     )]
     NoPlaceSpot {
@@ -177,7 +192,8 @@ pub enum PlanError {
     /// round, or taken.
     #[error("no free spot for `{object}` on top of `{target}`")]
     #[diagnostic(
-        code(secc::plan::no_spot_on_top),
+        code(plan_no_spot_on_top),
+        url("docs/errors.md#plan_no_spot_on_top"),
         help(
             "`{object}` must land on `{target}` within its outline, clear of what stands there; clear some room, or choose another secondary"
         )
@@ -194,7 +210,8 @@ pub enum PlanError {
         "`{object}` stands on the world, which the scene gives no shape, so `{primitive}` has nothing to set down on"
     )]
     #[diagnostic(
-        code(secc::plan::no_support),
+        code(plan_no_support),
+        url("docs/errors.md#plan_no_support"),
         help(
             "add the floor (or what `{object}` stands on) to the scene as an object with a shape, and put `{object}` `on` it"
         )
@@ -209,7 +226,8 @@ pub enum PlanError {
     /// parry cannot answer a query between two shapes.
     #[error("collision query between `{a}` and `{b}` is not supported")]
     #[diagnostic(
-        code(secc::plan::unsupported_shapes),
+        code(plan_unsupported_shapes),
+        url("docs/errors.md#plan_unsupported_shapes"),
         help("use boxes, spheres, cylinders or convex hulls")
     )]
     Unsupported {
@@ -222,7 +240,8 @@ pub enum PlanError {
     /// A plan binds a role to an object the scene does not have.
     #[error("the plan binds `{role}` to `{object}`, which the scene does not have")]
     #[diagnostic(
-        code(secc::plan::unknown_object),
+        code(plan_unknown_object),
+        url("docs/errors.md#plan_unknown_object"),
         help("verify a plan against the scene it was made for")
     )]
     UnknownObject {
@@ -234,7 +253,8 @@ pub enum PlanError {
 
     /// An option is out of range.
     #[error("option `{option}` is {value}, expected {expected}")]
-    #[diagnostic(code(secc::plan::bad_option), help("set `{option}` to {expected}"))]
+    #[diagnostic(code(plan_bad_option),
+        url("docs/errors.md#plan_bad_option"), help("set `{option}` to {expected}"))]
     BadOption {
         /// The option.
         option: &'static str,
@@ -247,7 +267,8 @@ pub enum PlanError {
     /// The geometric reasoner rejected its input.
     #[error("geometric reasoning failed: {0}")]
     #[diagnostic(
-        code(secc::plan::reasoner),
+        code(plan_reasoner),
+        url("docs/errors.md#plan_reasoner"),
         help("check the scene's shapes and the reasoner configuration")
     )]
     Reasoner(#[from] secc_geometry::GeometryError),
@@ -255,7 +276,8 @@ pub enum PlanError {
     /// The scene's surfaces could not be sampled for the reasoner.
     #[error("sampling the scene for the reasoner failed: {0}")]
     #[diagnostic(
-        code(secc::plan::sampling),
+        code(plan_sampling),
+        url("docs/errors.md#plan_sampling"),
         help(
             "the reasoner samples the shapes near the main at 5 mm: check the sizes named above; from Rust, a coarser `spacing` or the contact-cone free directions sample less"
         )
@@ -263,9 +285,10 @@ pub enum PlanError {
     Sampling(#[from] crate::scene::SceneError),
 
     /// An lwr script has something unexpected at a place.
-    #[error("{line}:{column}: expected {expected}, found `{found}`")]
+    #[error("expected {expected}, found `{found}`")]
     #[diagnostic(
-        code(secc::plan::lwr_syntax),
+        code(plan_lwr_syntax),
+        url("docs/errors.md#plan_lwr_syntax"),
         help("see the lwr grammar in docs/execution.md")
     )]
     LwrSyntax {
@@ -280,9 +303,10 @@ pub enum PlanError {
     },
 
     /// An lwr script lacks a header line.
-    #[error("{line}:1: the header has no `{field}` line")]
+    #[error("the header has no `{field}` line")]
     #[diagnostic(
-        code(secc::plan::lwr_header),
+        code(plan_lwr_header),
+        url("docs/errors.md#plan_lwr_header"),
         help("start the script with `lwr 1`, `secc`, `action`, `bind`, `base` and `hand` lines")
     )]
     LwrMissingHeader {
@@ -293,9 +317,10 @@ pub enum PlanError {
     },
 
     /// An lwr primitive names a role no `bind` line binds.
-    #[error("{line}:{column}: role `{role}` is not bound by a `bind` line")]
+    #[error("role `{role}` is not bound by a `bind` line")]
     #[diagnostic(
-        code(secc::plan::lwr_unbound),
+        code(plan_lwr_unbound),
+        url("docs/errors.md#plan_lwr_unbound"),
         help("add `bind {role} <object>` to the header")
     )]
     LwrUnbound {
@@ -308,9 +333,10 @@ pub enum PlanError {
     },
 
     /// An lwr quaternion is not of unit length.
-    #[error("{line}:{column}: quaternion has length {norm}, expected 1")]
+    #[error("quaternion has length {norm}, expected 1")]
     #[diagnostic(
-        code(secc::plan::lwr_quaternion),
+        code(plan_lwr_quaternion),
+        url("docs/errors.md#plan_lwr_quaternion"),
         help("write `quat w x y z` with w² + x² + y² + z² = 1")
     )]
     LwrQuaternion {
@@ -324,6 +350,19 @@ pub enum PlanError {
 }
 
 impl PlanError {
+    /// The 1-based line and column in the lwr script of an error reading one; `None` for the
+    /// other errors. (A missing header line is placed at the start of the line that should
+    /// have followed it.)
+    pub fn line_column(&self) -> Option<(usize, usize)> {
+        match *self {
+            PlanError::LwrSyntax { line, column, .. }
+            | PlanError::LwrUnbound { line, column, .. }
+            | PlanError::LwrQuaternion { line, column, .. } => Some((line, column)),
+            PlanError::LwrMissingHeader { line, .. } => Some((line, 1)),
+            _ => None,
+        }
+    }
+
     /// Whether the error is in what was given (an option out of range, a scene without shapes,
     /// a plan or script that does not fit the scene) rather than in the action not being
     /// plannable here. The CLI exits 2 for the first, 1 for the second.
