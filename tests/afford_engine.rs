@@ -364,7 +364,10 @@ fn engine_errors_name_the_problem() {
     let at = err.at().expect("placed in the scene file");
     assert_eq!(
         (at.to_string(), at.path.as_deref()),
-        ("test.json:1:71".to_string(), Some("objects[0].attributes[1]"))
+        (
+            "test.json:1:71".to_string(),
+            Some("objects[0].attributes[1]")
+        )
     );
     let code = miette::Diagnostic::code(&err).map(|c| c.to_string());
     assert_eq!(code.as_deref(), Some("afford_unknown_attribute"));

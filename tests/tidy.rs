@@ -195,7 +195,9 @@ fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
             let text = std::fs::read_to_string(&path).unwrap_or_default();
             for rest in text.split("code(").skip(1) {
                 let code = rest.split(')').next().unwrap_or_default();
-                if code.chars().all(|c| c.is_ascii_lowercase() || "_:0123456789".contains(c))
+                if code
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || "_:0123456789".contains(c))
                     && !code.is_empty()
                 {
                     codes.push((code.to_string(), path.clone()));
@@ -207,12 +209,71 @@ fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
 }
 
 /// Codes that cannot have a fixture, each with the reason.
-const NO_FIXTURE: &[(&str, &str)] = &[];
+const NO_FIXTURE: &[(&str, &str)] = &[
+    // afford, plan, geometry: causes the checker or the CLI rules out before the library sees
+    // them, or that only a Rust caller can give.
+    (
+        "afford_action_without_main",
+        "the checker's `no_main` rejects such an ontology first",
+    ),
+    (
+        "afford_role_not_bound",
+        "the checker's `unbound_role` rejects such an ontology first",
+    ),
+    (
+        "afford_unknown_action",
+        "the CLI looks actions up by name; an out-of-range `ActionId` is a Rust caller's",
+    ),
+    (
+        "plan_not_permitted",
+        "`secc plan` and `secc report` print a verdict that is not permitted, and plan only permitted ones",
+    ),
+    (
+        "plan_unbound_role",
+        "the CLI plans only an engine verdict, which binds every role its action's primitives name",
+    ),
+    (
+        "plan_unsupported_shapes",
+        "every shape a scene file can give (box, sphere, cylinder, convex hull) is one parry answers for",
+    ),
+    (
+        "plan_unknown_object",
+        "the CLI verifies a plan only against the scene it was made for",
+    ),
+    (
+        "plan_reasoner",
+        "the CLI's planner runs the reasoner with its default configuration, on points sampled from validated shapes",
+    ),
+    (
+        "plan_lwr_syntax",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "plan_lwr_header",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "plan_lwr_unbound",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "plan_lwr_quaternion",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "geometry_non_finite_point",
+        "the cloud readers drop NaN and infinite points, and scene shapes are validated finite",
+    ),
+];
 
 #[test]
 fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
     let codes = runtime_codes();
-    assert!(codes.len() >= 50, "found only {} runtime codes", codes.len());
+    assert!(
+        codes.len() >= 50,
+        "found only {} runtime codes",
+        codes.len()
+    );
     let front = codes_front();
     let docs = read("docs/errors.md");
     let fixtures: Vec<String> = std::fs::read_dir(root().join("tests/data/errors"))
@@ -226,7 +287,9 @@ fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
         let at = path.strip_prefix(root()).unwrap_or(path).display();
         // One convention with the front end's: a bare snake_case word, the stage as its prefix.
         if code.contains("::") {
-            wrong.push(format!("{at}: `{code}`: write codes as bare snake_case (`scene_missing_field`)"));
+            wrong.push(format!(
+                "{at}: `{code}`: write codes as bare snake_case (`scene_missing_field`)"
+            ));
         }
         if !seen.insert(code.clone()) || front.contains(code) {
             wrong.push(format!("{at}: `{code}` is registered twice"));
@@ -235,7 +298,9 @@ fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
             wrong.push(format!("{at}: docs/errors.md has no section `## `{code}``"));
         }
         let exempt = NO_FIXTURE.iter().any(|(c, _)| c == code);
-        let has = fixtures.iter().any(|f| f == code || f.starts_with(&format!("{code}-")));
+        let has = fixtures
+            .iter()
+            .any(|f| f == code || f.starts_with(&format!("{code}-")));
         if !has && !exempt {
             wrong.push(format!("{at}: tests/data/errors has no `{code}.args`"));
         }
@@ -243,7 +308,9 @@ fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
     for fixture in &fixtures {
         let code = fixture.split('-').next().unwrap_or_default();
         if !seen.contains(code) {
-            wrong.push(format!("tests/data/errors/{fixture}.args is named after no code"));
+            wrong.push(format!(
+                "tests/data/errors/{fixture}.args is named after no code"
+            ));
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));

@@ -195,6 +195,8 @@ pub enum CaseFileErrorKind {
 
 impl CaseFile {
     /// Reads a cases file; its paths are resolved against its folder.
+    // The error is a place (`Loc`) and a cause, returned once per file: not worth a box.
+    #[allow(clippy::result_large_err)]
     pub fn from_path(path: &Path) -> Result<CaseFile, CaseFileError> {
         let file = path.display().to_string();
         let text =
@@ -213,6 +215,7 @@ impl CaseFile {
 
     /// Parses a cases file's text; `file` names it in errors, `base` is the folder its paths
     /// are relative to.
+    #[allow(clippy::result_large_err)]
     pub fn from_json_str(text: &str, file: &str, base: &Path) -> Result<CaseFile, CaseFileError> {
         // Shared by the error's place, so the renderer draws the value in the file's lines.
         let shared = || Arc::<str>::from(text);
@@ -366,7 +369,11 @@ mod tests {
             "{err:?}"
         );
         assert_eq!(err.at.line(), Some(2));
-        assert!(err.one_line().starts_with("c.json:2:"), "{}", err.one_line());
+        assert!(
+            err.one_line().starts_with("c.json:2:"),
+            "{}",
+            err.one_line()
+        );
         // The message is the cause alone: the place is `at`'s.
         assert!(!err.to_string().contains("line"), "{err}");
     }

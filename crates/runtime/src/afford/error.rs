@@ -6,7 +6,7 @@ use secc_model::loc::Loc;
 ///
 /// A plain enum, not a [`secc_model::loc::Located`]: most causes are in no input file (an
 /// ontology's action, a query's object), so the caller gives the place. The two that are in
-/// the scene file carry it ([`AffordError::at`]).
+/// the scene file carry it ([`AffordError::at`]), boxed: the engine's hot paths return this.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
 #[non_exhaustive]
 pub enum AffordError {
@@ -74,8 +74,11 @@ pub enum AffordError {
 
     /// The query names an object the scene does not have.
     #[error("scene `{scene}` has no object `{id}` (given as {role})")]
-    #[diagnostic(code(afford_unknown_object),
-        url("docs/errors.md#afford_unknown_object"), help("{help}"))]
+    #[diagnostic(
+        code(afford_unknown_object),
+        url("docs/errors.md#afford_unknown_object"),
+        help("{help}")
+    )]
     UnknownObject {
         /// The scene.
         scene: String,
@@ -119,11 +122,14 @@ pub enum AffordError {
     ///
     /// The message keeps the place: a [`crate::scene::Scene`] keeps no text to draw it in.
     #[error("{at}: unknown attribute `{attribute}` at `{}`", path_of(.at))]
-    #[diagnostic(code(afford_unknown_attribute),
-        url("docs/errors.md#afford_unknown_attribute"), help("{help}"))]
+    #[diagnostic(
+        code(afford_unknown_attribute),
+        url("docs/errors.md#afford_unknown_attribute"),
+        help("{help}")
+    )]
     UnknownAttribute {
         /// Where: the scene file, the attribute's line and column and JSON path.
-        at: Loc,
+        at: Box<Loc>,
         /// The attribute.
         attribute: String,
         /// A did-you-mean, or the properties the ontology knows.
@@ -134,11 +140,14 @@ pub enum AffordError {
     ///
     /// The message keeps the place, as for [`AffordError::UnknownAttribute`].
     #[error("{at}: unknown tool `{tool}` at `{}`", path_of(.at))]
-    #[diagnostic(code(afford_unknown_tool),
-        url("docs/errors.md#afford_unknown_tool"), help("{help}"))]
+    #[diagnostic(
+        code(afford_unknown_tool),
+        url("docs/errors.md#afford_unknown_tool"),
+        help("{help}")
+    )]
     UnknownTool {
         /// Where: the scene file, the tool's line and column and JSON path.
-        at: Loc,
+        at: Box<Loc>,
         /// The tool as written.
         tool: String,
         /// A did-you-mean, or the tools the ontology knows.
@@ -147,8 +156,11 @@ pub enum AffordError {
 
     /// An action id is out of range.
     #[error("the ontology has {count} actions, there is no action {index}")]
-    #[diagnostic(code(afford_unknown_action),
-        url("docs/errors.md#afford_unknown_action"), help("look the action up by name"))]
+    #[diagnostic(
+        code(afford_unknown_action),
+        url("docs/errors.md#afford_unknown_action"),
+        help("look the action up by name")
+    )]
     UnknownAction {
         /// The index given.
         index: u32,

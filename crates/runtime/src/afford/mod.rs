@@ -151,8 +151,10 @@ impl<'o> Engine<'o> {
                         ),
                     };
                 return Err(AffordError::UnknownAttribute {
-                    at: scene_loc(scene, attribute.at)
-                        .with_path(format!("objects[{i}].attributes[{j}]")),
+                    at: Box::new(
+                        scene_loc(scene, attribute.at)
+                            .with_path(format!("objects[{i}].attributes[{j}]")),
+                    ),
                     attribute: attribute.name.clone(),
                     help,
                 });
@@ -182,8 +184,7 @@ impl<'o> Engine<'o> {
                 ),
             };
             return Err(AffordError::UnknownTool {
-                at: scene_loc(scene, tool.at)
-                    .with_path(format!("tools[{i}]")),
+                at: Box::new(scene_loc(scene, tool.at).with_path(format!("tools[{i}]"))),
                 tool: tool.name.clone(),
                 help,
             });

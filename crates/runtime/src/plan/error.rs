@@ -253,8 +253,11 @@ pub enum PlanError {
 
     /// An option is out of range.
     #[error("option `{option}` is {value}, expected {expected}")]
-    #[diagnostic(code(plan_bad_option),
-        url("docs/errors.md#plan_bad_option"), help("set `{option}` to {expected}"))]
+    #[diagnostic(
+        code(plan_bad_option),
+        url("docs/errors.md#plan_bad_option"),
+        help("set `{option}` to {expected}")
+    )]
     BadOption {
         /// The option.
         option: &'static str,
