@@ -239,6 +239,60 @@ const NO_FIXTURE: &[(&str, &str)] = &[
         "scene_empty_segment",
         "the readers drop non-finite points and the CLI checks label names against the cloud first (a cloud code), so no label reaches Scene::from_cloud without points",
     ),
+    // afford, plan, geometry: causes the checker or the CLI rules out before the library sees
+    // them, or that only a Rust caller can give.
+    (
+        "afford_action_without_main",
+        "the checker's `no_main` rejects such an ontology first",
+    ),
+    (
+        "afford_role_not_bound",
+        "the checker's `unbound_role` rejects such an ontology first",
+    ),
+    (
+        "afford_unknown_action",
+        "the CLI looks actions up by name; an out-of-range `ActionId` is a Rust caller's",
+    ),
+    (
+        "plan_not_permitted",
+        "`secc plan` and `secc report` print a verdict that is not permitted, and plan only permitted ones",
+    ),
+    (
+        "plan_unbound_role",
+        "the CLI plans only an engine verdict, which binds every role its action's primitives name",
+    ),
+    (
+        "plan_unsupported_shapes",
+        "every shape a scene file can give (box, sphere, cylinder, convex hull) is one parry answers for",
+    ),
+    (
+        "plan_unknown_object",
+        "the CLI verifies a plan only against the scene it was made for",
+    ),
+    (
+        "plan_reasoner",
+        "the CLI's planner runs the reasoner with its default configuration, on points sampled from validated shapes",
+    ),
+    (
+        "plan_lwr_syntax",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "plan_lwr_header",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "plan_lwr_unbound",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "plan_lwr_quaternion",
+        "lwr scripts are read only by `Plan::from_lwr`, which no command calls",
+    ),
+    (
+        "geometry_non_finite_point",
+        "the cloud readers drop NaN and infinite points, and scene shapes are validated finite",
+    ),
 ];
 
 #[test]
