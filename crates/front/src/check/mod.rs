@@ -682,15 +682,7 @@ impl<'a> ActionCheck<'a> {
     }
 
     fn ref_text(&self, r: RoleRef) -> String {
-        let name = |id: RoleId| {
-            self.roles
-                .get(id.0 as usize)
-                .map_or("?", |r| r.name.as_ref())
-        };
-        match r {
-            RoleRef::Role(id) => name(id).to_string(),
-            RoleRef::Support(id) => format!("support({})", name(id)),
-        }
+        text::ref_text(self.roles, r)
     }
 
     /// The one clause of a kind, reporting duplicates and (when `required`) absence.
@@ -1103,15 +1095,7 @@ impl<'a> ActionCheck<'a> {
     }
 
     fn constraint_text(&self, c: &Constraint) -> String {
-        let (a, b) = (self.ref_text(c.a), self.ref_text(c.b));
-        match (c.relation, c.holds) {
-            (Relation::Same, true) => format!("{a} == {b}"),
-            (Relation::Same, false) => format!("{a} != {b}"),
-            (Relation::Touching, true) => format!("touching({a}, {b})"),
-            (Relation::Touching, false) => format!("not touching({a}, {b})"),
-            (Relation::SameSupport, true) => format!("same_support({a}, {b})"),
-            (Relation::SameSupport, false) => format!("not same_support({a}, {b})"),
-        }
+        text::constraint_text(self.roles, c)
     }
 
     /// Constraints that cannot all hold, once `==` is taken into account.
@@ -1127,13 +1111,18 @@ impl<'a> ActionCheck<'a> {
             };
             let on_support =
                 classes.same(l.a, support_of(l.b)) || classes.same(l.b, support_of(l.a));
+            // The fact, about `base` and its support as they read.
+            let fact = |relation, holds| {
+                let base = self.ref_text(base);
+                text::relation_text(relation, holds, &base, &text::support_text(&base))
+            };
             let implied = match (l.relation, l.holds, on_support) {
                 (Relation::Touching, false, true) => Some((
-                    format!("touching({0}, support({0}))", self.ref_text(base)),
+                    fact(Relation::Touching, true),
                     "an object always touches its support",
                 )),
                 (Relation::Same, true, true) => Some((
-                    format!("{0} != support({0})", self.ref_text(base)),
+                    fact(Relation::Same, false),
                     "an object is never its own support",
                 )),
                 _ => None,

@@ -25,30 +25,6 @@ impl Ontology {
         }
     }
 
-    /// How a constraint reads in the DSL.
-    pub fn constraint_text(&self, c: &Constraint) -> String {
-        let (a, b) = (self.ref_name(c.a), self.ref_name(c.b));
-        let not = if c.holds { "" } else { "not " };
-        match c.relation {
-            Relation::Same if c.holds => format!("{a} == {b}"),
-            Relation::Same => format!("{a} != {b}"),
-            Relation::Touching => format!("{not}touching({a}, {b})"),
-            Relation::SameSupport => format!("{not}same_support({a}, {b})"),
-        }
-    }
-
-    /// How a primitive reads in the DSL.
-    pub fn primitive_text(&self, p: &Primitive) -> String {
-        match p {
-            Primitive::Move { object, transform } => {
-                format!("move({}, {transform})", self.ref_name(*object))
-            }
-            Primitive::Home => "move(home)".into(),
-            Primitive::Grasp(o) => format!("grasp({})", self.ref_name(*o)),
-            Primitive::Release(o) => format!("release({})", self.ref_name(*o)),
-        }
-    }
-
     /// The ontology as JSON: names instead of ids, so a snapshot diff reads like the source.
     /// Without source positions, so an edit that moves lines (a comment at the top, a new
     /// action above) changes nothing here; [`Ontology::to_json_with_lines`] keeps them.

@@ -685,12 +685,9 @@ impl Ontology {
             .map(|i| self.action(self.by_name[i].action))
     }
 
-    /// How a role reference reads in the DSL: `main`, `support(main)`.
+    /// How a role reference reads in the DSL: `main`, `support(main)` ([`super::text::ref_text`]).
     pub fn ref_name(&self, role: RoleRef) -> String {
-        match role {
-            RoleRef::Role(id) => self.role(id).name.to_string(),
-            RoleRef::Support(id) => format!("support({})", self.role(id).name),
-        }
+        super::text::ref_text(&self.roles, role)
     }
 }
 

@@ -615,7 +615,7 @@ impl<'a> ActionVerdict<'a> {
             format!("{} ({})", self.obj(objects[0]), self.role(c.a)),
             format!("{} ({})", self.obj(objects[1]), self.role(c.b)),
         );
-        let rule = constraint_text(self.ontology, c);
+        let rule = self.ontology.constraint_text(&c);
         let found = match (c.relation, c.holds) {
             (Relation::Touching, true) => format!("{a} does not touch {b}"),
             (Relation::Touching, false) => format!("{a} touches {b}"),
@@ -643,19 +643,6 @@ impl<'a> ActionVerdict<'a> {
             }
         };
         format!("{found}; {} requires {rule}", self.action.name)
-    }
-}
-
-/// A constraint as the DSL writes it: `primary == support(main)`, `not touching(main, secondary)`.
-fn constraint_text(ontology: &Ontology, c: Constraint) -> String {
-    let (a, b) = (ontology.ref_name(c.a), ontology.ref_name(c.b));
-    match (c.relation, c.holds) {
-        (Relation::Same, true) => format!("{a} == {b}"),
-        (Relation::Same, false) => format!("{a} != {b}"),
-        (Relation::Touching, true) => format!("touching({a}, {b})"),
-        (Relation::Touching, false) => format!("not touching({a}, {b})"),
-        (Relation::SameSupport, true) => format!("same_support({a}, {b})"),
-        (Relation::SameSupport, false) => format!("not same_support({a}, {b})"),
     }
 }
 
@@ -906,7 +893,7 @@ impl Serialize for DenialView<'_, '_> {
                 objects,
             } => {
                 map.serialize_entry("kind", "constraint")?;
-                map.serialize_entry("constraint", &constraint_text(v.ontology, constraint))?;
+                map.serialize_entry("constraint", &v.ontology.constraint_text(&constraint))?;
                 map.serialize_entry("roles", &[v.role(constraint.a), v.role(constraint.b)])?;
                 map.serialize_entry("objects", &[id(objects[0]), id(objects[1])])?;
                 map.serialize_entry("line", &constraint.line)?;

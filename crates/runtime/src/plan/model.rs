@@ -4,6 +4,7 @@ use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use secc_model::ontology::Transform;
+use secc_model::ontology::text::NamedPrimitive;
 
 /// Positions are kept to the micrometre, so that the printed plan (lwr, KRL in mm with three
 /// decimals) reads back bit for bit.
@@ -135,11 +136,15 @@ impl Step {
         match self {
             Step::Move {
                 role, transform, ..
-            } => format!("move({role}, {transform})"),
-            Step::Home { .. } => "move(home)".to_string(),
-            Step::Grasp { role } => format!("grasp({role})"),
-            Step::Release { role } => format!("release({role})"),
+            } => NamedPrimitive::Move {
+                role,
+                transform: *transform,
+            },
+            Step::Home { .. } => NamedPrimitive::Home,
+            Step::Grasp { role } => NamedPrimitive::Grasp(role),
+            Step::Release { role } => NamedPrimitive::Release(role),
         }
+        .to_string()
     }
 }
 
