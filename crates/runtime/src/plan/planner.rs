@@ -14,6 +14,7 @@ use super::world::{
 };
 use crate::afford::Binding;
 use crate::scene::{ObjectIndex, Scene};
+use secc_model::ontology::text::NamedPrimitive;
 use secc_model::ontology::{Action, Cell, Ontology, Primitive, RoleRef, Transform};
 
 /// The tool orientation whose z axis is `a` (pointing from the hand into the object): x is the
@@ -73,7 +74,6 @@ enum Mode {
 }
 
 /// Plans an action for a binding in a world, trying the candidate directions in order.
-#[allow(clippy::too_many_arguments)]
 pub fn plan_binding(
     world: &World,
     scene: &Scene,
@@ -91,7 +91,11 @@ pub fn plan_binding(
     };
     let main = roles.named("main").ok_or_else(|| PlanError::UnboundRole {
         action: action.ident.to_string(),
-        primitive: "move(main, approach)".to_string(),
+        primitive: NamedPrimitive::Move {
+            role: "main",
+            transform: Transform::Approach,
+        }
+        .to_string(),
         role: "main".to_string(),
     })?;
     world.require(main, "main")?;
@@ -136,30 +140,14 @@ pub fn plan_binding(
     if let Some(plan) = unverified {
         return Ok(plan);
     }
-    Err(match first_error {
-        Some(PlanError::Collision {
-            step,
-            primitive,
-            segment,
-            moving,
-            obstacle,
-            depth_mm,
-            ..
-        }) => PlanError::Collision {
-            step,
-            primitive,
-            segment,
-            moving,
-            obstacle,
-            depth_mm,
-            tried: candidates.len(),
-        },
-        Some(e) => e,
-        None => PlanError::NoFreeDirection {
-            object: world.id(main).to_string(),
-            purpose: "approach",
-        },
-    })
+    // A collision was found along one direction; it says how many were tried.
+    if let Some(PlanError::Collision { tried, .. }) = &mut first_error {
+        *tried = candidates.len();
+    }
+    Err(first_error.unwrap_or_else(|| PlanError::NoFreeDirection {
+        object: world.id(main).to_string(),
+        purpose: "approach",
+    }))
 }
 
 fn horizontal(v: Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
@@ -198,7 +186,7 @@ fn candidates(
         let Primitive::Move { object, transform } = *p else {
             continue;
         };
-        let describe = format!("move({}, {transform})", roles.ontology.ref_name(object));
+        let describe = roles.ontology.primitive_text(p);
         match transform {
             Transform::Push => {
                 let free = source.free_directions(world, main, &slides_on)?;
@@ -392,6 +380,57 @@ struct Ignore {
     carried: Vec<ObjectIndex>,
 }
 
+impl Ignore {
+    /// The hand may reach into `main` and `extra`; what it carries, into nothing.
+    fn hand_in(main: ObjectIndex, extra: &[ObjectIndex]) -> Ignore {
+        Ignore {
+            hand: std::iter::once(main).chain(extra.iter().copied()).collect(),
+            carried: Vec::new(),
+        }
+    }
+}
+
+/// How the hand moves for one `move` primitive.
+struct Motion {
+    /// The TCP poses, in order, in the scene frame.
+    waypoints: Vec<Isometry3<f64>>,
+    /// Who may overlap whom on the way.
+    ignore: Ignore,
+    /// Whether the hand pushes the main: it moves with the hand without being held, and
+    /// settles (falls if it lost its support) afterwards.
+    pushes_main: bool,
+}
+
+impl Motion {
+    /// A motion that moves nothing but the hand and what it holds.
+    fn new(waypoints: Vec<Isometry3<f64>>, ignore: Ignore) -> Motion {
+        Motion {
+            waypoints,
+            ignore,
+            pushes_main: false,
+        }
+    }
+}
+
+/// One `move` primitive being planned: what its transform's function needs to know.
+#[derive(Clone, Copy)]
+struct MoveStep<'s> {
+    /// Index of the primitive in the action (1-based), for errors.
+    index: usize,
+    /// The primitive as the DSL writes it, for errors.
+    describe: &'s str,
+    /// The transform.
+    transform: Transform,
+    /// The object the primitive names.
+    target: ObjectIndex,
+    /// The primitive after this one (an approach followed by a grasp ends at the object).
+    next: Option<&'s Primitive>,
+    /// The direction family this attempt plans along.
+    mode: Mode,
+    /// The direction this attempt plans along.
+    dir: &'s Unit<Vector3<f64>>,
+}
+
 impl<'a> Attempt<'a> {
     fn new(
         world: World,
@@ -538,16 +577,6 @@ impl<'a> Attempt<'a> {
         Ok(steps)
     }
 
-    fn describe(&self, p: &Primitive) -> String {
-        let name = |r| self.roles.ontology.ref_name(r);
-        match *p {
-            Primitive::Move { object, transform } => format!("move({}, {transform})", name(object)),
-            Primitive::Home => "move(home)".to_string(),
-            Primitive::Grasp(r) => format!("grasp({})", name(r)),
-            Primitive::Release(r) => format!("release({})", name(r)),
-        }
-    }
-
     fn primitive(
         &mut self,
         index: usize,
@@ -556,13 +585,25 @@ impl<'a> Attempt<'a> {
         mode: Mode,
         dir: &Unit<Vector3<f64>>,
     ) -> Result<SceneStep, PlanError> {
-        let describe = self.describe(p);
+        let describe = self.roles.ontology.primitive_text(p);
         match *p {
             Primitive::Move { object, transform } => {
                 let target = self.roles.object(object, self.action, &describe)?;
-                let (poses, ignore, carry_main) =
-                    self.waypoints(index, &describe, transform, target, next, mode, dir)?;
-                let carried: Vec<Carried> = match (self.held, carry_main, self.tcp) {
+                let step = MoveStep {
+                    index,
+                    describe: &describe,
+                    transform,
+                    target,
+                    next,
+                    mode,
+                    dir,
+                };
+                let Motion {
+                    waypoints: poses,
+                    ignore,
+                    pushes_main,
+                } = self.motion(&step)?;
+                let carried: Vec<Carried> = match (self.held, pushes_main, self.tcp) {
                     (Some(_), _, _) => self.carried(),
                     (None, true, Some(tcp)) => {
                         let pose = self.world.body(self.main).map_or(tcp, |b| b.pose);
@@ -577,7 +618,7 @@ impl<'a> Attempt<'a> {
                     }
                     self.tcp = Some(last);
                 }
-                if carry_main && self.held.is_none() {
+                if pushes_main && self.held.is_none() {
                     // A pushed object that lost its support falls.
                     let settled =
                         settle(&self.world, self.main, self.floor, self.options.penetration)?;
@@ -694,250 +735,343 @@ impl<'a> Attempt<'a> {
         Unit::new_normalize(self.current().rotation * Vector3::z())
     }
 
-    /// The waypoints of a move, who may touch whom, and whether the main moves with the hand.
-    #[allow(clippy::too_many_arguments)]
-    fn waypoints(
-        &mut self,
-        index: usize,
-        describe: &str,
-        transform: Transform,
-        target: ObjectIndex,
-        next: Option<&Primitive>,
-        mode: Mode,
-        dir: &Unit<Vector3<f64>>,
-    ) -> Result<(Vec<Isometry3<f64>>, Ignore, bool), PlanError> {
-        let o = self.options;
-        let main = self.main;
-        let hand_main = |extra: &[ObjectIndex]| Ignore {
-            hand: std::iter::once(main).chain(extra.iter().copied()).collect(),
-            carried: Vec::new(),
-        };
-        let tcp = self.current();
-        let along = |v: Vector3<f64>| Translation3::from(v) * tcp;
-        let a = self.tool_z();
-        match transform {
-            Transform::Approach => {
-                let contact = self.contact(index, describe, target, next, mode, dir)?;
-                let back = contact.rotation * Vector3::z();
-                let pre = Translation3::from(-back * o.approach_distance) * contact;
-                let mut poses = self.transit(&tcp, &pre);
-                poses.extend([pre, contact]);
-                Ok((poses, hand_main(&[]), false))
-            }
-            Transform::Lift => {
-                let lifted: Vec<ObjectIndex> = self.held.iter().map(|h| h.0).collect();
-                let bottom = match self.held {
-                    Some((h, _)) => self.bounds(h).0.z,
-                    None => aabb(&self.hand.shape, &self.hand.pose(&tcp)).0.z,
-                };
-                let mut except = lifted.clone();
-                except.push(main);
-                let top = self.world.top(&except);
-                let h = o.lift.max(top + o.clearance - bottom);
-                Ok((vec![along(Vector3::z() * h)], hand_main(&[]), false))
-            }
-            Transform::PlaceOnTop | Transform::PlaceOver => {
-                let (held, offset) = self.held_or(main, tcp);
-                let c = self.centre(target);
-                let hc = self.centre(held);
-                let mut above = along(Vector3::new(c.x - hc.x, c.y - hc.y, 0.0));
-                if transform == Transform::PlaceOnTop {
-                    // The middle of a plate, or the free spot of a table nearest the object.
-                    above = self.spot_on_top(held, &above, &offset, target)?;
-                }
-                let onto = if transform == Transform::PlaceOver {
-                    self.support(target).ok_or_else(|| PlanError::NoSupport {
-                        object: self.world.id(target).to_string(),
-                        primitive: describe.to_string(),
-                    })?
-                } else {
-                    target
-                };
-                let drop = self
-                    .drop_onto(held, &(above * offset), onto)?
-                    .ok_or_else(|| PlanError::NoContact {
-                        step: index,
-                        primitive: describe.to_string(),
-                        object: self.world.id(held).to_string(),
-                        target: self.world.id(onto).to_string(),
-                    })?;
-                let down = Translation3::from(-Vector3::z() * drop) * above;
-                let mut ignore = hand_main(&[]);
-                if transform == Transform::PlaceOver {
-                    // A hollow object goes over the secondary: their solids overlap.
-                    ignore.carried.push(target);
-                }
-                Ok((vec![above, down], ignore, false))
-            }
-            Transform::PlaceBeside => {
-                let (held, offset) = self.held_or(main, tcp);
-                let onto = self.support(target).ok_or_else(|| PlanError::NoSupport {
-                    object: self.world.id(target).to_string(),
-                    primitive: describe.to_string(),
-                })?;
-                let (above, drop) = self.spot_beside(held, &tcp, &offset, target, onto)?;
-                let down = Translation3::from(-Vector3::z() * drop) * above;
-                Ok((vec![above, down], hand_main(&[]), false))
-            }
-            Transform::Push | Transform::PushAway | Transform::PushTo => {
-                let u = a;
-                let distance = match transform {
-                    Transform::PushTo => {
-                        let m = self.placed(main);
-                        let t = self.placed(target);
-                        let hit = match (m, t) {
-                            (Some(m), Some(t)) => cast(&m, &u, &t, 10.0)?,
-                            _ => None,
-                        };
-                        hit.ok_or_else(|| PlanError::NoContact {
-                            step: index,
-                            primitive: describe.to_string(),
-                            object: self.world.id(main).to_string(),
-                            target: self.world.id(target).to_string(),
-                        })?
-                    }
-                    _ => {
-                        let room = self.push_length(&u);
-                        if room < PUSH_MIN {
-                            return Err(PlanError::NoRoomToPush {
-                                step: index,
-                                primitive: describe.to_string(),
-                                object: self.world.id(main).to_string(),
-                                support: self.support_name(main),
-                                room_mm: room * 1000.0,
-                                needed_mm: PUSH_MIN * 1000.0,
-                            });
-                        }
-                        room
-                    }
-                };
-                Ok((vec![along(u.into_inner() * distance)], hand_main(&[]), true))
-            }
-            Transform::Strike => Ok((
-                vec![along(a.into_inner() * o.depths.strike)],
-                hand_main(&[]),
-                false,
-            )),
-            Transform::Press => Ok((
-                vec![along(a.into_inner() * o.depths.press)],
-                hand_main(&[]),
-                false,
-            )),
-            Transform::Pierce => Ok((
-                vec![along(a.into_inner() * o.depths.pierce)],
-                hand_main(&[]),
-                false,
-            )),
-            Transform::Cut => {
-                let bottom = self.bounds(target).0.z;
-                let down = (tcp.translation.z - bottom).max(0.0);
-                let support: Vec<ObjectIndex> = self.support(target).into_iter().collect();
-                Ok((
-                    vec![along(-Vector3::z() * down)],
-                    hand_main(&support),
-                    false,
-                ))
-            }
-            Transform::Stroke => {
-                let t = tcp.rotation * Vector3::x();
-                Ok((vec![along(t * o.stroke_length)], hand_main(&[]), false))
-            }
-            Transform::Scoop => {
-                let t = tcp.rotation * Vector3::x();
-                let d = a.into_inner() * o.depths.scoop;
-                let l = t * o.stroke_length;
-                Ok((
-                    vec![along(d), along(d + l), along(l)],
-                    hand_main(&[]),
-                    false,
-                ))
-            }
-            Transform::Stir => {
-                let d = a.into_inner() * o.depths.scoop;
-                let (x, y) = (tcp.rotation * Vector3::x(), tcp.rotation * Vector3::y());
-                let mut poses = vec![along(d)];
-                for k in 0..=8 {
-                    let (s, c) = (std::f64::consts::TAU * k as f64 / 8.0).sin_cos();
-                    poses.push(along(d + (x * c + y * s) * o.stir_radius));
-                }
-                poses.push(along(d));
-                Ok((poses, hand_main(&[]), false))
-            }
-            Transform::Lever => {
-                let turn = UnitQuaternion::from_axis_angle(
-                    &Unit::new_normalize(tcp.rotation * Vector3::y()),
-                    -o.lever_deg.to_radians(),
-                );
-                let up = Isometry3::from_parts(
-                    Translation3::from(tcp.translation.vector + Vector3::z() * o.depths.pierce),
-                    turn * tcp.rotation,
-                );
-                let support: Vec<ObjectIndex> = self.support(target).into_iter().collect();
-                Ok((vec![up], hand_main(&support), false))
-            }
-            Transform::Tilt => {
-                let (held, _) = self.held_or(main, tcp);
-                let c = self.centre(target);
-                let hc = self.centre(held);
-                let rise = (self.bounds(target).1.z + o.clearance - self.bounds(held).0.z).max(0.0);
-                let above = along(Vector3::new(c.x - hc.x, c.y - hc.y, rise));
-                // Tip the top away from the hand: about up × (the approach, level), so that the
-                // hand ends above what it pours from rather than under it, by the container.
-                let approach = tcp.rotation * Vector3::z();
-                let axis = horizontal(approach)
-                    .and_then(|a| Unit::try_new(Vector3::z().cross(&a), 1e-9))
-                    .or_else(|| horizontal(tcp.rotation * Vector3::y()))
-                    .unwrap_or_else(Vector3::x_axis);
-                let turn = UnitQuaternion::from_axis_angle(&axis, o.tilt_deg.to_radians());
-                self.upright = Some(above.rotation);
-                let mut tilted = Isometry3::from_parts(above.translation, turn * above.rotation);
-                // With a load riding on the held object, aim the load instead: over the target,
-                // just touching it when it is poured (a stream), a little above it when it is
-                // dropped, so that it falls as the tilt spills it.
-                if let Some(&(rider, offset)) = self.riders.first() {
-                    if let Some(b) = self.world.body(rider) {
-                        let (lo, hi) = aabb(&b.shape, &(tilted * offset));
-                        let rc = nalgebra::center(&lo, &hi);
+    /// The TCP moved by `v` from where it is.
+    fn along(&self, v: Vector3<f64>) -> Isometry3<f64> {
+        Translation3::from(v) * self.current()
+    }
 
-                        let top = self.bounds(target).1.z;
-                        let gap = if self.pours(rider, target) {
-                            self.options.penetration.min(0.001)
-                        } else {
-                            0.02
-                        };
-                        let mut shift = Vector3::new(c.x - rc.x, c.y - rc.y, top + gap - lo.z);
-                        // The held object itself stays clear of the target.
-                        if let Some(h) = self.world.body(held) {
-                            let held_low = aabb(&h.shape, &(tilted * self.held_offset())).0.z;
-                            let clear = top + self.options.penetration;
-                            shift.z = shift.z.max(clear - held_low);
-                        }
-                        tilted = Translation3::from(shift) * tilted;
-                    }
-                }
-                Ok((vec![above, tilted], hand_main(&[]), false))
-            }
-            Transform::Untilt => {
-                let upright = self.upright.take().unwrap_or(tcp.rotation);
-                // Up clear of what was poured out first (by the held object's size: turning back
-                // swings it through that much), then turned back upright.
-                let size = self.held.map_or(0.0, |(h, _)| {
-                    let (lo, hi) = self.bounds(h);
-                    (hi - lo).norm()
-                });
-                let up = Translation3::new(0.0, 0.0, o.clearance + size) * tcp;
-                let back = Isometry3::from_parts(up.translation, upright);
-                Ok((vec![up, back], hand_main(&[]), false))
-            }
-            Transform::Retreat => Ok((
-                vec![along(-a.into_inner() * o.approach_distance)],
-                hand_main(&[]),
-                false,
-            )),
-            Transform::Home => Ok((vec![self.home], hand_main(&[]), false)),
+    /// A motion through `waypoints` in which only the hand may reach into the main.
+    fn hand_motion(&self, waypoints: Vec<Isometry3<f64>>) -> Motion {
+        Motion::new(waypoints, Ignore::hand_in(self.main, &[]))
+    }
+
+    /// How the hand moves for a `move` primitive: by the rule of its transform (see
+    /// `docs/execution.md`), one function a transform, named after it.
+    fn motion(&mut self, m: &MoveStep) -> Result<Motion, PlanError> {
+        match m.transform {
+            Transform::Approach => self.approach(m),
+            Transform::Lift => Ok(self.lift()),
+            Transform::PlaceOnTop => self.place_on_top(m),
+            Transform::PlaceOver => self.place_over(m),
+            Transform::PlaceBeside => self.place_beside(m),
+            Transform::Push | Transform::PushAway => self.push(m),
+            Transform::PushTo => self.push_to(m),
+            Transform::Strike => Ok(self.strike()),
+            Transform::Press => Ok(self.press()),
+            Transform::Pierce => Ok(self.pierce()),
+            Transform::Cut => Ok(self.cut(m)),
+            Transform::Stroke => Ok(self.stroke()),
+            Transform::Scoop => Ok(self.scoop()),
+            Transform::Stir => Ok(self.stir()),
+            Transform::Lever => Ok(self.lever(m)),
+            Transform::Tilt => Ok(self.tilt(m)),
+            Transform::Untilt => Ok(self.untilt()),
+            Transform::Retreat => Ok(self.retreat()),
+            Transform::Home => Ok(self.home()),
         }
     }
 
+    /// `approach`: over everything to the pre-contact pose `approach_distance` back from the
+    /// contact pose, then in to it.
+    fn approach(&self, m: &MoveStep) -> Result<Motion, PlanError> {
+        let contact = self.contact(m)?;
+        let back = contact.rotation * Vector3::z();
+        let pre = Translation3::from(-back * self.options.approach_distance) * contact;
+        let mut waypoints = self.transit(&self.current(), &pre);
+        waypoints.extend([pre, contact]);
+        Ok(self.hand_motion(waypoints))
+    }
+
+    /// `lift`: straight up by `lift`, or higher when that leaves the held object (or the hand)
+    /// lower than `clearance` over everything else.
+    fn lift(&self) -> Motion {
+        let o = self.options;
+        let bottom = match self.held {
+            Some((h, _)) => self.bounds(h).0.z,
+            None => aabb(&self.hand.shape, &self.hand.pose(&self.current())).0.z,
+        };
+        let mut except: Vec<ObjectIndex> = self.held.iter().map(|h| h.0).collect();
+        except.push(self.main);
+        let top = self.world.top(&except);
+        let h = o.lift.max(top + o.clearance - bottom);
+        self.hand_motion(vec![self.along(Vector3::z() * h)])
+    }
+
+    /// `place_on_top`: across to the free spot on the target's top (its middle when free), then
+    /// straight down until the held object rests on the target.
+    fn place_on_top(&self, m: &MoveStep) -> Result<Motion, PlanError> {
+        let (held, offset, middle) = self.over(m.target);
+        // The middle of a plate, or the free spot of a table nearest the object.
+        let above = self.spot_on_top(held, &middle, &offset, m.target)?;
+        let waypoints = self.lower_onto(m, held, &offset, above, m.target)?;
+        Ok(self.hand_motion(waypoints))
+    }
+
+    /// `place_over`: across to above the target, then straight down until the held (hollow)
+    /// object rests on the target's support, over the target.
+    fn place_over(&self, m: &MoveStep) -> Result<Motion, PlanError> {
+        let (held, offset, above) = self.over(m.target);
+        let onto = self.support_below(m, m.target)?;
+        let waypoints = self.lower_onto(m, held, &offset, above, onto)?;
+        let mut motion = self.hand_motion(waypoints);
+        // A hollow object goes over the secondary: their solids overlap.
+        motion.ignore.carried.push(m.target);
+        Ok(motion)
+    }
+
+    /// `place_beside`: across to the roomiest spot beside the target on its support, then
+    /// straight down onto the support.
+    fn place_beside(&self, m: &MoveStep) -> Result<Motion, PlanError> {
+        let tcp = self.current();
+        let (held, offset) = self.held_or(self.main, tcp);
+        let onto = self.support_below(m, m.target)?;
+        let (above, drop) = self.spot_beside(held, &tcp, &offset, m.target, onto)?;
+        let down = Translation3::from(-Vector3::z() * drop) * above;
+        Ok(self.hand_motion(vec![above, down]))
+    }
+
+    /// `push` and `push_away`: along the tool's z axis (the push direction the contact pose
+    /// faces) by [`Attempt::push_length`], at least [`PUSH_MIN`].
+    fn push(&self, m: &MoveStep) -> Result<Motion, PlanError> {
+        let u = self.tool_z();
+        let room = self.push_length(&u);
+        if room < PUSH_MIN {
+            return Err(PlanError::NoRoomToPush {
+                step: m.index,
+                primitive: m.describe.to_string(),
+                object: self.world.id(self.main).to_string(),
+                support: self.support_name(self.main),
+                room_mm: room * 1000.0,
+                needed_mm: PUSH_MIN * 1000.0,
+            });
+        }
+        Ok(self.pushing(&u, room))
+    }
+
+    /// `push_to`: along the tool's z axis until the main touches the target.
+    fn push_to(&self, m: &MoveStep) -> Result<Motion, PlanError> {
+        let u = self.tool_z();
+        let hit = match (self.placed(self.main), self.placed(m.target)) {
+            (Some(main), Some(target)) => cast(&main, &u, &target, 10.0)?,
+            _ => None,
+        };
+        let distance = hit.ok_or_else(|| PlanError::NoContact {
+            step: m.index,
+            primitive: m.describe.to_string(),
+            object: self.world.id(self.main).to_string(),
+            target: self.world.id(m.target).to_string(),
+        })?;
+        Ok(self.pushing(&u, distance))
+    }
+
+    /// `strike`: into the object along the tool's z axis by `depths.strike`.
+    fn strike(&self) -> Motion {
+        self.drive_in(self.options.depths.strike)
+    }
+
+    /// `press`: into the object along the tool's z axis by `depths.press`.
+    fn press(&self) -> Motion {
+        self.drive_in(self.options.depths.press)
+    }
+
+    /// `pierce`: into the object along the tool's z axis by `depths.pierce`.
+    fn pierce(&self) -> Motion {
+        self.drive_in(self.options.depths.pierce)
+    }
+
+    /// `cut`: straight down to the target's bottom; the tool may reach into its support.
+    fn cut(&self, m: &MoveStep) -> Motion {
+        let bottom = self.bounds(m.target).0.z;
+        let down = (self.current().translation.z - bottom).max(0.0);
+        let support: Vec<ObjectIndex> = self.support(m.target).into_iter().collect();
+        Motion::new(
+            vec![self.along(-Vector3::z() * down)],
+            Ignore::hand_in(self.main, &support),
+        )
+    }
+
+    /// `stroke`: along the tool's x axis by `stroke_length`.
+    fn stroke(&self) -> Motion {
+        let t = self.current().rotation * Vector3::x();
+        self.hand_motion(vec![self.along(t * self.options.stroke_length)])
+    }
+
+    /// `scoop`: in by `depths.scoop`, along the tool's x axis by `stroke_length`, and out.
+    fn scoop(&self) -> Motion {
+        let o = self.options;
+        let t = self.current().rotation * Vector3::x();
+        let d = self.tool_z().into_inner() * o.depths.scoop;
+        let l = t * o.stroke_length;
+        self.hand_motion(vec![self.along(d), self.along(d + l), self.along(l)])
+    }
+
+    /// `stir`: in by `depths.scoop`, once round a circle of `stir_radius` in the tool's x-y
+    /// plane (8 segments), and back to the circle's middle.
+    fn stir(&self) -> Motion {
+        let o = self.options;
+        let tcp = self.current();
+        let d = self.tool_z().into_inner() * o.depths.scoop;
+        let (x, y) = (tcp.rotation * Vector3::x(), tcp.rotation * Vector3::y());
+        let mut waypoints = vec![self.along(d)];
+        for k in 0..=8 {
+            let (s, c) = (std::f64::consts::TAU * k as f64 / 8.0).sin_cos();
+            waypoints.push(self.along(d + (x * c + y * s) * o.stir_radius));
+        }
+        waypoints.push(self.along(d));
+        self.hand_motion(waypoints)
+    }
+
+    /// `lever`: up by `depths.pierce` while turning `lever_deg` about the tool's y axis; the
+    /// tool may reach into the target's support.
+    fn lever(&self, m: &MoveStep) -> Motion {
+        let o = self.options;
+        let tcp = self.current();
+        let turn = UnitQuaternion::from_axis_angle(
+            &Unit::new_normalize(tcp.rotation * Vector3::y()),
+            -o.lever_deg.to_radians(),
+        );
+        let up = Isometry3::from_parts(
+            Translation3::from(tcp.translation.vector + Vector3::z() * o.depths.pierce),
+            turn * tcp.rotation,
+        );
+        let support: Vec<ObjectIndex> = self.support(m.target).into_iter().collect();
+        Motion::new(vec![up], Ignore::hand_in(self.main, &support))
+    }
+
+    /// `tilt`: up to `clearance` over the target and across above it, then tipped by
+    /// `tilt_deg`; with a load riding on the held object, placed so that the load pours (or
+    /// drops) onto the target. Remembers the upright orientation for `untilt`.
+    fn tilt(&mut self, m: &MoveStep) -> Motion {
+        let o = self.options;
+        let tcp = self.current();
+        let target = m.target;
+        let (held, _) = self.held_or(self.main, tcp);
+        let c = self.centre(target);
+        let hc = self.centre(held);
+        let rise = (self.bounds(target).1.z + o.clearance - self.bounds(held).0.z).max(0.0);
+        let above = self.along(Vector3::new(c.x - hc.x, c.y - hc.y, rise));
+        // Tip the top away from the hand: about up × (the approach, level), so that the
+        // hand ends above what it pours from rather than under it, by the container.
+        let approach = tcp.rotation * Vector3::z();
+        let axis = horizontal(approach)
+            .and_then(|a| Unit::try_new(Vector3::z().cross(&a), 1e-9))
+            .or_else(|| horizontal(tcp.rotation * Vector3::y()))
+            .unwrap_or_else(Vector3::x_axis);
+        let turn = UnitQuaternion::from_axis_angle(&axis, o.tilt_deg.to_radians());
+        self.upright = Some(above.rotation);
+        let mut tilted = Isometry3::from_parts(above.translation, turn * above.rotation);
+        // With a load riding on the held object, aim the load instead: over the target,
+        // just touching it when it is poured (a stream), a little above it when it is
+        // dropped, so that it falls as the tilt spills it.
+        if let Some(&(rider, offset)) = self.riders.first() {
+            if let Some(b) = self.world.body(rider) {
+                let (lo, hi) = aabb(&b.shape, &(tilted * offset));
+                let rc = nalgebra::center(&lo, &hi);
+
+                let top = self.bounds(target).1.z;
+                let gap = if self.pours(rider, target) {
+                    o.penetration.min(0.001)
+                } else {
+                    0.02
+                };
+                let mut shift = Vector3::new(c.x - rc.x, c.y - rc.y, top + gap - lo.z);
+                // The held object itself stays clear of the target.
+                if let Some(h) = self.world.body(held) {
+                    let held_low = aabb(&h.shape, &(tilted * self.held_offset())).0.z;
+                    let clear = top + o.penetration;
+                    shift.z = shift.z.max(clear - held_low);
+                }
+                tilted = Translation3::from(shift) * tilted;
+            }
+        }
+        self.hand_motion(vec![above, tilted])
+    }
+
+    /// `untilt`: up clear of what was poured, then turned back to the orientation before
+    /// `tilt`.
+    fn untilt(&mut self) -> Motion {
+        let tcp = self.current();
+        let upright = self.upright.take().unwrap_or(tcp.rotation);
+        // Up clear of what was poured out first (by the held object's size: turning back
+        // swings it through that much), then turned back upright.
+        let size = self.held.map_or(0.0, |(h, _)| {
+            let (lo, hi) = self.bounds(h);
+            (hi - lo).norm()
+        });
+        let up = Translation3::new(0.0, 0.0, self.options.clearance + size) * tcp;
+        let back = Isometry3::from_parts(up.translation, upright);
+        self.hand_motion(vec![up, back])
+    }
+
+    /// `retreat`: back along the tool's z axis by `approach_distance`.
+    fn retreat(&self) -> Motion {
+        let a = self.tool_z();
+        self.hand_motion(vec![
+            self.along(-a.into_inner() * self.options.approach_distance),
+        ])
+    }
+
+    /// `move(x, home)`: straight to the home pose.
+    fn home(&self) -> Motion {
+        self.hand_motion(vec![self.home])
+    }
+
+    /// Into the object along the tool's z axis by `depth` (`strike`, `press`, `pierce`).
+    fn drive_in(&self, depth: f64) -> Motion {
+        let a = self.tool_z();
+        self.hand_motion(vec![self.along(a.into_inner() * depth)])
+    }
+
+    /// A push of the main along `u` by `distance`: the main moves with the hand.
+    fn pushing(&self, u: &Unit<Vector3<f64>>, distance: f64) -> Motion {
+        Motion {
+            pushes_main: true,
+            ..self.hand_motion(vec![self.along(u.into_inner() * distance)])
+        }
+    }
+
+    /// The held object (the main when nothing is held), its pose relative to the TCP, and the
+    /// TCP moved level so that the held object's centre is over `target`'s.
+    fn over(&self, target: ObjectIndex) -> (ObjectIndex, Isometry3<f64>, Isometry3<f64>) {
+        let (held, offset) = self.held_or(self.main, self.current());
+        let c = self.centre(target);
+        let hc = self.centre(held);
+        let above = self.along(Vector3::new(c.x - hc.x, c.y - hc.y, 0.0));
+        (held, offset, above)
+    }
+
+    /// What `target` stands on, for a primitive that sets something down on it.
+    fn support_below(&self, m: &MoveStep, target: ObjectIndex) -> Result<ObjectIndex, PlanError> {
+        self.support(target).ok_or_else(|| PlanError::NoSupport {
+            object: self.world.id(target).to_string(),
+            primitive: m.describe.to_string(),
+        })
+    }
+
+    /// `above`, and below it the TCP at which `held` (at `offset` from the TCP), lowered
+    /// straight down, rests on `onto`.
+    fn lower_onto(
+        &self,
+        m: &MoveStep,
+        held: ObjectIndex,
+        offset: &Isometry3<f64>,
+        above: Isometry3<f64>,
+        onto: ObjectIndex,
+    ) -> Result<Vec<Isometry3<f64>>, PlanError> {
+        let drop = self
+            .drop_onto(held, &(above * offset), onto)?
+            .ok_or_else(|| PlanError::NoContact {
+                step: m.index,
+                primitive: m.describe.to_string(),
+                object: self.world.id(held).to_string(),
+                target: self.world.id(onto).to_string(),
+            })?;
+        let down = Translation3::from(-Vector3::z() * drop) * above;
+        Ok(vec![above, down])
+    }
+
+    /// The held object and its pose relative to the TCP; when nothing is held, `main` where it
+    /// is (a push moves it without a grasp).
     fn held_or(&self, main: ObjectIndex, tcp: Isometry3<f64>) -> Carried {
         self.held.unwrap_or_else(|| {
             let pose = self.world.body(main).map_or(tcp, |b| b.pose);
@@ -984,15 +1118,16 @@ impl<'a> Attempt<'a> {
     }
 
     /// The TCP pose touching the main, ready for the primitive after the approach.
-    fn contact(
-        &self,
-        index: usize,
-        describe: &str,
-        target: ObjectIndex,
-        next: Option<&Primitive>,
-        mode: Mode,
-        dir: &Unit<Vector3<f64>>,
-    ) -> Result<Isometry3<f64>, PlanError> {
+    fn contact(&self, m: &MoveStep) -> Result<Isometry3<f64>, PlanError> {
+        let MoveStep {
+            index,
+            describe,
+            target,
+            next,
+            mode,
+            dir,
+            ..
+        } = *m;
         let c = self.centre(target);
         let grasp = matches!(next, Some(Primitive::Grasp(_)));
         match mode {
