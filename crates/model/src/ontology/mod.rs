@@ -1,6 +1,8 @@
-//! The compiled ontology (the model every later stage reads) and its code generators.
+//! The compiled ontology (the model every later stage reads), its code generators, and how its
+//! parts read in the DSL ([`text`]).
 
 mod emit;
 mod model;
+pub mod text;
 
 pub use model::*;
