@@ -7,7 +7,7 @@ use std::process::{Command, Output};
 use std::time::Instant;
 
 use nalgebra::Point3;
-use secc::cloud::bag::{Bag, BagError, Frame, MessageAt};
+use secc::cloud::bag::{Bag, BagError, BagErrorKind, Frame, MessageAt};
 use secc::cloud::cdr::{decode_point_cloud2, to_cloud};
 use secc::cloud::{LabelledCloud, ReadOptions};
 
@@ -146,11 +146,14 @@ fn every_layout_rosbags_writes_decodes_to_the_same_points() {
             &ReadOptions::default(),
         )
         .expect_err("labels required");
-    assert!(matches!(err, BagError::NoLabelField { .. }), "{err}");
+    assert!(
+        matches!(err.kind, BagErrorKind::NoLabelField { .. }),
+        "{err}"
+    );
     assert_eq!(
-        err.to_string(),
+        err.one_line(),
         format!(
-            "`{}`: topic `/variants/nolabel`, message 0: the points have no `label` field \
+            "{} (at #0 on /variants/nolabel): the points have no `label` field \
              (their fields: x, y, z)",
             data("bags/synthetic.mcap").display()
         )
@@ -357,7 +360,10 @@ fn topic_and_frame_errors_say_what_there_is() {
             .expect_err("an error")
     };
     let err = read(&synthetic, Some("/scene/pionts"), Frame::default());
-    assert!(matches!(err, BagError::NoSuchTopic { .. }), "{err}");
+    assert!(
+        matches!(err.kind, BagErrorKind::NoSuchTopic { .. }),
+        "{err}"
+    );
     assert!(
         format!("{err:?}").contains("did you mean `/scene/points`?"),
         "{err:?}"
@@ -368,13 +374,16 @@ fn topic_and_frame_errors_say_what_there_is() {
         "{err:?}"
     );
     let err = read(&synthetic, None, Frame::default());
-    assert!(matches!(err, BagError::WhichTopic { .. }), "{err}");
+    assert!(matches!(err.kind, BagErrorKind::WhichTopic { .. }), "{err}");
     assert!(
         err.to_string().contains("`/scene/points`, `/variants/be`"),
         "{err}"
     );
     let err = read(&bag("mug.mcap"), Some("/chatter"), Frame::default());
-    assert!(matches!(err, BagError::NotPointCloud2 { .. }), "{err}");
+    assert!(
+        matches!(err.kind, BagErrorKind::NotPointCloud2 { .. }),
+        "{err}"
+    );
     assert!(
         err.to_string()
             .contains("carries std_msgs/msg/String (cdr)"),
@@ -388,7 +397,7 @@ fn topic_and_frame_errors_say_what_there_is() {
     );
     let err = read(&synthetic, Some("/scene/points"), Frame::At(1.5));
     assert!(
-        matches!(err, BagError::AtPastEnd { last, .. } if last == 1.0),
+        matches!(err.kind, BagErrorKind::AtPastEnd { last, .. } if last == 1.0),
         "{err}"
     );
     let err = usage(&[
@@ -430,17 +439,20 @@ fn write_bag(schema: &str, messages: &[Vec<u8>]) -> Vec<u8> {
 #[test]
 fn container_errors() {
     let err = Bag::from_bytes(b"# .PCD v0.7\n".to_vec(), "x.mcap").expect_err("not MCAP");
-    assert!(matches!(err, BagError::NotMcap { .. }), "{err}");
+    assert!(matches!(err.kind, BagErrorKind::NotMcap { .. }), "{err}");
     let err = usage(&["graph", "tests/data/real/mug.labels.json.mcap"]);
     assert!(err.contains("cannot read"), "{err}");
     let mug = std::fs::read(data("bags/mug.mcap")).expect("mug.mcap");
     let err = Bag::from_bytes(mug[..mug.len() / 2].to_vec(), "cut.mcap").expect_err("cut off");
-    assert!(matches!(err, BagError::Damaged { .. }), "{err}");
+    assert!(matches!(err.kind, BagErrorKind::Damaged { .. }), "{err}");
     let strings = write_bag("std_msgs/msg/String", &[vec![0, 1, 0, 0, 1, 0, 0, 0, 0]]);
     let err = Bag::from_bytes(strings, "s.mcap")
         .and_then(|b| b.read(None, Frame::default(), &RAW))
         .expect_err("no cloud");
-    assert!(matches!(err, BagError::NoCloudTopic { .. }), "{err}");
+    assert!(
+        matches!(err.kind, BagErrorKind::NoCloudTopic { .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("(its topics: `/p`)"), "{err}");
 }
 
@@ -565,7 +577,7 @@ fn both_cdr_byte_orders_and_both_data_byte_orders_read_alike() {
 fn every_message_error_is_located() {
     let two = Msg::two_points(false);
     let err = |msg: Msg| decode(&msg, &ReadOptions::default()).expect_err("an error");
-    let place = "`t.mcap`: topic `/p`, message 4: ";
+    let place = "t.mcap (at #4 on /p): ";
     let cases: Vec<(BagError, &str)> = vec![
         (
             err(Msg {
@@ -621,7 +633,7 @@ fn every_message_error_is_located() {
                 data: two.data[..39].to_vec(),
                 ..two.clone()
             }),
-            "`data` is cut off: it needs 40 byte(s) at byte 0, 39 remain",
+            "`data` is cut off: it needs 40 byte(s), 39 remain",
         ),
         (
             err(Msg {
@@ -640,18 +652,27 @@ fn every_message_error_is_located() {
         ),
     ];
     for (error, message) in cases {
-        assert_eq!(error.to_string(), format!("{place}{message}"));
+        assert_eq!(error.one_line(), format!("{place}{message}"));
     }
     // Every cut of the message is a truncation, named by the member it cuts.
     let bytes = two.cdr();
     for cut in 0..bytes.len() {
         match decode_point_cloud2(&bytes[..cut], &at()) {
-            Err(BagError::Truncated { .. }) => {}
+            Err(BagError {
+                kind: BagErrorKind::Truncated { .. },
+                ..
+            }) => {}
             other => panic!("cut at {cut}: {other:?}"),
         }
     }
     let e = decode_point_cloud2(&bytes[..30], &at()).expect_err("cut");
     assert!(e.to_string().contains("`fields` is cut off"), "{e}");
+    // A cut member is placed at its byte of the message.
+    assert!(
+        e.one_line().starts_with("t.mcap (at #4 on /p, byte "),
+        "{}",
+        e.one_line()
+    );
     // The same errors from a bag say where the message is, and exit 2 from the CLI.
     let dir = std::env::temp_dir().join(format!("secc-bags-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temp dir");
@@ -666,10 +687,17 @@ fn every_message_error_is_located() {
         write_bag("sensor_msgs/msg/PointCloud2", &[two.cdr(), cut]),
     )
     .expect("written");
+    let from_bag = Bag::open(&path)
+        .and_then(|b| b.read(None, Frame::Index(1), &ReadOptions::default()))
+        .expect_err("cut off");
     let path = path.display().to_string();
+    assert_eq!(
+        from_bag.one_line(),
+        format!("{path} (at #1 on /p): `data` is cut off: it needs 40 byte(s), 10 remain")
+    );
     let err = usage(&["graph", &path, "--frame", "1"]);
     assert!(
-        err.contains("topic `/p`, message 1: `data` is cut off"),
+        err.contains("bag_truncated") && err.contains("`data` is cut off"),
         "{err}"
     );
     assert!(ok(&["graph", &path, "--list-topics"]).contains("/p "));

@@ -6,9 +6,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 use secc::cloud::{
-    CloudError, CloudWarning, LabelNames, LabelledCloud, Location, PcdData, PlyFormat, ReadOptions,
-    read_path, read_path_with, read_pcd, read_pcd_with, read_ply, read_ply_with, write_pcd,
-    write_ply,
+    CloudError, CloudErrorKind, CloudWarning, LabelNames, LabelledCloud, Location, PcdData,
+    PlyFormat, ReadOptions, read_path, read_path_with, read_pcd, read_pcd_with, read_ply,
+    read_ply_with, write_pcd, write_ply,
 };
 
 fn data(name: &str) -> PathBuf {
@@ -404,18 +404,18 @@ fn read_path_chooses_by_extension() {
     assert_eq!(read_path(&upper, None).unwrap(), cloud);
     let xyz = dir.join("cloud.xyz");
     std::fs::write(&xyz, "1 2 3\n").unwrap();
-    let message = read_path(&xyz, None).unwrap_err().to_string();
+    let message = read_path(&xyz, None).unwrap_err().one_line();
     assert_eq!(
         message,
-        format!(
-            "`{}`: unsupported point-cloud extension `xyz`",
-            xyz.display()
-        )
+        format!("{}: unsupported point-cloud extension `xyz`", xyz.display())
     );
     let missing = dir.join("missing.ply");
     assert!(matches!(
         read_path(&missing, None),
-        Err(CloudError::Io { .. })
+        Err(CloudError {
+            kind: CloudErrorKind::Io { .. },
+            ..
+        })
     ));
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -426,13 +426,13 @@ const XYZL: &str = "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\
     WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n";
 
 fn pcd_error(bytes: &[u8]) -> String {
-    read_pcd(bytes, "t.pcd", None).unwrap_err().to_string()
+    read_pcd(bytes, "t.pcd", None).unwrap_err().one_line()
 }
 
 fn ply_error(bytes: &[u8], label_field: Option<&str>) -> String {
     read_ply(bytes, "t.ply", label_field)
         .unwrap_err()
-        .to_string()
+        .one_line()
 }
 
 /// `XYZL` with one header line replaced.
@@ -582,7 +582,7 @@ fn pcd_binary_data_errors() {
     let start = binary.len() - 32;
     assert_eq!(
         pcd_error(&binary[..binary.len() - 1]),
-        format!("t.pcd:byte {start}: truncated point data: expected 32 bytes, found 31")
+        format!("t.pcd (at byte {start}): truncated point data: expected 32 bytes, found 31")
     );
     let mut float_label =
         format!("{}DATA binary\n", xyzl_with("TYPE", "TYPE F F F F")).into_bytes();
@@ -592,7 +592,7 @@ fn pcd_binary_data_errors() {
     assert_eq!(
         pcd_error(&float_label),
         format!(
-            "t.pcd:byte {}: label `-4` is not a whole number from 0 to 4294967295",
+            "t.pcd (at point 1, field `label`, byte {}): label `-4` is not a whole number from 0 to 4294967295",
             header_len + 28
         )
     );
@@ -606,19 +606,21 @@ fn pcd_compressed_data_errors() {
     let sizes = |compressed: u32, raw: u32| [compressed.to_le_bytes(), raw.to_le_bytes()].concat();
     assert_eq!(
         pcd_error(&with(&[1, 0, 0])),
-        format!("t.pcd:byte {start}: truncated compressed block sizes: expected 8 bytes, found 3")
+        format!(
+            "t.pcd (at byte {start}): truncated compressed block sizes: expected 8 bytes, found 3"
+        )
     );
     assert_eq!(
         pcd_error(&with(&sizes(10, 31))),
         format!(
-            "t.pcd:byte {}: bad LZF stream: the block decodes to 31 bytes, but the header declares 2 points of 16 bytes (32 bytes)",
+            "t.pcd (at byte {}): bad LZF stream: the block decodes to 31 bytes, but the header declares 2 points of 16 bytes (32 bytes)",
             start + 4
         )
     );
     assert_eq!(
         pcd_error(&with(&[sizes(10, 32), vec![0; 4]].concat())),
         format!(
-            "t.pcd:byte {}: truncated compressed block: expected 10 bytes, found 4",
+            "t.pcd (at byte {}): truncated compressed block: expected 10 bytes, found 4",
             start + 8
         )
     );
@@ -629,7 +631,7 @@ fn pcd_compressed_data_errors() {
     assert_eq!(
         pcd_error(&with(&[sizes(stream.len() as u32, 32), stream].concat())),
         format!(
-            "t.pcd:byte {}: bad LZF stream: back reference 2000 bytes back, but only 31 bytes are decoded",
+            "t.pcd (at byte {}): bad LZF stream: back reference 2000 bytes back, but only 31 bytes are decoded",
             start + 8 + 32
         )
     );
@@ -647,7 +649,7 @@ fn pcd_compressed_data_errors() {
     float_label.extend(stream);
     assert_eq!(
         pcd_error(&float_label),
-        "t.pcd:point 1: label `0.5` is not a whole number from 0 to 4294967295"
+        "t.pcd (at point 1, field `label`): label `0.5` is not a whole number from 0 to 4294967295"
     );
 }
 
@@ -812,8 +814,8 @@ fn files_shorter_than_declared_are_still_errors() {
         let error = read_pcd(&bytes[..cut], "t.pcd", None).unwrap_err();
         assert!(
             matches!(
-                error,
-                CloudError::Truncated { .. } | CloudError::RowCount { .. }
+                error.kind,
+                CloudErrorKind::Truncated { .. } | CloudErrorKind::RowCount { .. }
             ),
             "{encoding:?}: {error}"
         );
@@ -824,7 +826,7 @@ fn files_shorter_than_declared_are_still_errors() {
     assert_eq!(
         pcd_error(&compressed[..compressed.len() - 2]),
         format!(
-            "t.pcd:byte {start}: truncated compressed block: expected {stream} bytes, found {}",
+            "t.pcd (at byte {start}): truncated compressed block: expected {stream} bytes, found {}",
             stream - 2
         )
     );
@@ -832,7 +834,7 @@ fn files_shorter_than_declared_are_still_errors() {
         let bytes = write_ply(&cloud, format);
         let error = read_ply(&bytes[..bytes.len() - 1], "t.ply", None).unwrap_err();
         assert!(
-            matches!(error, CloudError::Truncated { .. }),
+            matches!(error.kind, CloudErrorKind::Truncated { .. }),
             "{format:?}: {error}"
         );
     }
@@ -923,7 +925,7 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
             read_pcd(&bytes, "raw.pcd", None).unwrap_err(),
         ] {
             assert_eq!(
-                error.to_string(),
+                error.one_line(),
                 "raw.pcd:3:1: no label field `label` (the fields are `x`, `y`, `z`, `rgba`)"
             );
         }
@@ -934,7 +936,10 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
         };
         assert!(matches!(
             read_pcd_with(&bytes, "raw.pcd", &named),
-            Err(CloudError::MissingLabelField { .. })
+            Err(CloudError {
+                kind: CloudErrorKind::MissingLabelField { .. },
+                ..
+            })
         ));
     }
     // A file with labels is labelled, whether they are required or not.
@@ -950,7 +955,10 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
     assert_eq!(cloud.viewpoint, None);
     assert!(matches!(
         read_ply(ply.as_bytes(), "raw.ply", None),
-        Err(CloudError::MissingLabelField { .. })
+        Err(CloudError {
+            kind: CloudErrorKind::MissingLabelField { .. },
+            ..
+        })
     ));
     let with_labels = write_ply(&sample_cloud(3, true), PlyFormat::BinaryBigEndian);
     assert!(read_ply_with(&with_labels, "l.ply", &raw).unwrap().labelled);
@@ -963,7 +971,10 @@ fn unlabelled_clouds_read_when_labels_are_not_required() {
     assert_eq!((cloud.len(), cloud.labelled), (3, false));
     assert!(matches!(
         read_path(&path, None),
-        Err(CloudError::MissingLabelField { .. })
+        Err(CloudError {
+            kind: CloudErrorKind::MissingLabelField { .. },
+            ..
+        })
     ));
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -1164,7 +1175,7 @@ fn ply_data_errors() {
     let header_len = binary.len() - 2 * 28;
     assert_eq!(
         ply_error(&binary[..binary.len() - 5], None),
-        format!("t.ply:byte {header_len}: truncated vertex data: expected 56 bytes, found 51")
+        format!("t.ply (at byte {header_len}): truncated vertex data: expected 56 bytes, found 51")
     );
     let faces_first = faces_first_big_endian();
     // The first face's list claims 200 indices.
@@ -1174,7 +1185,7 @@ fn ply_data_errors() {
     assert_eq!(
         ply_error(&long_list, Some("segment")),
         format!(
-            "t.ply:byte {}: truncated element data: expected 800 bytes, found {}",
+            "t.ply (at byte {}): truncated element data: expected 800 bytes, found {}",
             header_len + 1,
             faces_first.len() - header_len - 1
         )
@@ -1184,14 +1195,18 @@ fn ply_data_errors() {
     negative[tags_at..].copy_from_slice(&(-1i16).to_be_bytes());
     assert_eq!(
         ply_error(&negative, Some("segment")),
-        format!("t.ply:byte {tags_at}: list length `-1` is not a whole number of items")
+        format!(
+            "t.ply (at vertex 1, property `tags`, byte {tags_at}): list length `-1` is not a whole number of items"
+        )
     );
     let mut float_label = faces_first.clone();
     let label_at = header_len + 13 + 17 + 24;
     float_label[label_at..label_at + 4].copy_from_slice(&1.25f32.to_be_bytes());
     assert_eq!(
         ply_error(&float_label, Some("segment")),
-        format!("t.ply:byte {label_at}: label `1.25` is not a whole number from 0 to 4294967295")
+        format!(
+            "t.ply (at vertex 0, property `segment`, byte {label_at}): label `1.25` is not a whole number from 0 to 4294967295"
+        )
     );
 }
 
@@ -1214,7 +1229,7 @@ fn label_names() {
         extra
             .check_segments(&cloud, "mesh.ply")
             .unwrap_err()
-            .to_string(),
+            .one_line(),
         format!("{file}:1:16: label 12 (`cup`) has no points in `mesh.ply`")
     );
 }
@@ -1224,7 +1239,7 @@ fn label_name_errors() {
     let error = |json: &str| {
         LabelNames::from_json_str(json, "names.json")
             .unwrap_err()
-            .to_string()
+            .one_line()
     };
     assert_eq!(
         error(r#"{"1": "apple", "one": "table"}"#),
@@ -1248,12 +1263,12 @@ fn label_name_errors() {
     );
     assert_eq!(
         error("{\n  \"1\": \"apple\",\n  \"1\": \"pear\"\n}"),
-        "names.json:3:3: label `1` is named twice (first at 2:3)"
+        "names.json:3:3: label `1` is named twice (first at line 2, column 3)"
     );
     // Columns count characters, as editors do: `é` is two bytes.
     assert_eq!(
         error("{\"1\": \"café\", \"2\": \"café\"}"),
-        "names.json:1:15: labels 1 and 2 are both named `café` (label 1 at 1:2)"
+        "names.json:1:15: labels 1 and 2 are both named `café` (label 1 at line 1, column 2)"
     );
     assert_eq!(
         error("{\n  \"1\": \"apple\",\n}"),
@@ -1442,7 +1457,7 @@ fn errors_carry_codes_and_help() {
     .unwrap_err();
     assert_eq!(
         missing.code().unwrap().to_string(),
-        "secc::cloud::missing_label_field"
+        "cloud_missing_label_field"
     );
     let help = missing.help().unwrap().to_string();
     for way in [

@@ -65,7 +65,9 @@ fn every_fixture_fails_with_its_code_for_people() {
             _ => {}
         }
         if !stderr.contains(&format!("{code} (docs/errors.md#{code})")) {
-            wrong.push(format!("{fixture}: stderr does not name `{code}` with its docs:\n{stderr}"));
+            wrong.push(format!(
+                "{fixture}: stderr does not name `{code}` with its docs:\n{stderr}"
+            ));
         }
         insta::assert_snapshot!(format!("errors__{fixture}"), stderr);
     }
@@ -86,8 +88,11 @@ fn every_fixture_fails_with_its_code_in_json() {
             .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
             .find(|v| v.get("code").is_some());
         match error {
-            Some(e) if e["code"] == code && e["severity"] == "error" && e["message"].is_string() => {}
-            _ => wrong.push(format!("{fixture}: no JSON error with code `{code}`:\n{stderr}")),
+            Some(e)
+                if e["code"] == code && e["severity"] == "error" && e["message"].is_string() => {}
+            _ => wrong.push(format!(
+                "{fixture}: no JSON error with code `{code}`:\n{stderr}"
+            )),
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n\n"));

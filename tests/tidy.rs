@@ -195,7 +195,9 @@ fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
             let text = std::fs::read_to_string(&path).unwrap_or_default();
             for rest in text.split("code(").skip(1) {
                 let code = rest.split(')').next().unwrap_or_default();
-                if code.chars().all(|c| c.is_ascii_lowercase() || "_:0123456789".contains(c))
+                if code
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || "_:0123456789".contains(c))
                     && !code.is_empty()
                 {
                     codes.push((code.to_string(), path.clone()));
@@ -212,7 +214,11 @@ const NO_FIXTURE: &[(&str, &str)] = &[];
 #[test]
 fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
     let codes = runtime_codes();
-    assert!(codes.len() >= 50, "found only {} runtime codes", codes.len());
+    assert!(
+        codes.len() >= 50,
+        "found only {} runtime codes",
+        codes.len()
+    );
     let front = codes_front();
     let docs = read("docs/errors.md");
     let fixtures: Vec<String> = std::fs::read_dir(root().join("tests/data/errors"))
@@ -226,7 +232,9 @@ fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
         let at = path.strip_prefix(root()).unwrap_or(path).display();
         // One convention with the front end's: a bare snake_case word, the stage as its prefix.
         if code.contains("::") {
-            wrong.push(format!("{at}: `{code}`: write codes as bare snake_case (`scene_missing_field`)"));
+            wrong.push(format!(
+                "{at}: `{code}`: write codes as bare snake_case (`scene_missing_field`)"
+            ));
         }
         if !seen.insert(code.clone()) || front.contains(code) {
             wrong.push(format!("{at}: `{code}` is registered twice"));
@@ -235,7 +243,9 @@ fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
             wrong.push(format!("{at}: docs/errors.md has no section `## `{code}``"));
         }
         let exempt = NO_FIXTURE.iter().any(|(c, _)| c == code);
-        let has = fixtures.iter().any(|f| f == code || f.starts_with(&format!("{code}-")));
+        let has = fixtures
+            .iter()
+            .any(|f| f == code || f.starts_with(&format!("{code}-")));
         if !has && !exempt {
             wrong.push(format!("{at}: tests/data/errors has no `{code}.args`"));
         }
@@ -243,7 +253,9 @@ fn every_runtime_code_is_unique_documented_and_has_a_fixture() {
     for fixture in &fixtures {
         let code = fixture.split('-').next().unwrap_or_default();
         if !seen.contains(code) {
-            wrong.push(format!("tests/data/errors/{fixture}.args is named after no code"));
+            wrong.push(format!(
+                "tests/data/errors/{fixture}.args is named after no code"
+            ));
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));

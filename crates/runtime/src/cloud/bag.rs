@@ -9,6 +9,8 @@
 use std::fmt;
 use std::path::Path;
 
+use secc_model::loc::{Loc, Located};
+
 use super::cdr;
 use super::{LabelledCloud, ReadOptions};
 
@@ -42,6 +44,22 @@ pub struct MessageAt {
     pub topic: String,
     /// The message's index on the topic, from 0.
     pub index: usize,
+}
+
+impl MessageAt {
+    /// The message as a place: the bag, with the message as the path (`#3 on /points`).
+    pub fn loc(&self) -> Loc {
+        Loc::file(&self.file).with_path(self.path())
+    }
+
+    /// Byte `offset` of the message as a place (`#3 on /points, byte 36`).
+    pub fn byte(&self, offset: usize) -> Loc {
+        Loc::file(&self.file).with_path(format!("{}, byte {offset}", self.path()))
+    }
+
+    fn path(&self) -> String {
+        format!("#{} on {}", self.index, self.topic)
+    }
 }
 
 impl fmt::Display for MessageAt {
@@ -112,15 +130,14 @@ impl Bag {
             }
             Ok(())
         })
-        .map_err(|source| match source.kind() {
-            std::io::ErrorKind::InvalidData => BagError::NotMcap {
-                file: file.clone(),
-                reason: source.to_string(),
-            },
-            _ => BagError::Io {
-                file: file.clone(),
-                source,
-            },
+        .map_err(|source| {
+            let kind = match source.kind() {
+                std::io::ErrorKind::InvalidData => BagErrorKind::NotMcap {
+                    reason: source.to_string(),
+                },
+                _ => BagErrorKind::Io { source },
+            };
+            BagError::new(kind, Loc::file(&file))
         })?;
         Bag::from_bytes(bytes, &file)
     }
@@ -128,10 +145,10 @@ impl Bag {
     /// A bag from its bytes; `file` names it in errors. Scans it once for its topics.
     pub fn from_bytes(bytes: Vec<u8>, file: &str) -> Result<Bag, BagError> {
         if !bytes.starts_with(MAGIC) {
-            return Err(BagError::NotMcap {
-                file: file.to_owned(),
+            let kind = BagErrorKind::NotMcap {
                 reason: "it does not start with the MCAP magic bytes `\\x89MCAP0\\r\\n`".to_owned(),
-            });
+            };
+            return Err(BagError::new(kind, Loc::file(file)));
         }
         let mut bag = Bag {
             file: file.to_owned(),
@@ -188,34 +205,29 @@ impl Bag {
             .filter(|t| t.is_cloud())
             .map(|t| t.name.as_str())
             .collect();
-        let file = self.file.clone();
         let Some(wanted) = wanted else {
             return match clouds.as_slice() {
                 [one] => self.cloud_topic(Some(one)),
-                [] => Err(BagError::NoCloudTopic {
-                    file,
+                [] => Err(self.error(BagErrorKind::NoCloudTopic {
                     topics: list(self.topics.iter().map(|t| t.name.as_str())),
-                }),
-                _ => Err(BagError::WhichTopic {
-                    file,
+                })),
+                _ => Err(self.error(BagErrorKind::WhichTopic {
                     topics: list(clouds.iter().copied()),
-                }),
+                })),
             };
         };
         let Some(topic) = self.topics.iter().find(|t| t.name == wanted) else {
-            return Err(BagError::NoSuchTopic {
-                file,
+            return Err(self.error(BagErrorKind::NoSuchTopic {
                 topic: wanted.to_owned(),
                 hint: did_you_mean(wanted, &clouds),
-            });
+            }));
         };
         if !topic.is_cloud() {
-            return Err(BagError::NotPointCloud2 {
-                file,
+            return Err(self.error(BagErrorKind::NotPointCloud2 {
                 topic: wanted.to_owned(),
                 schema: format!("{} ({})", topic.schema, topic.encoding),
                 hint: did_you_mean(wanted, &clouds),
-            });
+            }));
         }
         Ok(topic)
     }
@@ -228,27 +240,27 @@ impl Bag {
                 if index < count {
                     Ok(index)
                 } else {
-                    Err(BagError::FrameOutOfRange {
-                        file: self.file.clone(),
+                    Err(self.error(BagErrorKind::FrameOutOfRange {
                         topic: topic.name.clone(),
                         frame: index,
                         count,
-                    })
+                    }))
                 }
             }
             Frame::At(seconds) => topic
                 .times
                 .iter()
                 .position(|&t| self.seconds(t) >= seconds)
-                .ok_or_else(|| BagError::AtPastEnd {
-                    file: self.file.clone(),
-                    topic: topic.name.clone(),
-                    at: seconds,
-                    last: topic
-                        .times
-                        .iter()
-                        .map(|&t| self.seconds(t))
-                        .fold(0.0, f64::max),
+                .ok_or_else(|| {
+                    self.error(BagErrorKind::AtPastEnd {
+                        topic: topic.name.clone(),
+                        at: seconds,
+                        last: topic
+                            .times
+                            .iter()
+                            .map(|&t| self.seconds(t))
+                            .fold(0.0, f64::max),
+                    })
                 }),
         }
     }
@@ -270,12 +282,11 @@ impl Bag {
         match self.frames(Some(&topic.name), options)?.nth(index) {
             Some(read) => read,
             // The scan counted it: only a bag that changed under us gets here.
-            None => Err(BagError::FrameOutOfRange {
-                file: self.file.clone(),
+            None => Err(self.error(BagErrorKind::FrameOutOfRange {
                 topic: topic.name.clone(),
                 frame: index,
                 count: topic.times.len(),
-            }),
+            })),
         }
     }
 
@@ -305,16 +316,16 @@ impl Bag {
     }
 
     fn damaged(&self, error: &mcap::McapError) -> BagError {
-        match error {
-            mcap::McapError::BadMagic => BagError::NotMcap {
-                file: self.file.clone(),
-                reason: error.to_string(),
-            },
-            _ => BagError::Damaged {
-                file: self.file.clone(),
-                reason: error.to_string(),
-            },
-        }
+        let reason = error.to_string();
+        self.error(match error {
+            mcap::McapError::BadMagic => BagErrorKind::NotMcap { reason },
+            _ => BagErrorKind::Damaged { reason },
+        })
+    }
+
+    /// `kind` at the bag as a whole (its topics, its container).
+    fn error(&self, kind: BagErrorKind) -> BagError {
+        BagError::new(kind, Loc::file(&self.file))
     }
 }
 
@@ -416,58 +427,55 @@ fn did_you_mean(word: &str, topics: &[&str]) -> String {
     }
 }
 
-/// Why a bag, or a PointCloud2 message in it, could not be read.
+/// Why a bag, or a PointCloud2 message in it, could not be read: a cause ([`BagErrorKind`]) at
+/// a place (the bag, or a message of it: `#3 on /points`).
+pub type BagError = Located<BagErrorKind>;
+
+/// What can be wrong with a bag or a PointCloud2 message in it: one variant a cause.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
-pub enum BagError {
+#[non_exhaustive]
+pub enum BagErrorKind {
     /// The file could not be read from disk.
-    #[error("cannot read `{file}`: {source}")]
-    #[diagnostic(code(secc::bag::io), help("{}", secc_model::limits::hint(.source)))]
+    #[error("cannot read the bag: {source}")]
+    #[diagnostic(code(bag_io), help("{}", secc_model::limits::hint(.source)))]
     Io {
-        /// The file.
-        file: String,
         /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
 
     /// The file is not MCAP.
-    #[error("`{file}` is not an MCAP file: {reason}")]
+    #[error("not an MCAP file: {reason}")]
     #[diagnostic(
-        code(secc::bag::not_mcap),
+        code(bag_not_mcap),
         help(
             "secc reads ROS 2 bags in rosbag2's MCAP storage (`ros2 bag record -s mcap`); \
              convert a sqlite3 bag with `ros2 bag convert`"
         )
     )]
     NotMcap {
-        /// The file.
-        file: String,
         /// What is wrong.
         reason: String,
     },
 
     /// The MCAP container is damaged (a record or chunk cut off or inconsistent).
-    #[error("`{file}`: damaged MCAP: {reason}")]
+    #[error("damaged MCAP: {reason}")]
     #[diagnostic(
-        code(secc::bag::damaged),
+        code(bag_damaged),
         help(
             "the bag may be cut off (a recording that was killed): `mcap recover` can \
              often rebuild it"
         )
     )]
     Damaged {
-        /// The file.
-        file: String,
         /// The MCAP reader's error.
         reason: String,
     },
 
     /// `--topic` names no topic of the bag.
-    #[error("`{file}` has no topic `{topic}`")]
-    #[diagnostic(code(secc::bag::no_such_topic), help("{hint}"))]
+    #[error("the bag has no topic `{topic}`")]
+    #[diagnostic(code(bag_no_such_topic), help("{hint}"))]
     NoSuchTopic {
-        /// The file.
-        file: String,
         /// The topic asked for.
         topic: String,
         /// The closest PointCloud2 topic, or the list of them.
@@ -475,11 +483,9 @@ pub enum BagError {
     },
 
     /// `--topic` names a topic of another message type.
-    #[error("`{file}`: topic `{topic}` carries {schema}, not sensor_msgs/msg/PointCloud2 (cdr)")]
-    #[diagnostic(code(secc::bag::not_point_cloud2), help("{hint}"))]
+    #[error("topic `{topic}` carries {schema}, not sensor_msgs/msg/PointCloud2 (cdr)")]
+    #[diagnostic(code(bag_not_point_cloud2), help("{hint}"))]
     NotPointCloud2 {
-        /// The file.
-        file: String,
         /// The topic.
         topic: String,
         /// Its message type and encoding.
@@ -489,37 +495,31 @@ pub enum BagError {
     },
 
     /// No `--topic`, and the bag has no PointCloud2 topic.
-    #[error("`{file}` has no sensor_msgs/msg/PointCloud2 topic (its topics: {topics})")]
+    #[error("the bag has no sensor_msgs/msg/PointCloud2 topic (its topics: {topics})")]
     #[diagnostic(
-        code(secc::bag::no_cloud_topic),
+        code(bag_no_cloud_topic),
         help("record the point-cloud topic, e.g. `ros2 bag record /camera/depth/points`")
     )]
     NoCloudTopic {
-        /// The file.
-        file: String,
         /// Every topic it has.
         topics: String,
     },
 
     /// No `--topic`, and the bag has several PointCloud2 topics.
-    #[error("`{file}` has several PointCloud2 topics: {topics}")]
-    #[diagnostic(code(secc::bag::which_topic), help("choose one with `--topic`"))]
+    #[error("the bag has several PointCloud2 topics: {topics}")]
+    #[diagnostic(code(bag_which_topic), help("choose one with `--topic`"))]
     WhichTopic {
-        /// The file.
-        file: String,
         /// The PointCloud2 topics.
         topics: String,
     },
 
     /// `--frame` is past the last message of the topic.
-    #[error("`{file}`: topic `{topic}` has {count} message(s), so there is no frame {frame}")]
+    #[error("topic `{topic}` has {count} message(s), so there is no frame {frame}")]
     #[diagnostic(
-        code(secc::bag::frame_out_of_range),
+        code(bag_frame_out_of_range),
         help("frames are counted from 0: give `--frame` less than {count}")
     )]
     FrameOutOfRange {
-        /// The file.
-        file: String,
         /// The topic.
         topic: String,
         /// The frame asked for.
@@ -529,17 +529,15 @@ pub enum BagError {
     },
 
     /// `--at` is after the topic's last message.
-    #[error("`{file}`: topic `{topic}` has no message at or after {at} s")]
+    #[error("topic `{topic}` has no message at or after {at} s")]
     #[diagnostic(
-        code(secc::bag::at_past_end),
+        code(bag_at_past_end),
         help(
             "its last message is at {last:.3} s from the bag's start: give `--at` no later \
              than that"
         )
     )]
     AtPastEnd {
-        /// The file.
-        file: String,
         /// The topic.
         topic: String,
         /// The time asked for, in seconds from the bag's start.
@@ -549,36 +547,29 @@ pub enum BagError {
     },
 
     /// The message's encapsulation is not plain CDR.
-    #[error("{at}: encapsulation {id:#06x} is not plain CDR")]
+    #[error("encapsulation {id:#06x} is not plain CDR")]
     #[diagnostic(
-        code(secc::bag::encapsulation),
+        code(bag_encapsulation),
         help(
             "secc reads CDR_BE (0x0000) and CDR_LE (0x0001), what ROS 2 publishes; \
              parameter-list and XCDR2 encodings are not read"
         )
     )]
     Encapsulation {
-        /// The message.
-        at: MessageAt,
         /// The representation id.
         id: u16,
     },
 
-    /// The message ends before a member, or a length in it runs past its end.
-    #[error(
-        "{at}: `{field}` is cut off: it needs {needed} byte(s) at byte {offset}, {available} remain"
-    )]
+    /// The message ends before a member, or a length in it runs past its end (placed at the
+    /// member's byte of the message).
+    #[error("`{field}` is cut off: it needs {needed} byte(s), {available} remain")]
     #[diagnostic(
-        code(secc::bag::truncated),
+        code(bag_truncated),
         help("the message is cut off or its lengths lie; is the bag damaged?")
     )]
     Truncated {
-        /// The message.
-        at: MessageAt,
         /// The member.
         field: String,
-        /// Where it starts (in the message, or in `data`).
-        offset: usize,
         /// How many bytes it needs.
         needed: usize,
         /// How many there are.
@@ -586,40 +577,34 @@ pub enum BagError {
     },
 
     /// A string member is not UTF-8.
-    #[error("{at}: `{field}` is not UTF-8 text")]
+    #[error("`{field}` is not UTF-8 text")]
     #[diagnostic(
-        code(secc::bag::not_text),
+        code(bag_not_text),
         help("ROS 2 strings are UTF-8; is the message another type?")
     )]
     NotText {
-        /// The message.
-        at: MessageAt,
         /// The member.
         field: String,
     },
 
     /// The points have no `x`, `y` or `z` field.
-    #[error("{at}: the points have no `x`, `y` and `z` fields (their fields: {fields})")]
+    #[error("the points have no `x`, `y` and `z` fields (their fields: {fields})")]
     #[diagnostic(
-        code(secc::bag::no_xyz),
+        code(bag_no_xyz),
         help("secc reads point positions from fields named `x`, `y` and `z`")
     )]
     NoXyz {
-        /// The message.
-        at: MessageAt,
         /// The fields it has.
         fields: String,
     },
 
     /// A field secc reads has a datatype it cannot read there.
-    #[error("{at}: field `{field}` has datatype {datatype}, which secc does not read there")]
+    #[error("field `{field}` has datatype {datatype}, which secc does not read there")]
     #[diagnostic(
-        code(secc::bag::unsupported_datatype),
+        code(bag_unsupported_datatype),
         help("`{field}` must be {expected} (PointField datatypes: 1 INT8 ... 8 FLOAT64)")
     )]
     UnsupportedDatatype {
-        /// The message.
-        at: MessageAt,
         /// The field.
         field: String,
         /// Its datatype code.
@@ -629,14 +614,12 @@ pub enum BagError {
     },
 
     /// `point_step`, `row_step` or a field's offset does not fit the layout.
-    #[error("{at}: `{field}` does not fit the point layout: {why}")]
+    #[error("`{field}` does not fit the point layout: {why}")]
     #[diagnostic(
-        code(secc::bag::bad_layout),
+        code(bag_bad_layout),
         help("a point's fields must lie within `point_step`, a row's points within `row_step`")
     )]
     BadLayout {
-        /// The message.
-        at: MessageAt,
         /// The field or member.
         field: String,
         /// What does not fit.
@@ -644,30 +627,26 @@ pub enum BagError {
     },
 
     /// `height` × `width` is more than secc reads.
-    #[error("{at}: {points} points is more than secc reads")]
+    #[error("{points} points is more than secc reads")]
     #[diagnostic(
-        code(secc::bag::too_many_points),
+        code(bag_too_many_points),
         help("secc reads at most 50 000 000 points a cloud; downsample the cloud")
     )]
     TooManyPoints {
-        /// The message.
-        at: MessageAt,
         /// `height` × `width`.
         points: u64,
     },
 
     /// The points have no label field (and labels are needed).
-    #[error("{at}: the points have no `{field}` field (their fields: {fields})")]
+    #[error("the points have no `{field}` field (their fields: {fields})")]
     #[diagnostic(
-        code(secc::bag::no_label_field),
+        code(bag_no_label_field),
         help(
             "name the label field with `--label-field`, or segment the raw cloud with \
              `--segment`"
         )
     )]
     NoLabelField {
-        /// The message.
-        at: MessageAt,
         /// The label field looked for.
         field: String,
         /// The fields it has.

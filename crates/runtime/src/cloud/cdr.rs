@@ -13,7 +13,7 @@
 
 use nalgebra::Point3;
 
-use super::bag::{BagError, MessageAt};
+use super::bag::{BagError, BagErrorKind, MessageAt};
 use super::{LabelledCloud, MAX_POINTS, ReadOptions};
 
 /// `sensor_msgs/msg/PointField` datatypes (the constants of the message definition).
@@ -76,13 +76,12 @@ struct Reader<'m, 'a> {
 
 impl<'m> Reader<'m, '_> {
     fn truncated(&self, field: &'static str, needed: usize) -> BagError {
-        BagError::Truncated {
-            at: self.at.clone(),
+        let kind = BagErrorKind::Truncated {
             field: field.to_owned(),
-            offset: self.pos,
             needed,
             available: self.bytes.len().saturating_sub(self.pos),
-        }
+        };
+        BagError::new(kind, self.at.byte(self.pos))
     }
 
     /// `n` bytes after aligning to `align`.
@@ -125,9 +124,11 @@ impl<'m> Reader<'m, '_> {
     fn string(&mut self, field: &'static str) -> Result<String, BagError> {
         let raw = self.bytes(field)?;
         let text = raw.strip_suffix(&[0]).unwrap_or(raw);
-        String::from_utf8(text.to_vec()).map_err(|_| BagError::NotText {
-            at: self.at.clone(),
-            field: field.to_owned(),
+        String::from_utf8(text.to_vec()).map_err(|_| {
+            let kind = BagErrorKind::NotText {
+                field: field.to_owned(),
+            };
+            BagError::new(kind, self.at.loc())
         })
     }
 }
@@ -150,7 +151,10 @@ pub fn decode_point_cloud2<'m>(
     r.big = match id {
         0x0000 => true,
         0x0001 => false,
-        _ => return Err(BagError::Encapsulation { at: at.clone(), id }),
+        _ => {
+            let kind = BagErrorKind::Encapsulation { id };
+            return Err(BagError::new(kind, at.loc()));
+        }
     };
     r.start = 4;
     let sec = r.u32("header.stamp.sec")? as i32;
@@ -253,11 +257,13 @@ fn slot(
     let Some(field) = cloud.fields.iter().find(|f| f.name == name) else {
         return Ok(None);
     };
-    let unsupported = || BagError::UnsupportedDatatype {
-        at: at.clone(),
-        field: name.to_owned(),
-        datatype: field.datatype,
-        expected,
+    let unsupported = || {
+        let kind = BagErrorKind::UnsupportedDatatype {
+            field: name.to_owned(),
+            datatype: field.datatype,
+            expected,
+        };
+        BagError::new(kind, at.loc())
     };
     let size = size_of(field.datatype).ok_or_else(unsupported)?;
     if !allowed.contains(&field.datatype) {
@@ -265,14 +271,14 @@ fn slot(
     }
     let end = u64::from(field.offset) + size as u64;
     if end > u64::from(cloud.point_step) {
-        return Err(BagError::BadLayout {
-            at: at.clone(),
+        let kind = BagErrorKind::BadLayout {
             field: name.to_owned(),
             why: format!(
                 "it ends at byte {end} of a point, but `point_step` is {}",
                 cloud.point_step
             ),
-        });
+        };
+        return Err(BagError::new(kind, at.loc()));
     }
     Ok(Some(Slot {
         offset: field.offset as usize,
@@ -283,18 +289,20 @@ fn slot(
 /// The number of points, after checking that `data` holds `height` rows of `row_step` bytes
 /// (the last row only as far as its last point) and that a row holds `width` points.
 fn layout(cloud: &PointCloud2, at: &MessageAt) -> Result<usize, BagError> {
-    let bad = |field: &str, why: String| BagError::BadLayout {
-        at: at.clone(),
-        field: field.to_owned(),
-        why,
+    let bad = |field: &str, why: String| {
+        let kind = BagErrorKind::BadLayout {
+            field: field.to_owned(),
+            why,
+        };
+        BagError::new(kind, at.loc())
     };
     let (height, width) = (u64::from(cloud.height), u64::from(cloud.width));
     let points = height * width;
     if points > MAX_POINTS as u64 {
-        return Err(BagError::TooManyPoints {
-            at: at.clone(),
-            points,
-        });
+        return Err(BagError::new(
+            BagErrorKind::TooManyPoints { points },
+            at.loc(),
+        ));
     }
     if points == 0 {
         return Ok(0);
@@ -311,13 +319,12 @@ fn layout(cloud: &PointCloud2, at: &MessageAt) -> Result<usize, BagError> {
     }
     let needed = (height - 1) * u64::from(cloud.row_step) + row;
     if needed > cloud.data.len() as u64 {
-        return Err(BagError::Truncated {
-            at: at.clone(),
+        let kind = BagErrorKind::Truncated {
             field: "data".to_owned(),
-            offset: 0,
             needed: usize::try_from(needed).unwrap_or(usize::MAX),
             available: cloud.data.len(),
-        });
+        };
+        return Err(BagError::new(kind, at.loc()));
     }
     Ok(points as usize)
 }
@@ -340,19 +347,19 @@ pub fn to_cloud(
         xyz[i] = slot(cloud, name, FLOATS, float, at)?;
     }
     let [Some(x), Some(y), Some(z)] = xyz else {
-        return Err(BagError::NoXyz {
-            at: at.clone(),
+        let kind = BagErrorKind::NoXyz {
             fields: field_names(cloud),
-        });
+        };
+        return Err(BagError::new(kind, at.loc()));
     };
     let label_name = options.field();
     let label = slot(cloud, label_name, LABELS, "UINT8, UINT16 or UINT32", at)?;
     if label.is_none() && options.missing_label_is_error() {
-        return Err(BagError::NoLabelField {
-            at: at.clone(),
+        let kind = BagErrorKind::NoLabelField {
             field: label_name.to_owned(),
             fields: field_names(cloud),
-        });
+        };
+        return Err(BagError::new(kind, at.loc()));
     }
     let packed = "FLOAT32 (packed) or UINT32";
     let color = match slot(cloud, "rgb", PACKED, packed, at)? {

@@ -3,78 +3,43 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
+use std::ops::Range;
+use std::sync::Arc;
+
 use jsonc_parser::CollectOptions;
 use jsonc_parser::ast;
 use jsonc_parser::common::Ranged;
+use secc_model::loc::{Loc, line_column_of};
 
-use super::{CloudError, LabelledCloud, Location};
+use super::{CloudError, CloudErrorKind, LabelledCloud};
 
 /// Names for segment labels; a label without one is called `label_<n>`.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct LabelNames {
     names: BTreeMap<u32, String>,
-    /// Where each label's key is in the file (empty for names made in memory), for errors.
-    places: BTreeMap<u32, Location>,
+    /// Where each label's key is in `text` (empty for names made in memory), for errors.
+    places: BTreeMap<u32, Range<usize>>,
+    /// The text the names were read from, shared with the errors that draw it.
+    text: Option<Arc<str>>,
     /// The file the names came from, for errors.
     file: String,
 }
 
-/// Line and column (1-based, in characters) of byte offsets asked for in ascending order, so
-/// that locating every entry of a one-line file of 10^5 labels stays linear.
-struct Cursor<'t> {
-    text: &'t str,
-    offset: usize,
-    line: usize,
-    column: usize,
-}
-
-impl<'t> Cursor<'t> {
-    fn new(text: &'t str) -> Self {
-        Self {
-            text,
-            offset: 0,
-            line: 1,
-            column: 1,
-        }
-    }
-
-    /// Where `offset` is; an offset before the last one asked for starts again from the top.
-    fn at(&mut self, offset: usize) -> Location {
-        let offset = offset.min(self.text.len());
-        if offset < self.offset {
-            *self = Self::new(self.text);
-        }
-        for c in self.text.get(self.offset..offset).unwrap_or("").chars() {
-            if c == '\n' {
-                self.line += 1;
-                self.column = 1;
-            } else {
-                self.column += 1;
-            }
-        }
-        self.offset = offset;
-        Location::Line {
-            line: self.line,
-            column: self.column,
-        }
-    }
-}
-
 impl LabelNames {
-    /// Parses a label-name JSON text; `file` names it in errors, each with its line:column.
+    /// Parses a label-name JSON text; `file` names it in errors, each placed in the text.
     ///
     /// Keys must be label numbers in plain decimal (`"12"`, not `"012"` or `"+12"`), values
     /// non-empty strings, and neither may repeat (names identify objects). The text is read by
     /// `jsonc-parser` in strict mode, as scene files are: unlike serde_json it keeps the byte range
     /// of every key and value, which the errors point at.
     pub fn from_json_str(s: &str, file: &str) -> Result<Self, CloudError> {
-        let mut cursor = Cursor::new(s);
-        let bad_json =
-            |cursor: &mut Cursor, offset: usize, message: String| CloudError::LabelsJson {
-                file: file.to_owned(),
-                at: cursor.at(offset),
-                message,
-            };
+        let text: Arc<str> = Arc::from(s);
+        let error = |kind: CloudErrorKind, span: Range<usize>| {
+            CloudError::new(kind, Loc::in_text(file, text.clone(), span))
+        };
+        let bad_json = |span: Range<usize>, message: String| {
+            error(CloudErrorKind::LabelsJson { message }, span)
+        };
         let root = jsonc_parser::parse_to_ast(
             s,
             &CollectOptions::default(),
@@ -82,7 +47,7 @@ impl LabelNames {
         )
         .map_err(|e| {
             let message = e.kind().to_string();
-            bad_json(&mut cursor, e.range().start, lowercase_first(&message))
+            bad_json(e.range().start..e.range().end, lowercase_first(&message))
         })?
         .value;
         let object = match root {
@@ -90,65 +55,67 @@ impl LabelNames {
             Some(other) => {
                 let found = describe(&other);
                 return Err(bad_json(
-                    &mut cursor,
-                    other.range().start,
+                    span_of(&other),
                     format!("expected an object mapping label numbers to names, found {found}"),
                 ));
             }
             None => {
                 return Err(bad_json(
-                    &mut cursor,
-                    s.len(),
+                    s.len()..s.len(),
                     "the file holds no JSON value".to_owned(),
                 ));
             }
         };
         let mut names: BTreeMap<u32, String> = BTreeMap::new();
-        let mut places: BTreeMap<u32, Location> = BTreeMap::new();
+        let mut places: BTreeMap<u32, Range<usize>> = BTreeMap::new();
         // Which label each name went to: a map, not a scan of `names`, for 10^5 labels.
         let mut labels_of: HashMap<String, u32> = HashMap::new();
+        // Line and column of an earlier key, for the message: computed only for an error.
+        let line_column = |span: &Range<usize>| line_column_of(s, span.start);
         for property in &object.properties {
             let key = property.name.as_str();
-            let at = cursor.at(property.name.range().start);
+            let at = span_of(&property.name);
             let label = key
                 .parse::<u32>()
                 .ok()
                 .filter(|label| label.to_string() == key)
-                .ok_or_else(|| CloudError::BadLabelKey {
-                    file: file.to_owned(),
-                    at,
-                    key: key.to_owned(),
+                .ok_or_else(|| {
+                    let kind = CloudErrorKind::BadLabelKey {
+                        key: key.to_owned(),
+                    };
+                    error(kind, at.clone())
                 })?;
             let name = match &property.value {
                 ast::Value::StringLit(name) if !name.value.trim().is_empty() => {
                     name.value.to_string()
                 }
                 other => {
-                    return Err(CloudError::BadLabelName {
-                        file: file.to_owned(),
-                        at: cursor.at(other.range().start),
+                    let kind = CloudErrorKind::BadLabelName {
                         key: key.to_owned(),
                         found: describe(other),
-                    });
+                    };
+                    return Err(error(kind, span_of(other)));
                 }
             };
-            if let Some(&first_at) = places.get(&label) {
-                return Err(CloudError::DuplicateLabelKey {
-                    file: file.to_owned(),
-                    at,
+            if let Some(first_at) = places.get(&label) {
+                let (first_line, first_column) = line_column(first_at);
+                let kind = CloudErrorKind::DuplicateLabelKey {
                     key: key.to_owned(),
-                    first_at,
-                });
+                    first_line,
+                    first_column,
+                };
+                return Err(error(kind, at));
             }
             if let Some(&first) = labels_of.get(&name) {
-                return Err(CloudError::DuplicateLabelName {
-                    file: file.to_owned(),
-                    at,
+                let (first_line, first_column) = line_column(&places[&first]);
+                let kind = CloudErrorKind::DuplicateLabelName {
                     name,
                     first,
-                    first_at: places[&first],
+                    first_line,
+                    first_column,
                     second: label,
-                });
+                };
+                return Err(error(kind, at));
             }
             labels_of.insert(name.clone(), label);
             names.insert(label, name);
@@ -157,6 +124,7 @@ impl LabelNames {
         Ok(Self {
             names,
             places,
+            text: Some(text),
             file: file.to_owned(),
         })
     }
@@ -166,6 +134,7 @@ impl LabelNames {
         Self {
             names,
             places: BTreeMap::new(),
+            text: None,
             file: origin.to_owned(),
         }
     }
@@ -190,13 +159,8 @@ impl LabelNames {
     /// Reads a label-name JSON file.
     pub fn from_path(path: &Path) -> Result<Self, CloudError> {
         let file = path.display().to_string();
-        let text =
-            secc_model::limits::read_json(path, secc_model::limits::LABELS).map_err(|source| {
-                CloudError::Io {
-                    file: file.clone(),
-                    source,
-                }
-            })?;
+        let text = secc_model::limits::read_json(path, secc_model::limits::LABELS)
+            .map_err(|source| CloudError::new(CloudErrorKind::Io { source }, Loc::file(&file)))?;
         Self::from_json_str(&text, &file)
     }
 
@@ -211,9 +175,15 @@ impl LabelNames {
     /// Where `label` is named, for messages: `file:line:column`, or the file (or origin) alone
     /// when the names were not read from a file or `label` has no entry.
     pub fn place(&self, label: u32) -> String {
-        match self.places.get(&label) {
-            Some(at) => format!("{}:{at}", self.file),
-            None => self.file.clone(),
+        self.loc(label).to_string()
+    }
+
+    /// Where `label` is named: its key in the label-name file's text, or the file (or origin)
+    /// alone when the names were not read from a file or `label` has no entry.
+    pub fn loc(&self, label: u32) -> Loc {
+        match (self.places.get(&label), &self.text) {
+            (Some(span), Some(text)) => Loc::in_text(&self.file, text.clone(), span.clone()),
+            _ => Loc::file(&self.file),
         }
     }
 
@@ -238,15 +208,23 @@ impl LabelNames {
             .iter()
             .find(|(label, _)| !present.contains(label))
         {
-            Some((&label, name)) => Err(CloudError::EmptySegment {
-                place: self.place(label),
-                label,
-                name: name.clone(),
-                cloud: cloud_file.to_owned(),
-            }),
+            Some((&label, name)) => {
+                let kind = CloudErrorKind::EmptySegment {
+                    label,
+                    name: name.clone(),
+                    cloud: cloud_file.to_owned(),
+                };
+                Err(CloudError::new(kind, self.loc(label)))
+            }
             None => Ok(()),
         }
     }
+}
+
+/// The byte range of a JSON node.
+fn span_of(node: &impl Ranged) -> Range<usize> {
+    let range = node.range();
+    range.start..range.end
 }
 
 /// What a JSON value is, for messages.

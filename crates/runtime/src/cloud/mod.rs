@@ -39,6 +39,7 @@ use std::fmt;
 use std::path::Path;
 
 use nalgebra::Point3;
+use secc_model::loc::{Loc, Located};
 
 pub use labels::LabelNames;
 pub use pcd::{PcdData, read_pcd, read_pcd_with, write_pcd};
@@ -239,19 +240,20 @@ pub fn read_path_with(path: &Path, options: &ReadOptions) -> Result<LabelledClou
         secc_model::limits::read_checked(path, secc_model::limits::CLOUD, |start| {
             looks_like(&extension, start)
         })
-        .map_err(|source| CloudError::Io {
-            file: file.to_owned(),
-            source,
-        })
+        .map_err(|source| CloudError::new(CloudErrorKind::Io { source }, Loc::file(file)))
     };
     match extension.as_str() {
         "pcd" => read_pcd_with(&read(&file)?, &file, options),
         "ply" => read_ply_with(&read(&file)?, &file, options),
-        _ => Err(CloudError::UnsupportedExtension { file, extension }),
+        _ => Err(CloudError::new(
+            CloudErrorKind::UnsupportedExtension { extension },
+            Loc::file(file),
+        )),
     }
 }
 
-/// Where in a file an error is: a line and column (headers, ascii data) or a byte offset.
+/// Where in a file a [`CloudWarning`] is: a line and column (ascii data) or a byte offset.
+/// (Errors are placed by a [`Loc`].)
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Location {
     /// 1-based line and byte column.
@@ -263,8 +265,6 @@ pub enum Location {
     },
     /// Byte offset from the start of the file.
     Byte(usize),
-    /// A point of compressed data, counted from 0 (its bytes have no file offset).
-    Point(usize),
 }
 
 impl fmt::Display for Location {
@@ -272,66 +272,57 @@ impl fmt::Display for Location {
         match self {
             Self::Line { line, column } => write!(f, "{line}:{column}"),
             Self::Byte(offset) => write!(f, "byte {offset}"),
-            Self::Point(index) => write!(f, "point {index}"),
         }
     }
 }
 
-/// Why a point-cloud or label-name file could not be read.
+/// Why a point-cloud or label-name file could not be read: a cause ([`CloudErrorKind`]) at a
+/// place in the file (a header line, an ascii value, a point of binary data, a JSON key).
+pub type CloudError = Located<CloudErrorKind>;
+
+/// What can be wrong with a point-cloud or label-name file: one variant a cause.
 #[derive(Debug, thiserror::Error, miette::Diagnostic)]
-pub enum CloudError {
+#[non_exhaustive]
+pub enum CloudErrorKind {
     /// The file could not be read from disk.
-    #[error("cannot read `{file}`: {source}")]
-    #[diagnostic(code(secc::cloud::io), help("{}", secc_model::limits::hint(.source)))]
+    #[error("cannot read the file: {source}")]
+    #[diagnostic(code(cloud_io), help("{}", secc_model::limits::hint(.source)))]
     Io {
-        /// The file.
-        file: String,
         /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
 
     /// The file's extension names no format the readers know.
-    #[error("`{file}`: unsupported point-cloud extension `{extension}`")]
+    #[error("unsupported point-cloud extension `{extension}`")]
     #[diagnostic(
-        code(secc::cloud::unsupported_extension),
+        code(cloud_unsupported_extension),
         help(
             "secc reads `.pcd` (PCL) and `.ply` files (and ROS 2 `.mcap` bags); rename the file if it is one of them"
         )
     )]
     UnsupportedExtension {
-        /// The file.
-        file: String,
         /// Its extension (lowercase, empty if none).
         extension: String,
     },
 
-    /// A header line or an ascii data line is not UTF-8 text.
-    #[error("{file}:{at}: this line is not text (invalid UTF-8)")]
+    /// A header line or an ascii data line is not UTF-8 text (placed at its first such byte).
+    #[error("this line is not text (invalid UTF-8)")]
     #[diagnostic(
-        code(secc::cloud::not_text),
+        code(cloud_not_text),
         help(
             "the header and ascii data must be plain text; is the file damaged, or binary data under an `ascii` header?"
         )
     )]
-    NotText {
-        /// The file.
-        file: String,
-        /// The first byte that is not UTF-8.
-        at: Location,
-    },
+    NotText,
 
     /// A header line does not have the shape its keyword needs.
-    #[error("{file}:{at}: malformed header line `{text}`: expected {expected}")]
+    #[error("malformed header line `{text}`: expected {expected}")]
     #[diagnostic(
-        code(secc::cloud::malformed_header),
+        code(cloud_malformed_header),
         help("write the line in the form `{expected}`")
     )]
     MalformedHeaderLine {
-        /// The file.
-        file: String,
-        /// The line.
-        at: Location,
         /// The line's text.
         text: String,
         /// The shape the line should have.
@@ -339,60 +330,43 @@ pub enum CloudError {
     },
 
     /// A header line starts with a keyword the format does not have.
-    #[error("{file}:{at}: unknown header keyword `{key}`")]
+    #[error("unknown header keyword `{key}`")]
     #[diagnostic(
-        code(secc::cloud::unknown_header_key),
+        code(cloud_unknown_header_key),
         help("the header keywords are {known}; fix the spelling, or turn the line into a comment")
     )]
     UnknownHeaderKey {
-        /// The file.
-        file: String,
-        /// The keyword.
-        at: Location,
         /// The keyword as written.
         key: String,
         /// The keywords the format has.
         known: &'static str,
     },
 
-    /// A header keyword that may appear once appears again.
-    #[error("{file}:{at}: `{key}` appears again (first on line {first_line})")]
-    #[diagnostic(code(secc::cloud::duplicate_header_key), help("keep one `{key}` line"))]
+    /// A header keyword that may appear once appears again (placed at the repeated line).
+    #[error("`{key}` appears again (first on line {first_line})")]
+    #[diagnostic(code(cloud_duplicate_header_key), help("keep one `{key}` line"))]
     DuplicateHeaderKey {
-        /// The file.
-        file: String,
-        /// The repeated line.
-        at: Location,
         /// The keyword.
         key: String,
-        /// Where it first appears.
+        /// The line it first appears on.
         first_line: usize,
     },
 
     /// The header lacks a line the format needs.
-    #[error("{file}: the header has no `{key}` line")]
+    #[error("the header has no `{key}` line")]
     #[diagnostic(
-        code(secc::cloud::missing_header_key),
+        code(cloud_missing_header_key),
         help("add a `{key}` line to the header (is the file cut off, or not a point cloud?)")
     )]
     MissingHeaderKey {
-        /// The file.
-        file: String,
         /// The missing keyword.
         key: &'static str,
     },
 
     /// A header value is not what its keyword takes.
-    #[error("{file}:{at}: bad `{key}` value `{value}`: expected {expected}")]
-    #[diagnostic(
-        code(secc::cloud::bad_header_value),
-        help("write {expected} after `{key}`")
-    )]
+    #[error("bad `{key}` value `{value}`: expected {expected}")]
+    #[diagnostic(code(cloud_bad_header_value), help("write {expected} after `{key}`"))]
     BadHeaderValue {
-        /// The file.
-        file: String,
-        /// The value.
-        at: Location,
         /// The keyword.
         key: String,
         /// The value as written.
@@ -402,33 +376,25 @@ pub enum CloudError {
     },
 
     /// A PCD `DATA` line names an encoding that PCD does not have.
-    #[error("{file}:{at}: unknown `DATA` kind `{kind}`")]
+    #[error("unknown `DATA` kind `{kind}`")]
     #[diagnostic(
-        code(secc::cloud::unknown_data_kind),
+        code(cloud_unknown_data_kind),
         help("PCD data is `ascii`, `binary` or `binary_compressed`")
     )]
     UnknownDataKind {
-        /// The file.
-        file: String,
-        /// The kind.
-        at: Location,
         /// The kind as written.
         kind: String,
     },
 
-    /// A PCD field's `TYPE` and `SIZE` make no type PCD has.
-    #[error("{file}:{at}: field `{field}` has unknown type `{kind}` of size {size}")]
+    /// A PCD field's `TYPE` and `SIZE` make no type PCD has (placed at the `TYPE` entry).
+    #[error("field `{field}` has unknown type `{kind}` of size {size}")]
     #[diagnostic(
-        code(secc::cloud::unknown_field_type),
+        code(cloud_unknown_field_type),
         help(
             "PCD types are `I` (size 1, 2, 4, 8), `U` (1, 2, 4, 8) and `F` (4, 8); fix the field's `TYPE` or `SIZE` entry"
         )
     )]
     UnknownFieldType {
-        /// The file.
-        file: String,
-        /// The `TYPE` entry.
-        at: Location,
         /// The field.
         field: String,
         /// The `TYPE` letter.
@@ -438,33 +404,25 @@ pub enum CloudError {
     },
 
     /// A PLY property has a type PLY does not have.
-    #[error("{file}:{at}: unknown property type `{kind}`")]
+    #[error("unknown property type `{kind}`")]
     #[diagnostic(
-        code(secc::cloud::unknown_property_type),
+        code(cloud_unknown_property_type),
         help(
             "PLY types are char, uchar, short, ushort, int, uint, float, double (or int8, uint8, int16, uint16, int32, uint32, float32, float64)"
         )
     )]
     UnknownPropertyType {
-        /// The file.
-        file: String,
-        /// The type.
-        at: Location,
         /// The type as written.
         kind: String,
     },
 
     /// A PCD `SIZE`, `TYPE` or `COUNT` line lists a different number of entries than `FIELDS`.
-    #[error("{file}:{at}: `{key}` lists {found} entries but `FIELDS` lists {fields}")]
+    #[error("`{key}` lists {found} entries but `FIELDS` lists {fields}")]
     #[diagnostic(
-        code(secc::cloud::field_list_length),
+        code(cloud_field_list_length),
         help("give `{key}` one entry per field, in the order of `FIELDS`")
     )]
     FieldListLength {
-        /// The file.
-        file: String,
-        /// The `SIZE`/`TYPE`/`COUNT` line.
-        at: Location,
         /// `SIZE`, `TYPE` or `COUNT`.
         key: &'static str,
         /// Entries on that line.
@@ -474,18 +432,14 @@ pub enum CloudError {
     },
 
     /// The header declares more points than secc reads ([`MAX_POINTS`]).
-    #[error("{file}:{at}: the cloud declares {points} points, more than secc reads ({max})")]
+    #[error("the cloud declares {points} points, more than secc reads ({max})")]
     #[diagnostic(
-        code(secc::cloud::too_many_points),
+        code(cloud_too_many_points),
         help(
             "downsample the cloud first (a 5 mm voxel grid keeps what secc needs; PCL's `pcl_voxel_grid`), or split it"
         )
     )]
     TooManyPoints {
-        /// The file.
-        file: String,
-        /// The line (or element) that declares the count.
-        at: Location,
         /// The declared count.
         points: usize,
         /// [`MAX_POINTS`].
@@ -493,18 +447,14 @@ pub enum CloudError {
     },
 
     /// PCD `WIDTH` × `HEIGHT` differs from `POINTS`.
-    #[error("{file}:{at}: `WIDTH` {width} × `HEIGHT` {height} does not match `POINTS` {points}")]
+    #[error("`WIDTH` {width} × `HEIGHT` {height} does not match `POINTS` {points}")]
     #[diagnostic(
-        code(secc::cloud::point_count_mismatch),
+        code(cloud_point_count_mismatch),
         help(
             "set `POINTS` to `WIDTH` × `HEIGHT` (an unorganized cloud has `HEIGHT 1` and `WIDTH` = `POINTS`)"
         )
     )]
     PointCountMismatch {
-        /// The file.
-        file: String,
-        /// The `POINTS` line.
-        at: Location,
         /// `WIDTH`.
         width: usize,
         /// `HEIGHT`.
@@ -513,85 +463,65 @@ pub enum CloudError {
         points: usize,
     },
 
-    /// The file has no `x`, `y` or `z` field.
-    #[error("{file}:{at}: no `{axis}` coordinate (the fields are {available})")]
+    /// The file has no `x`, `y` or `z` field (placed at the field list).
+    #[error("no `{axis}` coordinate (the fields are {available})")]
     #[diagnostic(
-        code(secc::cloud::missing_coordinate),
+        code(cloud_missing_coordinate),
         help("a point cloud needs `x`, `y` and `z` fields; export the cloud with positions")
     )]
     MissingCoordinate {
-        /// The file.
-        file: String,
-        /// The field list (`FIELDS` line or `element vertex`).
-        at: Location,
         /// `x`, `y` or `z`.
         axis: &'static str,
         /// The fields the file has, in backticks.
         available: String,
     },
 
-    /// The file has no field with the segment labels.
-    #[error("{file}:{at}: no label field `{field}` (the fields are {available})")]
+    /// The file has no field with the segment labels (placed at the field list).
+    #[error("no label field `{field}` (the fields are {available})")]
     #[diagnostic(
-        code(secc::cloud::missing_label_field),
+        code(cloud_missing_label_field),
         help(
             "name the field that holds the segment labels with `--label-field`, add `--segment` to segment the cloud in memory (dominant plane + Euclidean clusters), or run `secc segment CLOUD -o OUT.pcd` first"
         )
     )]
     MissingLabelField {
-        /// The file.
-        file: String,
-        /// The field list.
-        at: Location,
         /// The label field looked for.
         field: String,
         /// The fields the file has, in backticks.
         available: String,
     },
 
-    /// The file has some colour channels but not all three.
-    #[error("{file}:{at}: colour channel `{channel}` is missing (the fields are {available})")]
+    /// The file has some colour channels but not all three (placed at the field list).
+    #[error("colour channel `{channel}` is missing (the fields are {available})")]
     #[diagnostic(
-        code(secc::cloud::missing_color_channel),
+        code(cloud_missing_color_channel),
         help("give all of `red`, `green` and `blue`, or none")
     )]
     MissingColorChannel {
-        /// The file.
-        file: String,
-        /// The field list.
-        at: Location,
         /// The missing channel.
         channel: &'static str,
         /// The fields the file has, in backticks.
         available: String,
     },
 
-    /// Two fields have the same name.
-    #[error("{file}:{at}: field `{field}` is declared twice")]
+    /// Two fields have the same name (placed at the second declaration).
+    #[error("field `{field}` is declared twice")]
     #[diagnostic(
-        code(secc::cloud::duplicate_field),
+        code(cloud_duplicate_field),
         help("rename or remove one of them (only PCD padding `_` may repeat)")
     )]
     DuplicateField {
-        /// The file.
-        file: String,
-        /// The second declaration.
-        at: Location,
         /// The name.
         field: String,
     },
 
     /// A field secc reads (coordinate, label, colour) holds more than one value per point.
-    #[error("{file}:{at}: field `{field}` must hold one value per point, but is {found}")]
+    #[error("field `{field}` must hold one value per point, but is {found}")]
     #[diagnostic(
-        code(secc::cloud::field_not_scalar),
+        code(cloud_field_not_scalar),
         help("store `{field}` as a single value (PCD `COUNT 1`, PLY `property <type> {field}`)")
     )]
     FieldNotScalar {
-        /// The file.
-        file: String,
-        /// The declaration.
-        at: Location,
         /// The field.
         field: String,
         /// What it is instead ("`COUNT` 3", "a list").
@@ -599,16 +529,9 @@ pub enum CloudError {
     },
 
     /// A field has a type that cannot hold what secc reads from it.
-    #[error("{file}:{at}: field `{field}` has type `{kind}`, but must be {expected}")]
-    #[diagnostic(
-        code(secc::cloud::bad_field_type),
-        help("store `{field}` as {expected}")
-    )]
+    #[error("field `{field}` has type `{kind}`, but must be {expected}")]
+    #[diagnostic(code(cloud_bad_field_type), help("store `{field}` as {expected}"))]
     BadFieldType {
-        /// The file.
-        file: String,
-        /// The declaration.
-        at: Location,
         /// The field.
         field: String,
         /// Its type as written.
@@ -617,19 +540,16 @@ pub enum CloudError {
         expected: &'static str,
     },
 
-    /// Binary data ends before the header says it should.
-    #[error("{file}:{at}: truncated {what}: expected {expected} bytes, found {actual}")]
+    /// Binary data ends before the header says it should (placed at the byte where the short
+    /// part starts).
+    #[error("truncated {what}: expected {expected} bytes, found {actual}")]
     #[diagnostic(
-        code(secc::cloud::truncated),
+        code(cloud_truncated),
         help(
             "the file is cut off, or its header declares more points than it holds; re-export it"
         )
     )]
     Truncated {
-        /// The file.
-        file: String,
-        /// Where the short part starts.
-        at: Location,
         /// What is short ("point data", "compressed block").
         what: &'static str,
         /// Bytes the header implies.
@@ -638,32 +558,24 @@ pub enum CloudError {
         actual: usize,
     },
 
-    /// A `binary_compressed` block is not a valid LZF stream.
-    #[error("{file}:{at}: bad LZF stream: {reason}")]
+    /// A `binary_compressed` block is not a valid LZF stream (placed at the byte at fault).
+    #[error("bad LZF stream: {reason}")]
     #[diagnostic(
-        code(secc::cloud::bad_lzf),
+        code(cloud_bad_lzf),
         help("the compressed data is damaged; re-export the cloud (or save it as `binary`)")
     )]
     BadLzf {
-        /// The file.
-        file: String,
-        /// The chunk at fault.
-        at: Location,
         /// What is wrong.
         reason: String,
     },
 
     /// An ascii value is not a number of its field's type.
-    #[error("{file}:{at}: `{token}` is not a valid {kind}")]
+    #[error("`{token}` is not a valid {kind}")]
     #[diagnostic(
-        code(secc::cloud::bad_number),
+        code(cloud_bad_number),
         help("write a {kind} here (the header declares the field's type)")
     )]
     BadNumber {
-        /// The file.
-        file: String,
-        /// The value.
-        at: Location,
         /// The value as written.
         token: String,
         /// The type the header declares.
@@ -671,37 +583,30 @@ pub enum CloudError {
     },
 
     /// An ascii data line has a different number of values than the header declares.
-    #[error("{file}:{at}: expected {expected} values on this line, found {found}")]
+    #[error("expected {expected} values on this line, found {found}")]
     #[diagnostic(
-        code(secc::cloud::token_count),
+        code(cloud_token_count),
         help(
             "each point (element) takes one line with one value per field and `COUNT` entry (a PLY list: its length, then its items)"
         )
     )]
     TokenCount {
-        /// The file.
-        file: String,
-        /// The line.
-        at: Location,
         /// Values the header implies.
         expected: usize,
         /// Values on the line.
         found: usize,
     },
 
-    /// Ascii data has fewer lines than the header declares points (or elements).
-    #[error("{file}:{at}: expected {expected} {what} lines, found {found}")]
+    /// Ascii data has fewer lines than the header declares points (or elements); placed at the
+    /// end of the file.
+    #[error("expected {expected} {what} lines, found {found}")]
     #[diagnostic(
-        code(secc::cloud::row_count),
+        code(cloud_row_count),
         help(
             "the file is cut off, or its header declares more points than it holds; fix the count or re-export"
         )
     )]
     RowCount {
-        /// The file.
-        file: String,
-        /// The end of the file.
-        at: Location,
         /// What each line holds ("point", "`face`").
         what: String,
         /// Lines the header declares.
@@ -710,34 +615,27 @@ pub enum CloudError {
         found: usize,
     },
 
-    /// A label value is not a whole number that fits an unsigned 32-bit label.
-    #[error("{file}:{at}: label `{value}` is not a whole number from 0 to 4294967295")]
+    /// A label value is not a whole number that fits an unsigned 32-bit label (placed at the
+    /// ascii value, or the point and field of binary data).
+    #[error("label `{value}` is not a whole number from 0 to 4294967295")]
     #[diagnostic(
-        code(secc::cloud::bad_label),
+        code(cloud_bad_label),
         help("segment labels are non-negative whole numbers; is `--label-field` the right field?")
     )]
     BadLabel {
-        /// The file.
-        file: String,
-        /// The value (ascii) or its point record (binary).
-        at: Location,
         /// The value.
         value: f64,
     },
 
     /// A colour value cannot be a colour.
-    #[error("{file}:{at}: `{field}` value `{value}` is not a colour")]
+    #[error("`{field}` value `{value}` is not a colour")]
     #[diagnostic(
-        code(secc::cloud::bad_color),
+        code(cloud_bad_color),
         help(
             "integer channels hold 0 to 255, float channels 0.0 to 1.0, PCD `rgb` a packed 0xRRGGBB"
         )
     )]
     BadColor {
-        /// The file.
-        file: String,
-        /// The value.
-        at: Location,
         /// The colour field.
         field: String,
         /// The value.
@@ -745,148 +643,117 @@ pub enum CloudError {
     },
 
     /// A PLY list length is negative or not a whole number.
-    #[error("{file}:{at}: list length `{value}` is not a whole number of items")]
+    #[error("list length `{value}` is not a whole number of items")]
     #[diagnostic(
-        code(secc::cloud::bad_list_length),
+        code(cloud_bad_list_length),
         help("the file is damaged here; re-export it")
     )]
     BadListLength {
-        /// The file.
-        file: String,
-        /// The list.
-        at: Location,
         /// The length as read.
         value: f64,
     },
 
     /// The file does not start with the PLY magic line.
-    #[error("{file}:1:1: not a PLY file (the first line must be `ply`)")]
+    #[error("not a PLY file (the first line must be `ply`)")]
     #[diagnostic(
-        code(secc::cloud::not_ply),
+        code(cloud_not_ply),
         help("is the file a PLY file? secc reads `.pcd` and `.ply`")
     )]
-    NotPly {
-        /// The file.
-        file: String,
-    },
+    NotPly,
 
     /// The PLY `format` line names a format secc does not read.
-    #[error("{file}:{at}: unsupported PLY format `{format}`")]
+    #[error("unsupported PLY format `{format}`")]
     #[diagnostic(
-        code(secc::cloud::unsupported_ply_format),
+        code(cloud_unsupported_ply_format),
         help(
             "secc reads `format ascii 1.0`, `format binary_little_endian 1.0` and `format binary_big_endian 1.0`"
         )
     )]
     UnsupportedPlyFormat {
-        /// The file.
-        file: String,
-        /// The `format` line.
-        at: Location,
         /// The format and version as written.
         format: String,
     },
 
     /// A label-name file is not valid JSON of the right shape.
-    #[error("{file}:{at}: bad label-name file: {message}")]
+    #[error("bad label-name file: {message}")]
     #[diagnostic(
-        code(secc::cloud::labels_json),
+        code(cloud_labels_json),
         help(
             "a label-name file is one JSON object mapping label numbers to names, like `{{\"1\": \"apple\", \"2\": \"table\"}}`"
         )
     )]
     LabelsJson {
-        /// The label-name file.
-        file: String,
-        /// Where the JSON goes wrong.
-        at: Location,
         /// What is wrong.
         message: String,
     },
 
     /// A key of a label-name file is not a label number.
-    #[error("{file}:{at}: key `{key}` is not a label number")]
+    #[error("key `{key}` is not a label number")]
     #[diagnostic(
-        code(secc::cloud::bad_label_key),
+        code(cloud_bad_label_key),
         help("keys are label numbers in decimal without sign or leading zeros, like `\"12\"`")
     )]
     BadLabelKey {
-        /// The label-name file.
-        file: String,
-        /// The key.
-        at: Location,
         /// The key as written.
         key: String,
     },
 
     /// A label-name file maps a label to something other than a non-empty string.
-    #[error("{file}:{at}: label `{key}` must be named by a non-empty string, found {found}")]
+    #[error("label `{key}` must be named by a non-empty string, found {found}")]
     #[diagnostic(
-        code(secc::cloud::bad_label_name),
+        code(cloud_bad_label_name),
         help("write the name in quotes: `\"{key}\": \"apple\"`")
     )]
     BadLabelName {
-        /// The label-name file.
-        file: String,
-        /// The value.
-        at: Location,
         /// The key.
         key: String,
         /// What the value is ("a number", "an empty string").
         found: &'static str,
     },
 
-    /// A label-name file names a label twice.
-    #[error("{file}:{at}: label `{key}` is named twice (first at {first_at})")]
-    #[diagnostic(
-        code(secc::cloud::duplicate_label_key),
-        help("keep one entry for `{key}`")
-    )]
+    /// A label-name file names a label twice (placed at the second key).
+    #[error("label `{key}` is named twice (first at line {first_line}, column {first_column})")]
+    #[diagnostic(code(cloud_duplicate_label_key), help("keep one entry for `{key}`"))]
     DuplicateLabelKey {
-        /// The label-name file.
-        file: String,
-        /// The second key.
-        at: Location,
         /// The key.
         key: String,
-        /// The first key.
-        first_at: Location,
+        /// The line of the first key.
+        first_line: usize,
+        /// The column (in characters) of the first key.
+        first_column: usize,
     },
 
-    /// A label-name file gives two labels the same name.
+    /// A label-name file gives two labels the same name (placed at the second label's key).
     #[error(
-        "{file}:{at}: labels {first} and {second} are both named `{name}` (label {first} at {first_at})"
+        "labels {first} and {second} are both named `{name}` (label {first} at line {first_line}, column {first_column})"
     )]
     #[diagnostic(
-        code(secc::cloud::duplicate_label_name),
+        code(cloud_duplicate_label_name),
         help("names identify objects, so they must differ; call them `{name}_1` and `{name}_2`")
     )]
     DuplicateLabelName {
-        /// The label-name file.
-        file: String,
-        /// The second label's key.
-        at: Location,
         /// The name.
         name: String,
         /// The first label with it.
         first: u32,
-        /// The first label's key.
-        first_at: Location,
+        /// The line of the first label's key.
+        first_line: usize,
+        /// The column (in characters) of the first label's key.
+        first_column: usize,
         /// The second label with it.
         second: u32,
     },
 
-    /// A label-name file names a label that has no points in the cloud.
-    #[error("{place}: label {label} (`{name}`) has no points in `{cloud}`")]
+    /// A label-name file names a label that has no points in the cloud (placed at the label's
+    /// key, or at the names' origin when they were not read from a file).
+    #[error("label {label} (`{name}`) has no points in `{cloud}`")]
     #[diagnostic(
-        code(secc::cloud::empty_segment),
+        code(cloud_empty_segment),
         help(
             "fix the label number, or drop `{label}` from the label-name file if that segment is not in this cloud"
         )
     )]
     EmptySegment {
-        /// The label-name file, with the label's line:column when it was read from one.
-        place: String,
         /// The label.
         label: u32,
         /// Its name.
@@ -932,8 +799,7 @@ impl CloudBuilder {
         xyz: [f64; 3],
         label: f64,
         color: Option<[u8; 3]>,
-        file: &str,
-        at: impl FnOnce() -> Location,
+        at: impl FnOnce() -> Loc,
     ) -> Result<(), CloudError> {
         if !xyz.iter().all(|c| c.is_finite()) {
             self.cloud.skipped_non_finite += 1;
@@ -943,11 +809,10 @@ impl CloudBuilder {
             return Ok(());
         }
         let Some(label) = label_from(label) else {
-            return Err(CloudError::BadLabel {
-                file: file.to_owned(),
-                at: at(),
-                value: label,
-            });
+            return Err(CloudError::new(
+                CloudErrorKind::BadLabel { value: label },
+                at(),
+            ));
         };
         self.cloud.points.push(Point3::new(xyz[0], xyz[1], xyz[2]));
         self.cloud.labels.push(label);
@@ -957,7 +822,6 @@ impl CloudBuilder {
         Ok(())
     }
 
-    /// The finished cloud.
     /// The cloud, with a warning naming the labels whose every point was skipped (a segment
     /// that vanishes should say so).
     pub(crate) fn finish(mut self, file: &str) -> LabelledCloud {

@@ -10,13 +10,16 @@
 //! (PCL pads `binary_compressed` files: the compressed size word is then smaller than the bytes
 //! that follow it), and data short of them is an error.
 
+use std::ops::Range;
+
 use nalgebra::Point3;
+use secc_model::loc::Loc;
 
 use super::scalar::Scalar;
-use super::text::{Line, Lines, is_blank, tokens};
+use super::text::{Line, Lines, Source, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, MAX_POINTS, ReadOptions,
-    list_fields, lzf,
+    CloudBuilder, CloudError, CloudErrorKind, CloudWarning, LabelledCloud, Location, MAX_POINTS,
+    ReadOptions, list_fields, lzf,
 };
 
 /// How a PCD file stores its points.
@@ -52,7 +55,7 @@ struct Field {
     scalar: Scalar,
     count: usize,
     /// Where its name is on the `FIELDS` line.
-    at: Location,
+    at: Range<usize>,
 }
 
 impl Field {
@@ -67,7 +70,7 @@ impl Field {
 struct Header {
     fields: Vec<Field>,
     /// Where the `FIELDS` line is (for errors about the field list as a whole).
-    fields_at: Location,
+    fields_at: Range<usize>,
     points: usize,
     data: PcdData,
     /// Byte offset where the data starts.
@@ -88,43 +91,61 @@ struct KeyLine<'a> {
 }
 
 impl KeyLine<'_> {
-    fn at(&self, column: usize) -> Location {
-        self.line.at(column)
+    /// The whole line.
+    fn whole(&self) -> Range<usize> {
+        self.line.span()
     }
 
-    fn malformed(&self, file: &str, expected: &'static str) -> CloudError {
-        CloudError::MalformedHeaderLine {
-            file: file.to_owned(),
-            at: self.at(1),
+    /// The value at `column` (as [`tokens`] gives it).
+    fn value(&self, (column, token): (usize, &str)) -> Range<usize> {
+        self.line.token(column, token.len())
+    }
+
+    fn malformed(&self, src: &Source, expected: &'static str) -> CloudError {
+        let kind = CloudErrorKind::MalformedHeaderLine {
             text: self.text.to_owned(),
             expected,
-        }
+        };
+        src.error(kind, src.at(self.whole()))
     }
 
     /// The single value of a one-value line.
-    fn single(&self, file: &str, expected: &'static str) -> Result<(usize, &str), CloudError> {
+    fn single(&self, src: &Source, expected: &'static str) -> Result<(usize, &str), CloudError> {
         match self.values.as_slice() {
             [value] => Ok(*value),
-            _ => Err(self.malformed(file, expected)),
+            _ => Err(self.malformed(src, expected)),
         }
     }
 }
 
-/// Parses `token` as a `usize` header value, or a [`CloudError::BadHeaderValue`].
-fn header_number(
-    file: &str,
+/// A [`CloudErrorKind::BadHeaderValue`] at `value` of `line`.
+fn bad_value(
+    src: &Source,
     line: &KeyLine<'_>,
     key: &str,
-    (column, token): (usize, &str),
+    value: (usize, &str),
+    expected: &'static str,
+) -> CloudError {
+    let kind = CloudErrorKind::BadHeaderValue {
+        key: key.to_owned(),
+        value: value.1.to_owned(),
+        expected,
+    };
+    src.error(kind, src.at(line.value(value)))
+}
+
+/// Parses `token` as a `usize` header value, or a [`CloudErrorKind::BadHeaderValue`].
+fn header_number(
+    src: &Source,
+    line: &KeyLine<'_>,
+    key: &str,
+    value: (usize, &str),
     expected: &'static str,
 ) -> Result<usize, CloudError> {
-    token.parse().map_err(|_| CloudError::BadHeaderValue {
-        file: file.to_owned(),
-        at: line.at(column),
-        key: key.to_owned(),
-        value: token.to_owned(),
-        expected,
-    })
+    value
+        .1
+        .parse()
+        .map_err(|_| bad_value(src, line, key, value, expected))
 }
 
 /// The header lines by keyword, before their values are interpreted.
@@ -142,13 +163,13 @@ struct RawHeader<'a> {
 }
 
 /// Splits the header into its keyword lines, checking shapes that need no other line.
-fn split_header<'a>(bytes: &'a [u8], file: &str) -> Result<RawHeader<'a>, CloudError> {
+fn split_header<'a>(src: &Source<'a>) -> Result<RawHeader<'a>, CloudError> {
     let mut raw = RawHeader::default();
     let mut version: Option<usize> = None;
     let mut viewpoint: Option<usize> = None;
-    let mut lines = Lines::new(bytes, 0, 1);
+    let mut lines = Lines::new(src.bytes, 0, 1);
     while let Some(line) = lines.next() {
-        let text = line.text(file)?;
+        let text = line.text(src)?;
         let mut parts = tokens(text);
         let Some((key_column, key)) = parts.next() else {
             continue;
@@ -176,111 +197,100 @@ fn split_header<'a>(bytes: &'a [u8], file: &str) -> Result<RawHeader<'a>, CloudE
                     &mut viewpoint
                 };
                 if let Some(first_line) = *seen {
-                    return Err(duplicate(file, &key_line, key, first_line));
+                    return Err(duplicate(src, &key_line, key, first_line));
                 }
                 *seen = Some(line.number);
                 if key == "VERSION" {
-                    let (column, version) = key_line.single(file, "VERSION 0.7")?;
+                    let value = key_line.single(src, "VERSION 0.7")?;
                     // The versions PCL writes; the layout secc reads is theirs.
-                    if !matches!(version, "0.7" | ".7" | "0.6" | ".6" | "0.5" | ".5") {
-                        return Err(CloudError::BadHeaderValue {
-                            file: file.to_owned(),
-                            at: line.at(column),
-                            key: "VERSION".to_owned(),
-                            value: version.to_owned(),
-                            expected: "0.7 (or 0.6, 0.5: the versions PCL writes)",
-                        });
+                    if !matches!(value.1, "0.7" | ".7" | "0.6" | ".6" | "0.5" | ".5") {
+                        return Err(bad_value(
+                            src,
+                            &key_line,
+                            "VERSION",
+                            value,
+                            "0.7 (or 0.6, 0.5: the versions PCL writes)",
+                        ));
                     }
                 } else {
-                    raw.viewpoint = Some(parse_viewpoint(file, &key_line)?);
+                    raw.viewpoint = Some(parse_viewpoint(src, &key_line)?);
                 }
                 continue;
             }
             "DATA" => {
-                let (column, kind) =
-                    key_line.single(file, "DATA ascii|binary|binary_compressed")?;
-                let data = match kind {
+                let value = key_line.single(src, "DATA ascii|binary|binary_compressed")?;
+                let data = match value.1 {
                     "ascii" => PcdData::Ascii,
                     "binary" => PcdData::Binary,
                     "binary_compressed" => PcdData::BinaryCompressed,
-                    _ => {
-                        return Err(CloudError::UnknownDataKind {
-                            file: file.to_owned(),
-                            at: line.at(column),
+                    kind => {
+                        let kind = CloudErrorKind::UnknownDataKind {
                             kind: kind.to_owned(),
-                        });
+                        };
+                        return Err(src.error(kind, src.at(key_line.value(value))));
                     }
                 };
                 raw.data = Some((data, lines.pos(), line.number));
                 return Ok(raw);
             }
             _ => {
-                return Err(CloudError::UnknownHeaderKey {
-                    file: file.to_owned(),
-                    at: line.at(key_column),
+                let kind = CloudErrorKind::UnknownHeaderKey {
                     key: key.to_owned(),
                     known: KEYWORDS,
-                });
+                };
+                return Err(src.error(kind, src.at(line.token(key_column, key.len()))));
             }
         };
         if let Some(first) = slot {
-            return Err(duplicate(file, &key_line, key, first.line.number));
+            return Err(duplicate(src, &key_line, key, first.line.number));
         }
         *slot = Some(key_line);
     }
-    Err(CloudError::MissingHeaderKey {
-        file: file.to_owned(),
-        key: "DATA",
-    })
+    Err(missing(src, "DATA"))
 }
 
-fn duplicate(file: &str, line: &KeyLine<'_>, key: &str, first_line: usize) -> CloudError {
-    CloudError::DuplicateHeaderKey {
-        file: file.to_owned(),
-        at: line.at(1),
+/// A [`CloudErrorKind::MissingHeaderKey`]: the file as a whole, which has no such line.
+fn missing(src: &Source, key: &'static str) -> CloudError {
+    src.error(CloudErrorKind::MissingHeaderKey { key }, src.whole())
+}
+
+fn duplicate(src: &Source, line: &KeyLine<'_>, key: &str, first_line: usize) -> CloudError {
+    let kind = CloudErrorKind::DuplicateHeaderKey {
         key: key.to_owned(),
         first_line,
-    }
+    };
+    src.error(kind, src.at(line.whole()))
 }
 
 /// `VIEWPOINT` takes seven finite numbers (translation, then a quaternion); the translation is
 /// kept (the sensor's position), nothing is applied to the points.
-fn parse_viewpoint(file: &str, line: &KeyLine<'_>) -> Result<Point3<f64>, CloudError> {
+fn parse_viewpoint(src: &Source, line: &KeyLine<'_>) -> Result<Point3<f64>, CloudError> {
     if line.values.len() != 7 {
-        return Err(line.malformed(file, "VIEWPOINT tx ty tz qw qx qy qz"));
+        return Err(line.malformed(src, "VIEWPOINT tx ty tz qw qx qy qz"));
     }
     let mut numbers = [0.0; 7];
-    for (number, &(column, token)) in numbers.iter_mut().zip(&line.values) {
+    for (number, &value) in numbers.iter_mut().zip(&line.values) {
         // `parse` takes `nan` and `inf`; a viewpoint must be a place.
-        *number = token
+        *number = value
+            .1
             .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
-            .ok_or_else(|| CloudError::BadHeaderValue {
-                file: file.to_owned(),
-                at: line.at(column),
-                key: "VIEWPOINT".to_owned(),
-                value: token.to_owned(),
-                expected: "a finite number",
-            })?;
+            .ok_or_else(|| bad_value(src, line, "VIEWPOINT", value, "a finite number"))?;
     }
     Ok(Point3::new(numbers[0], numbers[1], numbers[2]))
 }
 
 /// Parses and cross-checks the header.
-fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
-    let raw = split_header(bytes, file)?;
-    let missing = |key| CloudError::MissingHeaderKey {
-        file: file.to_owned(),
-        key,
-    };
-    let (data, data_start, data_line) = raw.data.ok_or_else(|| missing("DATA"))?;
-    let fields_line = raw.fields.as_ref().ok_or_else(|| missing("FIELDS"))?;
-    let size_line = raw.size.as_ref().ok_or_else(|| missing("SIZE"))?;
-    let kind_line = raw.kind.as_ref().ok_or_else(|| missing("TYPE"))?;
-    let width_line = raw.width.as_ref().ok_or_else(|| missing("WIDTH"))?;
+fn parse_header(src: &Source) -> Result<Header, CloudError> {
+    let raw = split_header(src)?;
+    let (data, data_start, data_line) = raw.data.ok_or_else(|| missing(src, "DATA"))?;
+    let fields_line = raw.fields.as_ref().ok_or_else(|| missing(src, "FIELDS"))?;
+    let size_line = raw.size.as_ref().ok_or_else(|| missing(src, "SIZE"))?;
+    let kind_line = raw.kind.as_ref().ok_or_else(|| missing(src, "TYPE"))?;
+    let width_line = raw.width.as_ref().ok_or_else(|| missing(src, "WIDTH"))?;
     if fields_line.values.is_empty() {
-        return Err(fields_line.malformed(file, "FIELDS x y z label"));
+        return Err(fields_line.malformed(src, "FIELDS x y z label"));
     }
     let n = fields_line.values.len();
     let lists = [
@@ -290,61 +300,56 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
     ];
     for (key, line) in lists {
         if let Some(line) = line.filter(|l| l.values.len() != n) {
-            return Err(CloudError::FieldListLength {
-                file: file.to_owned(),
-                at: line.at(1),
+            let kind = CloudErrorKind::FieldListLength {
                 key,
                 found: line.values.len(),
                 fields: n,
-            });
+            };
+            return Err(src.error(kind, src.at(line.whole())));
         }
     }
     let mut fields: Vec<Field> = Vec::with_capacity(n);
     // A set, not a scan of `fields`: a header may declare 10^5 fields.
     let mut names = std::collections::HashSet::with_capacity(n);
     for i in 0..n {
-        let (name_column, name) = fields_line.values[i];
+        let name_value = fields_line.values[i];
+        let name = name_value.1;
         let size_value = size_line.values[i];
         let size = header_number(
-            file,
+            src,
             size_line,
             "SIZE",
             size_value,
             "a size in bytes: 1, 2, 4 or 8",
         )?;
-        let (kind_column, kind) = kind_line.values[i];
-        let scalar = Scalar::from_pcd(kind, size).ok_or_else(|| CloudError::UnknownFieldType {
-            file: file.to_owned(),
-            at: kind_line.at(kind_column),
-            field: name.to_owned(),
-            kind: kind.to_owned(),
-            size,
+        let kind_value = kind_line.values[i];
+        let scalar = Scalar::from_pcd(kind_value.1, size).ok_or_else(|| {
+            let kind = CloudErrorKind::UnknownFieldType {
+                field: name.to_owned(),
+                kind: kind_value.1.to_owned(),
+                size,
+            };
+            src.error(kind, src.at(kind_line.value(kind_value)))
         })?;
         let count = match &raw.count {
             None => 1,
             Some(line) => {
                 let value = line.values[i];
-                let count = header_number(file, line, "COUNT", value, "a positive whole number")?;
+                let expected = "a positive whole number";
+                let count = header_number(src, line, "COUNT", value, expected)?;
                 if count == 0 {
-                    return Err(CloudError::BadHeaderValue {
-                        file: file.to_owned(),
-                        at: line.at(value.0),
-                        key: "COUNT".to_owned(),
-                        value: value.1.to_owned(),
-                        expected: "a positive whole number",
-                    });
+                    return Err(bad_value(src, line, "COUNT", value, expected));
                 }
                 count
             }
         };
-        let at = fields_line.at(name_column);
+        let at = fields_line.value(name_value);
         // PCL pads records with fields all named `_`; any other name must be unique.
         if name != "_" && !names.insert(name) {
-            return Err(CloudError::DuplicateField {
-                file: file.to_owned(),
-                at,
+            let kind = CloudErrorKind::DuplicateField {
                 field: name.to_owned(),
-            });
+            };
+            return Err(src.error(kind, src.at(at)));
         }
         fields.push(Field {
             name: name.to_owned(),
@@ -354,51 +359,50 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
         });
     }
     let width = header_number(
-        file,
+        src,
         width_line,
         "WIDTH",
-        width_line.single(file, "WIDTH <points per row>")?,
+        width_line.single(src, "WIDTH <points per row>")?,
         "a whole number of points",
     )?;
     let height = match &raw.height {
         None => 1,
         Some(line) => {
-            let value = line.single(file, "HEIGHT <rows, 1 if unorganized>")?;
-            header_number(file, line, "HEIGHT", value, "a whole number of rows")?
+            let value = line.single(src, "HEIGHT <rows, 1 if unorganized>")?;
+            header_number(src, line, "HEIGHT", value, "a whole number of rows")?
         }
     };
     let product = width.checked_mul(height);
     let points = match &raw.points {
-        None => product.ok_or_else(|| CloudError::BadHeaderValue {
-            file: file.to_owned(),
-            at: width_line.at(1),
-            key: "WIDTH".to_owned(),
-            value: width.to_string(),
-            expected: "a width whose product with `HEIGHT` is a point count",
+        None => product.ok_or_else(|| {
+            let kind = CloudErrorKind::BadHeaderValue {
+                key: "WIDTH".to_owned(),
+                value: width.to_string(),
+                expected: "a width whose product with `HEIGHT` is a point count",
+            };
+            src.error(kind, src.at(width_line.whole()))
         })?,
         Some(line) => {
-            let value = line.single(file, "POINTS <number of points>")?;
-            let points = header_number(file, line, "POINTS", value, "a whole number of points")?;
+            let value = line.single(src, "POINTS <number of points>")?;
+            let points = header_number(src, line, "POINTS", value, "a whole number of points")?;
             if product != Some(points) {
-                return Err(CloudError::PointCountMismatch {
-                    file: file.to_owned(),
-                    at: line.at(value.0),
+                let kind = CloudErrorKind::PointCountMismatch {
                     width,
                     height,
                     points,
-                });
+                };
+                return Err(src.error(kind, src.at(line.value(value))));
             }
             points
         }
     };
     if points > MAX_POINTS {
-        let at = raw.points.as_ref().map_or(width_line.at(1), |l| l.at(1));
-        return Err(CloudError::TooManyPoints {
-            file: file.to_owned(),
-            at,
+        let at = raw.points.as_ref().unwrap_or(width_line).whole();
+        let kind = CloudErrorKind::TooManyPoints {
             points,
             max: MAX_POINTS,
-        });
+        };
+        return Err(src.error(kind, src.at(at)));
     }
     // Every field's bytes per point must fit too, or the layout arithmetic below could overflow.
     let mut record = 0usize;
@@ -408,17 +412,22 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
             .size()
             .checked_mul(field.count)
             .and_then(|b| b.checked_add(record))
-            .ok_or_else(|| CloudError::BadHeaderValue {
-                file: file.to_owned(),
-                at: raw.count.as_ref().map_or(field.at, |l| l.at(l.values[i].0)),
-                key: "COUNT".to_owned(),
-                value: field.count.to_string(),
-                expected: "a count that keeps a point's record within memory",
+            .ok_or_else(|| {
+                let kind = CloudErrorKind::BadHeaderValue {
+                    key: "COUNT".to_owned(),
+                    value: field.count.to_string(),
+                    expected: "a count that keeps a point's record within memory",
+                };
+                let at = raw
+                    .count
+                    .as_ref()
+                    .map_or(field.at.clone(), |l| l.value(l.values[i]));
+                src.error(kind, src.at(at))
             })?;
     }
     Ok(Header {
         fields,
-        fields_at: fields_line.at(1),
+        fields_at: fields_line.whole(),
         points,
         data,
         data_start,
@@ -450,30 +459,30 @@ struct Roles {
 
 /// Finds the fields secc reads, checking that x, y, z and the label (unless `options` let it
 /// go without) exist and are single values.
-fn roles(header: &Header, file: &str, options: &ReadOptions) -> Result<Roles, CloudError> {
+fn roles(header: &Header, src: &Source, options: &ReadOptions) -> Result<Roles, CloudError> {
     let names = || list_fields(header.fields.iter().map(|f| f.name.as_str()));
     let find = |name: &str| header.fields.iter().position(|f| f.name == name);
     let mut roles = vec![Role::Skip; header.fields.len()];
     let mut xyz = [0; 3];
     let axes = [("x", Role::X), ("y", Role::Y), ("z", Role::Z)];
     for ((axis, role), index) in axes.into_iter().zip(&mut xyz) {
-        let i = find(axis).ok_or_else(|| CloudError::MissingCoordinate {
-            file: file.to_owned(),
-            at: header.fields_at,
-            axis,
-            available: names(),
+        let i = find(axis).ok_or_else(|| {
+            let kind = CloudErrorKind::MissingCoordinate {
+                axis,
+                available: names(),
+            };
+            src.error(kind, src.at(header.fields_at.clone()))
         })?;
         roles[i] = role;
         *index = i;
     }
     let label = find(options.field());
     if label.is_none() && options.missing_label_is_error() {
-        return Err(CloudError::MissingLabelField {
-            file: file.to_owned(),
-            at: header.fields_at,
+        let kind = CloudErrorKind::MissingLabelField {
             field: options.field().to_owned(),
             available: names(),
-        });
+        };
+        return Err(src.error(kind, src.at(header.fields_at.clone())));
     }
     if let Some(label) = label {
         roles[label] = Role::Label;
@@ -484,24 +493,22 @@ fn roles(header: &Header, file: &str, options: &ReadOptions) -> Result<Roles, Cl
     if let Some(rgb) = rgb {
         let field = &header.fields[rgb];
         if field.scalar.size() != 4 {
-            return Err(CloudError::BadFieldType {
-                file: file.to_owned(),
-                at: field.at,
+            let kind = CloudErrorKind::BadFieldType {
                 field: field.name.clone(),
                 kind: field.scalar.pcd_name().to_owned(),
                 expected: "a 4-byte `F` or `U` field holding a packed 0xRRGGBB",
-            });
+            };
+            return Err(src.error(kind, src.at(field.at.clone())));
         }
         roles[rgb] = Role::Rgb;
     }
     for (field, role) in header.fields.iter().zip(&roles) {
         if *role != Role::Skip && field.count != 1 {
-            return Err(CloudError::FieldNotScalar {
-                file: file.to_owned(),
-                at: field.at,
+            let kind = CloudErrorKind::FieldNotScalar {
                 field: field.name.clone(),
                 found: format!("`COUNT` {}", field.count),
-            });
+            };
+            return Err(src.error(kind, src.at(field.at.clone())));
         }
     }
     Ok(Roles {
@@ -540,13 +547,14 @@ pub fn read_pcd_with(
     file: &str,
     options: &ReadOptions,
 ) -> Result<LabelledCloud, CloudError> {
-    let header = parse_header(bytes, file)?;
-    let roles = roles(&header, file, options)?;
+    let src = Source { file, bytes };
+    let header = parse_header(&src)?;
+    let roles = roles(&header, &src, options)?;
     let body = bytes.get(header.data_start..).unwrap_or_default();
     let mut cloud = match header.data {
-        PcdData::Ascii => read_ascii(&header, &roles, body, file),
-        PcdData::Binary => read_binary(&header, &roles, body, file),
-        PcdData::BinaryCompressed => read_compressed(&header, &roles, body, file),
+        PcdData::Ascii => read_ascii(&header, &roles, &src),
+        PcdData::Binary => read_binary(&header, &roles, body, &src),
+        PcdData::BinaryCompressed => read_compressed(&header, &roles, body, &src),
     }?;
     cloud.viewpoint = header.viewpoint;
     cloud.image_size = (header.size.1 > 1).then_some(header.size);
@@ -559,6 +567,8 @@ struct Column {
     scalar: Scalar,
     base: usize,
     stride: usize,
+    /// The field's index in the header, to name it in errors.
+    field: usize,
 }
 
 impl Column {
@@ -595,6 +605,7 @@ impl Columns {
                 scalar: header.fields[i].scalar,
                 base,
                 stride,
+                field: i,
             }
         };
         Self {
@@ -612,16 +623,16 @@ fn read_columns(
     data: &[u8],
     points: usize,
     columns: &Columns,
-    file: &str,
-    at: impl Fn(usize, Column) -> Location,
+    at: impl Fn(usize, Column) -> Loc,
 ) -> Result<(), CloudError> {
     // The callers check that `data` holds every point, so `None` means a bug, reported safely.
-    let short = |i: usize, column: Column| CloudError::Truncated {
-        file: file.to_owned(),
-        at: at(i, column),
-        what: "point data",
-        expected: column.offset(i) + column.scalar.size(),
-        actual: data.len(),
+    let short = |i: usize, column: Column| {
+        let kind = CloudErrorKind::Truncated {
+            what: "point data",
+            expected: column.offset(i) + column.scalar.size(),
+            actual: data.len(),
+        };
+        CloudError::new(kind, at(i, column))
     };
     // Without a label field every label is 0, which is always valid: the column is never used.
     let label_column = columns.label.unwrap_or(columns.xyz[0]);
@@ -638,7 +649,7 @@ fn read_columns(
             Some(rgb) => Some(unpack_rgb(rgb.bits(data, i).ok_or_else(|| short(i, rgb))?)),
             None => None,
         };
-        cloud.push(xyz, label, color, file, || at(i, label_column))?;
+        cloud.push(xyz, label, color, || at(i, label_column))?;
     }
     Ok(())
 }
@@ -664,21 +675,20 @@ fn check_length(
     body: &[u8],
     expected: usize,
     start: usize,
-    file: &str,
+    src: &Source,
     what: &'static str,
 ) -> Result<Option<CloudWarning>, CloudError> {
     if body.len() < expected {
-        return Err(CloudError::Truncated {
-            file: file.to_owned(),
-            at: Location::Byte(start),
+        let kind = CloudErrorKind::Truncated {
             what,
             expected,
             actual: body.len(),
-        });
+        };
+        return Err(src.error(kind, byte(src, start)));
     }
     Ok(
         (body.len() > expected).then(|| CloudWarning::TrailingBytes {
-            file: file.to_owned(),
+            file: src.file.to_owned(),
             at: Location::Byte(start + expected),
             bytes: body.len() - expected,
         }),
@@ -694,18 +704,23 @@ fn builder(roles: &Roles, capacity: usize, warning: Option<CloudWarning>) -> Clo
     cloud
 }
 
+/// A byte of the file's binary data as a place.
+fn byte(src: &Source, offset: usize) -> Loc {
+    src.binary(format!("byte {offset}"))
+}
+
 fn read_binary(
     header: &Header,
     roles: &Roles,
     body: &[u8],
-    file: &str,
+    src: &Source,
 ) -> Result<LabelledCloud, CloudError> {
     let record = record_size(header);
     let trailing = check_length(
         body,
         header.points.saturating_mul(record),
         header.data_start,
-        file,
+        src,
         "point data",
     )?;
     let offsets: Vec<usize> = header
@@ -719,30 +734,30 @@ fn read_binary(
         .collect();
     let columns = Columns::new(header, roles, |i| (offsets[i], record));
     let mut cloud = builder(roles, header.points, trailing);
-    read_columns(
-        &mut cloud,
-        body,
-        header.points,
-        &columns,
-        file,
-        |i, column| Location::Byte(header.data_start + column.offset(i)),
-    )?;
-    Ok(cloud.finish(file))
+    read_columns(&mut cloud, body, header.points, &columns, |i, column| {
+        src.binary(format!(
+            "point {i}, field `{}`, byte {}",
+            header.fields[column.field].name,
+            header.data_start + column.offset(i)
+        ))
+    })?;
+    Ok(cloud.finish(src.file))
 }
 
 fn read_compressed(
     header: &Header,
     roles: &Roles,
     body: &[u8],
-    file: &str,
+    src: &Source,
 ) -> Result<LabelledCloud, CloudError> {
     let start = header.data_start;
-    let sizes = body.get(..8).ok_or_else(|| CloudError::Truncated {
-        file: file.to_owned(),
-        at: Location::Byte(start),
-        what: "compressed block sizes",
-        expected: 8,
-        actual: body.len(),
+    let sizes = body.get(..8).ok_or_else(|| {
+        let kind = CloudErrorKind::Truncated {
+            what: "compressed block sizes",
+            expected: 8,
+            actual: body.len(),
+        };
+        src.error(kind, byte(src, start))
     })?;
     let word = |i: usize| {
         let mut raw = [0; 4];
@@ -751,38 +766,36 @@ fn read_compressed(
     };
     let (compressed_size, decoded_size) = (word(0), word(4));
     let expected = header.points.saturating_mul(record_size(header));
+    let bad_lzf = |offset: usize, reason: String| {
+        src.error(CloudErrorKind::BadLzf { reason }, byte(src, offset))
+    };
     if decoded_size != expected {
-        return Err(CloudError::BadLzf {
-            file: file.to_owned(),
-            at: Location::Byte(start + 4),
-            reason: format!(
+        return Err(bad_lzf(
+            start + 4,
+            format!(
                 "the block decodes to {decoded_size} bytes, but the header declares {} points of {} bytes ({expected} bytes)",
                 header.points,
                 record_size(header)
             ),
-        });
+        ));
     }
     // The decoded block is held whole: no more of it than of a whole file.
     let cap = secc_model::limits::CLOUD.bytes();
     if decoded_size as u64 > cap {
-        return Err(CloudError::BadLzf {
-            file: file.to_owned(),
-            at: Location::Byte(start + 4),
-            reason: format!(
+        return Err(bad_lzf(
+            start + 4,
+            format!(
                 "the block decodes to {decoded_size} bytes, more than secc reads of a point cloud \
                  ({cap} bytes; SECC_MAX_INPUT_BYTES raises it)"
             ),
-        });
+        ));
     }
     let stream = &body[8..];
     // PCL pads the file after the stream, so the size word may be less than what follows.
-    let trailing = check_length(stream, compressed_size, start + 8, file, "compressed block")?;
+    let trailing = check_length(stream, compressed_size, start + 8, src, "compressed block")?;
     let stream = &stream[..compressed_size];
-    let data = lzf::decompress(stream, decoded_size).map_err(|e| CloudError::BadLzf {
-        file: file.to_owned(),
-        at: Location::Byte(start + 8 + e.offset),
-        reason: e.reason,
-    })?;
+    let data = lzf::decompress(stream, decoded_size)
+        .map_err(|e| bad_lzf(start + 8 + e.offset, e.reason))?;
     let blocks: Vec<usize> = header
         .fields
         .iter()
@@ -794,19 +807,17 @@ fn read_compressed(
         .collect();
     let columns = Columns::new(header, roles, |i| (blocks[i], header.fields[i].bytes()));
     let mut cloud = builder(roles, header.points, trailing);
-    read_columns(&mut cloud, &data, header.points, &columns, file, |i, _| {
-        Location::Point(i)
+    // Decoded bytes have no offset in the file: the point and field name the place.
+    read_columns(&mut cloud, &data, header.points, &columns, |i, column| {
+        src.binary(format!(
+            "point {i}, field `{}`",
+            header.fields[column.field].name
+        ))
     })?;
-    Ok(cloud.finish(file))
+    Ok(cloud.finish(src.file))
 }
 
-fn read_ascii(
-    header: &Header,
-    roles: &Roles,
-    body: &[u8],
-    file: &str,
-) -> Result<LabelledCloud, CloudError> {
-    // One (type, role) per value on a line; skipped fields are still checked to be numbers.
+fn read_ascii(header: &Header, roles: &Roles, src: &Source) -> Result<LabelledCloud, CloudError> {
     // (type, role, values) of each field; skipped fields are still checked to be numbers. Runs,
     // not one entry per value: a forged `COUNT` must not allocate.
     let slots: Vec<(Scalar, Role, usize)> = header
@@ -816,9 +827,10 @@ fn read_ascii(
         .map(|(f, &r)| (f.scalar, r, f.count))
         .collect();
     let per_line: usize = slots.iter().map(|s| s.2).sum();
+    let body_len = src.bytes.len().saturating_sub(header.data_start);
     // A point takes at least two bytes ("0\n"), so this caps a forged `POINTS`.
-    let mut cloud = builder(roles, header.points.min(body.len() / 2), None);
-    let mut lines = Lines::new(body, 0, header.data_line + 1);
+    let mut cloud = builder(roles, header.points.min(body_len / 2), None);
+    let mut lines = Lines::new(src.bytes, header.data_start, header.data_line + 1);
     let mut rows = 0;
     while let Some(line) = lines.next() {
         if is_blank(line.bytes) {
@@ -828,28 +840,30 @@ fn read_ascii(
             // PCL stops at the declared count; the rest is counted, not read.
             let surplus = 1 + lines.by_ref().filter(|l| !is_blank(l.bytes)).count();
             cloud.warn(CloudWarning::SurplusLines {
-                file: file.to_owned(),
-                at: line.at(1),
+                file: src.file.to_owned(),
+                at: line.location(1),
                 lines: surplus,
             });
             break;
         }
         rows += 1;
-        let text = line.text(file)?;
+        let text = line.text(src)?;
         let mut values = tokens(text);
-        let (mut xyz, mut label, mut rgb, mut label_at) = ([0.0; 3], 0.0, None, line.at(1));
+        let (mut xyz, mut label, mut rgb, mut label_at) = ([0.0; 3], 0.0, None, line.span());
         let mut found = 0;
         for &(scalar, role, count) in &slots {
             for _ in 0..count {
                 let Some((column, token)) = values.next() else {
-                    return Err(token_count(file, &line, per_line, found));
+                    return Err(token_count(src, &line, per_line, found));
                 };
                 found += 1;
-                let bad = || CloudError::BadNumber {
-                    file: file.to_owned(),
-                    at: line.at(column),
-                    token: token.to_owned(),
-                    kind: scalar.describe(),
+                let span = line.token(column, token.len());
+                let bad = || {
+                    let kind = CloudErrorKind::BadNumber {
+                        token: token.to_owned(),
+                        kind: scalar.describe(),
+                    };
+                    src.error(kind, src.at(span.clone()))
                 };
                 if role == Role::Rgb {
                     rgb = Some(ascii_rgb(scalar, token).ok_or_else(bad)?);
@@ -860,39 +874,32 @@ fn read_ascii(
                     Role::X => xyz[0] = value,
                     Role::Y => xyz[1] = value,
                     Role::Z => xyz[2] = value,
-                    Role::Label => (label, label_at) = (value, line.at(column)),
+                    Role::Label => (label, label_at) = (value, span),
                     Role::Rgb | Role::Skip => {}
                 }
             }
         }
         if values.next().is_some() {
             let found = per_line + 1 + values.count();
-            return Err(token_count(file, &line, per_line, found));
+            return Err(token_count(src, &line, per_line, found));
         }
-        cloud.push(xyz, label, rgb, file, || label_at)?;
+        cloud.push(xyz, label, rgb, || src.at(label_at))?;
     }
     if rows < header.points {
-        return Err(CloudError::RowCount {
-            file: file.to_owned(),
-            at: Location::Line {
-                line: lines.number() + 1,
-                column: 1,
-            },
+        let kind = CloudErrorKind::RowCount {
             what: "point".to_owned(),
             expected: header.points,
             found: rows,
-        });
+        };
+        let end = src.bytes.len();
+        return Err(src.error(kind, src.at(end..end)));
     }
-    Ok(cloud.finish(file))
+    Ok(cloud.finish(src.file))
 }
 
-fn token_count(file: &str, line: &Line<'_>, expected: usize, found: usize) -> CloudError {
-    CloudError::TokenCount {
-        file: file.to_owned(),
-        at: line.at(1),
-        expected,
-        found,
-    }
+fn token_count(src: &Source, line: &Line<'_>, expected: usize, found: usize) -> CloudError {
+    let kind = CloudErrorKind::TokenCount { expected, found };
+    src.error(kind, src.at(line.span()))
 }
 
 /// An ascii `rgb` value as a colour.

@@ -9,11 +9,15 @@
 //! [`CloudWarning`], as PLY readers such as rply ignore it and as the PCD reader treats PCL's
 //! padding; data short of the declared elements is an error.
 
+use std::ops::Range;
+
+use secc_model::loc::Loc;
+
 use super::scalar::Scalar;
-use super::text::{Line, Lines, is_blank, tokens};
+use super::text::{Line, Lines, Source, is_blank, tokens};
 use super::{
-    CloudBuilder, CloudError, CloudWarning, LabelledCloud, Location, MAX_POINTS, ReadOptions,
-    color_channel, list_fields,
+    CloudBuilder, CloudError, CloudErrorKind, CloudWarning, LabelledCloud, Location, MAX_POINTS,
+    ReadOptions, color_channel, list_fields,
 };
 
 /// How a PLY file stores its elements.
@@ -48,7 +52,7 @@ const VERTEX: &str = "vertex";
 struct Property {
     name: String,
     kind: PropertyKind,
-    at: Location,
+    at: Range<usize>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -63,7 +67,8 @@ struct Element {
     name: String,
     count: usize,
     properties: Vec<Property>,
-    at: Location,
+    /// Its `element` line.
+    at: Range<usize>,
 }
 
 impl Element {
@@ -85,16 +90,13 @@ struct Header {
 }
 
 /// Parses the header, up to and including `end_header`.
-fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
-    let mut lines = Lines::new(bytes, 0, 1);
-    let magic = lines
-        .next()
-        .and_then(|l| l.text(file).ok())
-        .map(str::trim_end);
+fn parse_header(src: &Source) -> Result<Header, CloudError> {
+    let mut lines = Lines::new(src.bytes, 0, 1);
+    let first = lines.next();
+    let magic = first.and_then(|l| l.text(src).ok()).map(str::trim_end);
     if magic != Some("ply") {
-        return Err(CloudError::NotPly {
-            file: file.to_owned(),
-        });
+        let span = first.map_or(0..0, |l| l.span());
+        return Err(src.error(CloudErrorKind::NotPly, src.at(span)));
     }
     let mut format: Option<(PlyFormat, usize)> = None;
     let mut elements: Vec<Element> = Vec::new();
@@ -102,20 +104,25 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
     let mut element_names = std::collections::HashSet::new();
     let mut property_names = std::collections::HashSet::new();
     while let Some(line) = lines.next() {
-        let text = line.text(file)?;
+        let text = line.text(src)?;
         let values: Vec<(usize, &str)> = tokens(text).collect();
-        let malformed = |expected| CloudError::MalformedHeaderLine {
-            file: file.to_owned(),
-            at: line.at(1),
-            text: text.to_owned(),
-            expected,
+        let at = |kind: CloudErrorKind, span: Range<usize>| src.error(kind, src.at(span));
+        let token = |&(column, word): &(usize, &str)| line.token(column, word.len());
+        let malformed = |expected| {
+            let kind = CloudErrorKind::MalformedHeaderLine {
+                text: text.to_owned(),
+                expected,
+            };
+            at(kind, line.span())
         };
         match values.as_slice() {
             [] | [(_, "comment" | "obj_info"), ..] => {}
             [(_, "end_header")] => {
-                let format = format.ok_or(CloudError::MissingHeaderKey {
-                    file: file.to_owned(),
-                    key: "format",
+                let format = format.ok_or_else(|| {
+                    src.error(
+                        CloudErrorKind::MissingHeaderKey { key: "format" },
+                        src.whole(),
+                    )
                 })?;
                 return Ok(Header {
                     format: format.0,
@@ -126,48 +133,47 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
             }
             [(_, "format"), rest @ ..] => {
                 if let Some((_, first_line)) = format {
-                    return Err(CloudError::DuplicateHeaderKey {
-                        file: file.to_owned(),
-                        at: line.at(1),
+                    let kind = CloudErrorKind::DuplicateHeaderKey {
                         key: "format".to_owned(),
                         first_line,
-                    });
+                    };
+                    return Err(at(kind, line.span()));
                 }
                 let parsed = match rest {
                     [(_, "ascii"), (_, "1.0")] => PlyFormat::Ascii,
                     [(_, "binary_little_endian"), (_, "1.0")] => PlyFormat::BinaryLittleEndian,
                     [(_, "binary_big_endian"), (_, "1.0")] => PlyFormat::BinaryBigEndian,
-                    [(column, kind), (_, version)] => {
-                        return Err(CloudError::UnsupportedPlyFormat {
-                            file: file.to_owned(),
-                            at: line.at(*column),
-                            format: format!("{kind} {version}"),
-                        });
+                    [kind @ (_, word), version] => {
+                        let span = token(kind).start..token(version).end;
+                        let kind = CloudErrorKind::UnsupportedPlyFormat {
+                            format: format!("{word} {}", version.1),
+                        };
+                        return Err(at(kind, span));
                     }
                     _ => return Err(malformed("format ascii 1.0")),
                 };
                 format = Some((parsed, line.number));
             }
-            [(_, "element"), (name_column, name), (count_column, count)] => {
-                if !element_names.insert(*name) {
-                    return Err(CloudError::DuplicateField {
-                        file: file.to_owned(),
-                        at: line.at(*name_column),
-                        field: (*name).to_owned(),
-                    });
+            [(_, "element"), name, count] => {
+                if !element_names.insert(name.1) {
+                    let kind = CloudErrorKind::DuplicateField {
+                        field: name.1.to_owned(),
+                    };
+                    return Err(at(kind, token(name)));
                 }
-                let count = count.parse().map_err(|_| CloudError::BadHeaderValue {
-                    file: file.to_owned(),
-                    at: line.at(*count_column),
-                    key: "element".to_owned(),
-                    value: (*count).to_owned(),
-                    expected: "a whole number of elements",
+                let number = count.1.parse().map_err(|_| {
+                    let kind = CloudErrorKind::BadHeaderValue {
+                        key: "element".to_owned(),
+                        value: count.1.to_owned(),
+                        expected: "a whole number of elements",
+                    };
+                    at(kind, token(count))
                 })?;
                 elements.push(Element {
-                    name: (*name).to_owned(),
-                    count,
+                    name: name.1.to_owned(),
+                    count: number,
                     properties: Vec::new(),
-                    at: line.at(1),
+                    at: line.span(),
                 });
             }
             [(_, "element"), ..] => return Err(malformed("element <name> <count>")),
@@ -176,67 +182,66 @@ fn parse_header(bytes: &[u8], file: &str) -> Result<Header, CloudError> {
                 let Some(element) = elements.last_mut() else {
                     return Err(malformed("element <name> <count>"));
                 };
-                let property = parse_property(file, &line, rest).ok_or_else(|| {
+                let property = parse_property(src, &line, rest).ok_or_else(|| {
                     malformed("property <type> <name> or property list <type> <type> <name>")
                 })??;
                 if !property_names.insert((element_index, property.name.clone())) {
-                    return Err(CloudError::DuplicateField {
-                        file: file.to_owned(),
-                        at: property.at,
+                    let kind = CloudErrorKind::DuplicateField {
                         field: property.name,
-                    });
+                    };
+                    return Err(at(kind, property.at));
                 }
                 element.properties.push(property);
             }
-            [(column, key), ..] => {
-                return Err(CloudError::UnknownHeaderKey {
-                    file: file.to_owned(),
-                    at: line.at(*column),
-                    key: (*key).to_owned(),
+            [key, ..] => {
+                let kind = CloudErrorKind::UnknownHeaderKey {
+                    key: key.1.to_owned(),
                     known: KEYWORDS,
-                });
+                };
+                return Err(at(kind, token(key)));
             }
         }
     }
-    Err(CloudError::MissingHeaderKey {
-        file: file.to_owned(),
-        key: "end_header",
-    })
+    Err(src.error(
+        CloudErrorKind::MissingHeaderKey { key: "end_header" },
+        src.whole(),
+    ))
 }
 
 /// The property of a `property` line (given without its keyword); `None` if it has the wrong
 /// number of words.
 fn parse_property(
-    file: &str,
+    src: &Source,
     line: &Line<'_>,
     words: &[(usize, &str)],
 ) -> Option<Result<Property, CloudError>> {
-    let scalar = |&(column, name): &(usize, &str)| {
-        Scalar::from_ply(name).ok_or_else(|| CloudError::UnknownPropertyType {
-            file: file.to_owned(),
-            at: line.at(column),
-            kind: name.to_owned(),
+    let token = |&(column, word): &(usize, &str)| line.token(column, word.len());
+    let scalar = |word: &(usize, &str)| {
+        Scalar::from_ply(word.1).ok_or_else(|| {
+            let kind = CloudErrorKind::UnknownPropertyType {
+                kind: word.1.to_owned(),
+            };
+            src.error(kind, src.at(token(word)))
         })
     };
-    let property = |(column, name): (usize, &str), kind| Property {
-        name: name.to_owned(),
+    let property = |name: &(usize, &str), kind| Property {
+        name: name.1.to_owned(),
         kind,
-        at: line.at(column),
+        at: token(name),
     };
     Some(match words {
         [(_, "list"), length, item, name] => (|| {
             let (length_type, item) = (scalar(length)?, scalar(item)?);
             if length_type.is_float() {
-                return Err(CloudError::BadFieldType {
-                    file: file.to_owned(),
-                    at: line.at(length.0),
+                let kind = CloudErrorKind::BadFieldType {
                     field: name.1.to_owned(),
                     kind: length.1.to_owned(),
                     expected: "an integer type for the list length (usually `uchar`)",
-                });
+                };
+                return Err(src.error(kind, src.at(token(length))));
             }
             Ok(property(
-                *name,
+                name,
                 PropertyKind::List {
                     length: length_type,
                     item,
@@ -244,7 +249,7 @@ fn parse_property(
             ))
         })(),
         [kind, name] if kind.1 != "list" => {
-            scalar(kind).map(|s| property(*name, PropertyKind::Scalar(s)))
+            scalar(kind).map(|s| property(name, PropertyKind::Scalar(s)))
         }
         _ => return None,
     })
@@ -265,27 +270,26 @@ enum Role {
 
 /// The role of each vertex property, after checking that the needed ones exist (the label unless
 /// `options` let it go without) and are scalars.
-fn roles(vertex: &Element, file: &str, options: &ReadOptions) -> Result<Vec<Role>, CloudError> {
+fn roles(vertex: &Element, src: &Source, options: &ReadOptions) -> Result<Vec<Role>, CloudError> {
     let names = || list_fields(vertex.properties.iter().map(|p| p.name.as_str()));
     let find = |name: &str| vertex.properties.iter().position(|p| p.name == name);
+    let at_vertex = |kind: CloudErrorKind| src.error(kind, src.at(vertex.at.clone()));
     let mut roles = vec![Role::Skip; vertex.properties.len()];
     for (axis, role) in [("x", Role::X), ("y", Role::Y), ("z", Role::Z)] {
-        let i = find(axis).ok_or_else(|| CloudError::MissingCoordinate {
-            file: file.to_owned(),
-            at: vertex.at,
-            axis,
-            available: names(),
+        let i = find(axis).ok_or_else(|| {
+            at_vertex(CloudErrorKind::MissingCoordinate {
+                axis,
+                available: names(),
+            })
         })?;
         roles[i] = role;
     }
     let label = find(options.field());
     if label.is_none() && options.missing_label_is_error() {
-        return Err(CloudError::MissingLabelField {
-            file: file.to_owned(),
-            at: vertex.at,
+        return Err(at_vertex(CloudErrorKind::MissingLabelField {
             field: options.field().to_owned(),
             available: names(),
-        });
+        }));
     }
     if let Some(label) = label {
         roles[label] = Role::Label;
@@ -299,12 +303,10 @@ fn roles(vertex: &Element, file: &str, options: &ReadOptions) -> Result<Vec<Role
     if found.iter().any(Option::is_some) {
         for ((channel, role), index) in channels.iter().zip(&found) {
             let Some(i) = *index else {
-                return Err(CloudError::MissingColorChannel {
-                    file: file.to_owned(),
-                    at: vertex.at,
+                return Err(at_vertex(CloudErrorKind::MissingColorChannel {
                     channel,
                     available: names(),
-                });
+                }));
             };
             if roles[i] == Role::Skip {
                 roles[i] = *role;
@@ -313,15 +315,48 @@ fn roles(vertex: &Element, file: &str, options: &ReadOptions) -> Result<Vec<Role
     }
     for (property, role) in vertex.properties.iter().zip(&roles) {
         if *role != Role::Skip && matches!(property.kind, PropertyKind::List { .. }) {
-            return Err(CloudError::FieldNotScalar {
-                file: file.to_owned(),
-                at: property.at,
+            let kind = CloudErrorKind::FieldNotScalar {
                 field: property.name.clone(),
                 found: "a list".to_owned(),
-            });
+            };
+            return Err(src.error(kind, src.at(property.at.clone())));
         }
     }
     Ok(roles)
+}
+
+/// Where a value of an element is, cheap to keep for every point: made a [`Loc`] only for an
+/// error.
+#[derive(Clone, Debug)]
+enum Place {
+    /// Bytes of an ascii line.
+    Text(Range<usize>),
+    /// Instance `index` of the element, its property `property`, at byte `byte`.
+    Binary {
+        index: usize,
+        property: usize,
+        byte: usize,
+    },
+}
+
+impl Place {
+    fn loc(&self, src: &Source, element: &Element) -> Loc {
+        match self {
+            Place::Text(span) => src.at(span.clone()),
+            // Binary data has no lines: the element, its instance, the property and the byte.
+            Place::Binary {
+                index,
+                property,
+                byte,
+            } => {
+                let property = element.properties.get(*property).map_or("", |p| &p.name);
+                src.binary(format!(
+                    "{} {index}, property `{property}`, byte {byte}",
+                    element.name
+                ))
+            }
+        }
+    }
 }
 
 /// One vertex's values as they are read.
@@ -329,20 +364,27 @@ fn roles(vertex: &Element, file: &str, options: &ReadOptions) -> Result<Vec<Role
 struct Vertex {
     xyz: [f64; 3],
     label: f64,
-    label_at: Option<Location>,
+    label_at: Option<Place>,
     color: [u8; 3],
 }
 
+/// What a vertex needs to place its errors.
+struct Of<'a, 'b> {
+    src: &'a Source<'b>,
+    element: &'a Element,
+}
+
 impl Vertex {
-    /// Stores `value` of a property with `role`; colours are checked here.
+    /// Stores `value` of a property with `role`; colours are checked here. `at` says where the
+    /// value is, for errors.
     fn set(
         &mut self,
         role: Role,
         property: &Property,
         scalar: Scalar,
         value: f64,
-        at: Location,
-        file: &str,
+        at: Place,
+        of: &Of,
     ) -> Result<(), CloudError> {
         let channel = match role {
             Role::X | Role::Y | Role::Z => {
@@ -359,24 +401,24 @@ impl Vertex {
             Role::Green => 1,
             Role::Blue => 2,
         };
-        self.color[channel] =
-            color_channel(value, scalar.is_float()).ok_or_else(|| CloudError::BadColor {
-                file: file.to_owned(),
-                at,
+        self.color[channel] = color_channel(value, scalar.is_float()).ok_or_else(|| {
+            let kind = CloudErrorKind::BadColor {
                 field: property.name.clone(),
                 value,
-            })?;
+            };
+            CloudError::new(kind, at.loc(of.src, of.element))
+        })?;
         Ok(())
     }
 
-    fn push(self, cloud: &mut CloudBuilder, has_color: bool, file: &str) -> Result<(), CloudError> {
-        let at = self.label_at.unwrap_or(Location::Byte(0));
+    fn push(self, cloud: &mut CloudBuilder, has_color: bool, of: &Of) -> Result<(), CloudError> {
+        let at = self.label_at;
+        // Without a label property every label is 0, which is valid: `at` is then never used.
         cloud.push(
             self.xyz,
             self.label,
             has_color.then_some(self.color),
-            file,
-            || at,
+            || at.map_or_else(|| of.src.whole(), |p| p.loc(of.src, of.element)),
         )
     }
 }
@@ -409,25 +451,26 @@ pub fn read_ply_with(
     file: &str,
     options: &ReadOptions,
 ) -> Result<LabelledCloud, CloudError> {
-    let header = parse_header(bytes, file)?;
-    let vertex =
-        header
-            .elements
-            .iter()
-            .find(|e| e.name == VERTEX)
-            .ok_or(CloudError::MissingHeaderKey {
-                file: file.to_owned(),
+    let src = Source { file, bytes };
+    let header = parse_header(&src)?;
+    let vertex = header
+        .elements
+        .iter()
+        .find(|e| e.name == VERTEX)
+        .ok_or_else(|| {
+            let kind = CloudErrorKind::MissingHeaderKey {
                 key: "element vertex",
-            })?;
+            };
+            src.error(kind, src.whole())
+        })?;
     if vertex.count > MAX_POINTS {
-        return Err(CloudError::TooManyPoints {
-            file: file.to_owned(),
-            at: vertex.at,
+        let kind = CloudErrorKind::TooManyPoints {
             points: vertex.count,
             max: MAX_POINTS,
-        });
+        };
+        return Err(src.error(kind, src.at(vertex.at.clone())));
     }
-    let roles = roles(vertex, file, options)?;
+    let roles = roles(vertex, &src, options)?;
     let has_color = roles.contains(&Role::Red);
     let labelled = roles.contains(&Role::Label);
     let body = bytes.get(header.data_start..).unwrap_or_default();
@@ -437,42 +480,43 @@ pub fn read_ply_with(
         .min(body.len() / vertex.properties.len().max(1));
     let mut cloud = CloudBuilder::new(capacity, has_color, labelled);
     let reader = Reader {
-        file,
+        src,
         roles: &roles,
         has_color,
     };
     match header.format {
-        PlyFormat::Ascii => reader.ascii(&header, body, &mut cloud)?,
-        PlyFormat::BinaryLittleEndian => reader.binary(&header, bytes, false, &mut cloud)?,
-        PlyFormat::BinaryBigEndian => reader.binary(&header, bytes, true, &mut cloud)?,
+        PlyFormat::Ascii => reader.ascii(&header, &mut cloud)?,
+        PlyFormat::BinaryLittleEndian => reader.binary(&header, false, &mut cloud)?,
+        PlyFormat::BinaryBigEndian => reader.binary(&header, true, &mut cloud)?,
     }
     Ok(cloud.finish(file))
 }
 
 /// What the body readers share.
 struct Reader<'a> {
-    file: &'a str,
+    src: Source<'a>,
     roles: &'a [Role],
     has_color: bool,
 }
 
 impl Reader<'_> {
-    /// Walks every element's binary data from `header.data_start` in `bytes`.
+    /// Walks every element's binary data from `header.data_start`.
     fn binary(
         &self,
         header: &Header,
-        bytes: &[u8],
         big_endian: bool,
         cloud: &mut CloudBuilder,
     ) -> Result<(), CloudError> {
-        let file = self.file;
+        let src = &self.src;
+        let bytes = src.bytes;
         let mut pos = header.data_start;
-        let truncated = |at: usize, what, expected| CloudError::Truncated {
-            file: file.to_owned(),
-            at: Location::Byte(at),
-            what,
-            expected,
-            actual: bytes.len().saturating_sub(at),
+        let truncated = |at: usize, what, expected| {
+            let kind = CloudErrorKind::Truncated {
+                what,
+                expected,
+                actual: bytes.len().saturating_sub(at),
+            };
+            src.error(kind, src.binary(format!("byte {at}")))
         };
         for element in &header.elements {
             if element.properties.is_empty() {
@@ -494,10 +538,15 @@ impl Reader<'_> {
                     continue;
                 }
             }
-            for _ in 0..element.count {
+            let of = Of { src, element };
+            for k in 0..element.count {
                 let mut vertex = Vertex::default();
                 for (i, property) in element.properties.iter().enumerate() {
-                    let value_at = pos;
+                    let place = Place::Binary {
+                        index: k,
+                        property: i,
+                        byte: pos,
+                    };
                     let read = |scalar: Scalar, pos: usize| {
                         let value = bytes.get(pos..).and_then(|b| scalar.decode(b, big_endian));
                         value.ok_or_else(|| truncated(pos, what, scalar.size()))
@@ -507,13 +556,12 @@ impl Reader<'_> {
                             let value = read(scalar, pos)?;
                             pos += scalar.size();
                             if is_vertex {
-                                let at = Location::Byte(value_at);
-                                vertex.set(self.roles[i], property, scalar, value, at, file)?;
+                                vertex.set(self.roles[i], property, scalar, value, place, &of)?;
                             }
                         }
                         PropertyKind::List { length, item } => {
                             let n = read(length, pos)?;
-                            let n = list_length(n, Location::Byte(pos), file)?;
+                            let n = list_length(n, place, &of)?;
                             pos += length.size();
                             let size = n.saturating_mul(item.size());
                             if bytes.len() - pos < size {
@@ -524,13 +572,13 @@ impl Reader<'_> {
                     }
                 }
                 if is_vertex {
-                    vertex.push(cloud, self.has_color, file)?;
+                    vertex.push(cloud, self.has_color, &of)?;
                 }
             }
         }
         if pos < bytes.len() {
             cloud.warn(CloudWarning::TrailingBytes {
-                file: file.to_owned(),
+                file: src.file.to_owned(),
                 at: Location::Byte(pos),
                 bytes: bytes.len() - pos,
             });
@@ -538,15 +586,10 @@ impl Reader<'_> {
         Ok(())
     }
 
-    /// Walks every element's ascii data (one line per element instance) in `body`.
-    fn ascii(
-        &self,
-        header: &Header,
-        body: &[u8],
-        cloud: &mut CloudBuilder,
-    ) -> Result<(), CloudError> {
-        let file = self.file;
-        let mut lines = Lines::new(body, 0, header.data_line + 1);
+    /// Walks every element's ascii data (one line per element instance).
+    fn ascii(&self, header: &Header, cloud: &mut CloudBuilder) -> Result<(), CloudError> {
+        let src = &self.src;
+        let mut lines = Lines::new(src.bytes, header.data_start, header.data_line + 1);
         let mut rows = lines.by_ref().filter(|l| !is_blank(l.bytes));
         for element in &header.elements {
             if element.properties.is_empty() {
@@ -555,24 +598,24 @@ impl Reader<'_> {
             let is_vertex = element.name == VERTEX;
             for found in 0..element.count {
                 let Some(line) = rows.next() else {
-                    return Err(CloudError::RowCount {
-                        file: file.to_owned(),
-                        at: end_of_file(body, header.data_line),
+                    let kind = CloudErrorKind::RowCount {
                         what: format!("`{}`", element.name),
                         expected: element.count,
                         found,
-                    });
+                    };
+                    let end = src.bytes.len();
+                    return Err(src.error(kind, src.at(end..end)));
                 };
                 let vertex = self.ascii_line(element, &line, is_vertex)?;
                 if is_vertex {
-                    vertex.push(cloud, self.has_color, file)?;
+                    vertex.push(cloud, self.has_color, &Of { src, element })?;
                 }
             }
         }
         if let Some(line) = rows.next() {
             cloud.warn(CloudWarning::SurplusLines {
-                file: file.to_owned(),
-                at: line.at(1),
+                file: src.file.to_owned(),
+                at: line.location(1),
                 lines: 1 + rows.count(),
             });
         }
@@ -586,44 +629,45 @@ impl Reader<'_> {
         line: &Line<'_>,
         is_vertex: bool,
     ) -> Result<Vertex, CloudError> {
-        let file = self.file;
-        let text = line.text(file)?;
+        let src = &self.src;
+        let of = Of { src, element };
+        let text = line.text(src)?;
         let mut values = tokens(text);
         let mut used = 0;
         let mut vertex = Vertex::default();
+        let token_count = |expected, found| {
+            let kind = CloudErrorKind::TokenCount { expected, found };
+            src.error(kind, src.at(line.span()))
+        };
         let mut next = |scalar: Scalar, still_needed: usize| {
             let Some((column, token)) = values.next() else {
-                return Err(CloudError::TokenCount {
-                    file: file.to_owned(),
-                    at: line.at(1),
-                    expected: used + still_needed,
-                    found: used,
-                });
+                return Err(token_count(used + still_needed, used));
             };
             used += 1;
-            let value = scalar
-                .parse_ascii(token)
-                .ok_or_else(|| CloudError::BadNumber {
-                    file: file.to_owned(),
-                    at: line.at(column),
+            let span = line.token(column, token.len());
+            let value = scalar.parse_ascii(token).ok_or_else(|| {
+                let kind = CloudErrorKind::BadNumber {
                     token: token.to_owned(),
                     kind: scalar.describe(),
-                })?;
-            Ok((value, line.at(column)))
+                };
+                src.error(kind, src.at(span.clone()))
+            })?;
+            Ok((value, span))
         };
         let properties = &element.properties;
         for (i, property) in properties.iter().enumerate() {
             let after = properties.len() - i - 1;
             match property.kind {
                 PropertyKind::Scalar(scalar) => {
-                    let (value, at) = next(scalar, 1 + after)?;
+                    let (value, span) = next(scalar, 1 + after)?;
                     if is_vertex {
-                        vertex.set(self.roles[i], property, scalar, value, at, file)?;
+                        let at = Place::Text(span);
+                        vertex.set(self.roles[i], property, scalar, value, at, &of)?;
                     }
                 }
                 PropertyKind::List { length, item } => {
-                    let (n, at) = next(length, 1 + after)?;
-                    let n = list_length(n, at, file)?;
+                    let (n, span) = next(length, 1 + after)?;
+                    let n = list_length(n, Place::Text(span), &of)?;
                     for k in 0..n {
                         next(item, n - k + after)?;
                     }
@@ -631,38 +675,20 @@ impl Reader<'_> {
             }
         }
         if values.next().is_some() {
-            return Err(CloudError::TokenCount {
-                file: file.to_owned(),
-                at: line.at(1),
-                expected: used,
-                found: used + 1 + values.count(),
-            });
+            return Err(token_count(used, used + 1 + values.count()));
         }
         Ok(vertex)
     }
 }
 
-/// The line after the last line of `body` (whose first line follows line `data_line`).
-fn end_of_file(body: &[u8], data_line: usize) -> Location {
-    let last = Lines::new(body, 0, data_line + 1)
-        .last()
-        .map_or(data_line, |l| l.number);
-    Location::Line {
-        line: last + 1,
-        column: 1,
-    }
-}
-
-/// A list length read as a number, checked to be a whole, non-negative count.
-fn list_length(value: f64, at: Location, file: &str) -> Result<usize, CloudError> {
+/// A list length read as a number, checked to be a whole, non-negative count (`at` says where
+/// it is, for the error).
+fn list_length(value: f64, at: Place, of: &Of) -> Result<usize, CloudError> {
     if value.fract() == 0.0 && value >= 0.0 {
         Ok(value as usize)
     } else {
-        Err(CloudError::BadListLength {
-            file: file.to_owned(),
-            at,
-            value,
-        })
+        let kind = CloudErrorKind::BadListLength { value };
+        Err(CloudError::new(kind, at.loc(of.src, of.element)))
     }
 }
 
