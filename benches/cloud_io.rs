@@ -50,7 +50,12 @@ fn bench(c: &mut Criterion) {
         let bytes = write_pcd(&cloud, encoding);
         group.throughput(Throughput::Bytes(bytes.len() as u64));
         group.bench_function(name, |b| {
-            b.iter(|| read_pcd(black_box(&bytes), "bench.pcd", None).map(|c| c.len()))
+            // `ok()`: the error (a cause at a place) is larger than clippy likes in a result.
+            b.iter(|| {
+                read_pcd(black_box(&bytes), "bench.pcd", None)
+                    .map(|c| c.len())
+                    .ok()
+            })
         });
     }
     group.finish();

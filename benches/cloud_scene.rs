@@ -105,7 +105,12 @@ fn bench(c: &mut Criterion) {
         .sample_size(20)
         .measurement_time(Duration::from_secs(8));
     group.bench_function(STAGES[0], |b| {
-        b.iter(|| read_pcd(black_box(&bytes), "bench.pcd", None).map(|c| c.len()))
+        // `ok()`: the error (a cause at a place) is larger than clippy likes in a closure's result.
+        b.iter(|| {
+            read_pcd(black_box(&bytes), "bench.pcd", None)
+                .map(|c| c.len())
+                .ok()
+        })
     });
     group.bench_function(STAGES[1], |b| {
         b.iter(|| Scene::from_cloud(black_box(&cloud), &names, &options).map(|s| s.len()))

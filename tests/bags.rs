@@ -2,6 +2,9 @@
 //! writer made (`tests/data/bags/make_bags.py`, rosbags 0.11.9) and from messages serialised
 //! here by hand for the cases no writer makes on purpose (lies, cuts, other encodings).
 
+// A `BagError` (a cause at a place) is over clippy's 128 bytes; tests return it as it is.
+#![allow(clippy::result_large_err)]
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 use std::time::Instant;

@@ -2,6 +2,9 @@
 //! other tools write them, what they tolerate as PCL does (with a warning), every error with its
 //! location, and a mutation test that feeds truncated and damaged files through the readers.
 
+// A `CloudError` (a cause at a place) is over clippy's 128 bytes; tests return it as it is.
+#![allow(clippy::result_large_err)]
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;

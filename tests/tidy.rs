@@ -209,7 +209,11 @@ fn runtime_codes() -> Vec<(String, std::path::PathBuf)> {
 }
 
 /// Codes that cannot have a fixture, each with the reason.
-const NO_FIXTURE: &[(&str, &str)] = &[];
+const NO_FIXTURE: &[(&str, &str)] = &[(
+    "cloud_unsupported_extension",
+    "the CLI reads only `.pcd`, `.ply` and `.mcap` files as clouds (any other file is a scene \
+     file), so only a library caller of `secc::cloud::read_path` meets it",
+)];
 
 #[test]
 fn every_runtime_code_is_unique_documented_and_has_a_fixture() {

@@ -7,8 +7,9 @@
 //! Voxelising the segments is a later stage.
 //!
 //! Readers are strict where PCL is: a file that is malformed, inconsistent or shorter than its
-//! header says is an error naming the place (header line, `line:column` of an ascii value, or
-//! byte offset) and saying how to fix it. What PCL accepts they accept too, with a located,
+//! header says is a [`CloudError`]: a cause and its fix ([`CloudErrorKind`]) at a place (a
+//! [`Loc`]: in the text of the header or of ascii data, with the value's span; a byte, or a
+//! point and field, of binary data). What PCL accepts they accept too, with a located,
 //! counted [`CloudWarning`] in [`LabelledCloud::warnings`]: bytes after the declared binary data
 //! (PCL pads `binary_compressed` files) and non-blank lines after the last declared ascii point.
 //! PLY files get the same rule (PLY readers such as rply ignore what follows the last element).
@@ -24,6 +25,11 @@
 //! ROS 2 bags (`.mcap`) hold many clouds: [`bag::Bag`] reads the `sensor_msgs/msg/PointCloud2`
 //! messages of a topic one at a time, each as a [`LabelledCloud`] (labelled when the message has
 //! the label field), with [`cdr`] decoding the messages.
+
+// A `CloudError` or `BagError` is a cause at a place (`Located`: the kind and a `Loc`), over
+// clippy's 128 bytes; it is returned once per failed read, so boxing it would only add an
+// allocation.
+#![allow(clippy::result_large_err)]
 
 pub mod bag;
 pub mod cdr;
