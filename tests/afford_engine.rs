@@ -355,7 +355,7 @@ fn engine_errors_name_the_problem() {
     );
     let err = afford(&ontology, &bad, &Query::main("cup")).expect_err("an unknown attribute");
     assert_eq!(
-        err.to_string(),
+        format!("{}: {err}", err.at().expect("placed")),
         "test.json:1:71: unknown attribute `liqiud` at `objects[0].attributes[1]`"
     );
     assert!(
@@ -809,7 +809,7 @@ fn tools_the_scene_lists_decide_tool_actions() {
         .afford(&typo, &Query::main("apple"))
         .expect_err("unknown tool");
     assert_eq!(
-        err.to_string(),
+        format!("{}: {err}", err.at().expect("placed")),
         "test.json:1:37: unknown tool `knive` at `tools[0]`"
     );
     let at = err.at().expect("placed in the scene file");

@@ -116,3 +116,44 @@ fn every_fixture_fails_with_its_code_in_json() {
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n\n"));
 }
+
+#[test]
+fn the_examples_in_docs_errors_md_are_what_secc_prints() {
+    // A section that shows a fixture's run (`Example (`tests/data/errors/F.args`)` ... `secc
+    // prints:` and a code block) shows exactly its snapshot, so the page cannot drift from the
+    // binary. After `cargo insta accept`, copy the new output into the section.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = std::fs::read_to_string(root.join("docs/errors.md")).expect("docs/errors.md");
+    let (mut checked, mut wrong) = (0, Vec::new());
+    for section in page.split("\n## `").skip(1) {
+        let Some(fixture) = section
+            .split("Example (`tests/data/errors/")
+            .nth(1)
+            .and_then(|rest| rest.split(".args`)").next())
+        else {
+            continue;
+        };
+        let Some(shown) = section
+            .split("secc prints:\n\n```\n")
+            .nth(1)
+            .and_then(|rest| rest.split("```\n").next())
+        else {
+            continue;
+        };
+        let snapshot = root.join(format!("tests/snapshots/errors__errors__{fixture}.snap"));
+        let text = std::fs::read_to_string(&snapshot).unwrap_or_default();
+        let printed = text
+            .splitn(3, "---\n")
+            .nth(2)
+            .unwrap_or_default()
+            .trim_end();
+        checked += 1;
+        if shown.trim_end() != printed {
+            wrong.push(format!(
+                "docs/errors.md, `{fixture}`: shows\n{shown}\nbut secc prints\n{printed}"
+            ));
+        }
+    }
+    assert!(checked >= 50, "found only {checked} examples");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n\n"));
+}

@@ -225,7 +225,7 @@ const NO_FIXTURE: &[(&str, &str)] = &[
     ),
     (
         "cli_man_page",
-        "rendering the manual page from secc's own clap definitions does not fail"
+        "rendering the manual page from secc's own clap definitions does not fail",
     ),
     (
         "scene_bad_spacing",
@@ -292,6 +292,11 @@ const NO_FIXTURE: &[(&str, &str)] = &[
     (
         "geometry_non_finite_point",
         "the cloud readers drop NaN and infinite points, and scene shapes are validated finite",
+    ),
+    (
+        "cloud_unsupported_extension",
+        "the CLI reads only `.pcd`, `.ply` and `.mcap` files as clouds (any other file is a scene \
+         file), so only a library caller of `secc::cloud::read_path` meets it",
     ),
 ];
 

@@ -513,72 +513,44 @@ impl Failure for secc::check::Diagnostic {
     }
 }
 
-/// The place of a runtime error: `Located::at` when the error is a
-/// `secc_model::loc::Located`, none otherwise. Chosen by method resolution on the concrete
-/// type ([`runtime_failures`] calls `self.place()` on `&Type`): the impl for `Located<K>`
-/// takes `&Located<K>` as it is, the fallback for `&T` needs one more auto-reference, so it
-/// is used only when the first does not apply. The stages' enums move onto `Located` without
-/// this module or its callers changing.
-mod place {
-    use secc_model::loc::{Loc, Located};
-
-    /// A `Located` error: its place. (Unused until a stage's error is a `Located`.)
-    #[allow(dead_code)]
-    pub trait OfLocated {
-        /// `Located::at`.
-        fn place(&self) -> Option<Loc>;
+/// Reading an input (a scene, a cloud, a bag, a label or cases file) and segmenting it fail
+/// with a `Located` error: exit 2, the input cannot be used; the place is the error's own.
+impl<K: miette::Diagnostic + Send + Sync + 'static> Failure for secc_model::loc::Located<K> {
+    fn exit(&self) -> Exit {
+        Exit::Usage
     }
 
-    impl<K> OfLocated for Located<K> {
-        fn place(&self) -> Option<Loc> {
-            Some(self.at.clone())
-        }
-    }
-
-    /// Any other error: no place of its own.
-    pub trait OfOther {
-        /// None.
-        fn place(&self) -> Option<Loc>;
-    }
-
-    impl<T> OfOther for &T {
-        fn place(&self) -> Option<Loc> {
-            None
-        }
+    fn at(&self) -> Option<Loc> {
+        Some(self.at.clone())
     }
 }
 
-/// [`Failure`] for runtime error types: each with the exit code it calls for (a function of the
-/// error), and its place from [`place`].
-macro_rules! runtime_failures {
-    ($($ty:ty => $exit:expr),* $(,)?) => {$(
-        impl Failure for $ty {
-            fn exit(&self) -> Exit {
-                let exit: fn(&$ty) -> Exit = $exit;
-                exit(self)
-            }
+/// A query the scene or ontology cannot answer (an unknown object, attribute or tool): exit 2.
+impl Failure for secc::afford::AffordError {
+    fn exit(&self) -> Exit {
+        Exit::Usage
+    }
 
-            fn at(&self) -> Option<Loc> {
-                #[allow(unused_imports)]
-                use place::{OfLocated as _, OfOther as _};
-                self.place()
-            }
-        }
-    )*};
+    fn at(&self) -> Option<Loc> {
+        secc::afford::AffordError::at(self).cloned()
+    }
 }
 
-// Reading a scene, a cloud, a bag, a label or cases file, and matching, are exit 2 (the input
-// cannot be used); planning is 2 for what was given wrongly, 1 for an action that cannot be
-// planned here.
-runtime_failures! {
-    secc::scene::SceneError => |_| Exit::Usage,
-    secc::cloud::CloudError => |_| Exit::Usage,
-    secc::cloud::bag::BagError => |_| Exit::Usage,
-    secc::segment::SegmentError => |_| Exit::Usage,
-    secc::afford::AffordError => |_| Exit::Usage,
-    secc::afford::cases::CaseFileError => |_| Exit::Usage,
-    secc::geometry::GeometryError => |_| Exit::Usage,
-    secc::plan::PlanError => |e| if e.is_invalid_input() { Exit::Usage } else { Exit::Failure },
+impl Failure for secc::geometry::GeometryError {
+    fn exit(&self) -> Exit {
+        Exit::Usage
+    }
+}
+
+/// Planning: 2 for what was given wrongly, 1 for an action that cannot be planned here.
+impl Failure for secc::plan::PlanError {
+    fn exit(&self) -> Exit {
+        if self.is_invalid_input() {
+            Exit::Usage
+        } else {
+            Exit::Failure
+        }
+    }
 }
 
 #[cfg(test)]
@@ -586,27 +558,20 @@ mod tests {
     use super::*;
     use secc_model::loc::Located;
 
-    /// A stage's kind, for the place's choice.
+    /// A stage's kind.
     #[derive(Debug, thiserror::Error, miette::Diagnostic)]
     #[error("kind")]
     #[diagnostic()]
     struct Kind;
 
-    runtime_failures! {
-        Located<Kind> => |_| Exit::Failure,
-        Kind => |_| Exit::Usage,
-    }
-
     #[test]
-    fn a_located_error_has_its_place_and_another_none() {
+    fn a_located_error_has_its_place_and_exits_2() {
         let located = Located::new(Kind, Loc::line_column("s.json", 2, 9));
         assert_eq!(
             Failure::at(&located),
             Some(Loc::line_column("s.json", 2, 9))
         );
-        assert_eq!(Failure::exit(&located), Exit::Failure);
-        assert_eq!(Failure::at(&Kind), None);
-        assert_eq!(Failure::exit(&Kind), Exit::Usage);
+        assert_eq!(Failure::exit(&located), Exit::Usage);
     }
 
     #[test]

@@ -154,8 +154,7 @@ pub type CaseFileError = Located<CaseFileErrorKind>;
 #[non_exhaustive]
 pub enum CaseFileErrorKind {
     /// The file could not be read.
-    // The file is named in the message too: an unread file has no text to draw the place in.
-    #[error("cannot read `{file}`: {source}")]
+    #[error("cannot read the cases file: {source}")]
     #[diagnostic(code(cases_io), help("{}", secc_model::limits::hint(.source)))]
     Io {
         /// The file, as given.

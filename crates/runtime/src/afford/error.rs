@@ -120,8 +120,9 @@ pub enum AffordError {
 
     /// A scene object lists an attribute that is no property of the ontology.
     ///
-    /// The message keeps the place: a [`crate::scene::Scene`] keeps no text to draw it in.
-    #[error("{at}: unknown attribute `{attribute}` at `{}`", path_of(.at))]
+    /// A [`crate::scene::Scene`] keeps no text to draw the place in: the renderer writes it
+    /// before the message (`secc_model::render::human_at`).
+    #[error("unknown attribute `{attribute}` at `{}`", path_of(.at))]
     #[diagnostic(
         code(afford_unknown_attribute),
         url("docs/errors.md#afford_unknown_attribute"),
@@ -138,8 +139,8 @@ pub enum AffordError {
 
     /// The scene's `tools` names a tool kind the ontology does not declare.
     ///
-    /// The message keeps the place, as for [`AffordError::UnknownAttribute`].
-    #[error("{at}: unknown tool `{tool}` at `{}`", path_of(.at))]
+    /// The place as for [`AffordError::UnknownAttribute`].
+    #[error("unknown tool `{tool}` at `{}`", path_of(.at))]
     #[diagnostic(
         code(afford_unknown_tool),
         url("docs/errors.md#afford_unknown_tool"),
