@@ -22,10 +22,25 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 /// list of them (``the actions are: `push`, `cut` ``), or `there are no actions`. `what` is the
 /// candidates' kind in the plural (`objects`, `actions`, `codes`, ...).
 pub fn did_you_mean(word: &str, candidates: &[&str], what: &str) -> String {
-    match closest(word, candidates.iter().copied()) {
+    help_or(word, candidates.iter().copied(), || {
+        if candidates.is_empty() {
+            format!("there are no {what}")
+        } else {
+            format!("the {what} are: {}", quoted_list(candidates))
+        }
+    })
+}
+
+/// The help for an unknown `word`: ``did you mean `x`?`` when a candidate is close, else
+/// `otherwise()` (what to do instead: where the names are declared, what they are).
+pub fn help_or<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+    otherwise: impl FnOnce() -> String,
+) -> String {
+    match closest(word, candidates) {
         Some(near) => format!("did you mean `{near}`?"),
-        None if candidates.is_empty() => format!("there are no {what}"),
-        None => format!("the {what} are: {}", quoted_list(candidates)),
+        None => otherwise(),
     }
 }
 

@@ -136,20 +136,14 @@ impl<'o> Engine<'o> {
                     continue;
                 }
                 let help =
-                    match secc_model::suggest::closest(&attribute.name, names.iter().copied()) {
-                        Some(near) => format!("did you mean `{near}`?"),
-                        None if names.is_empty() => {
+                    secc_model::suggest::help_or(&attribute.name, names.iter().copied(), || {
+                        if names.is_empty() {
                             "the ontology declares no properties".to_string()
+                        } else {
+                            let list = secc_model::suggest::quoted_list(&names);
+                            format!("the ontology's properties are {list}")
                         }
-                        None => format!(
-                            "the ontology's properties are {}",
-                            names
-                                .iter()
-                                .map(|n| format!("`{n}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    };
+                    });
                 return Err(AffordError::UnknownAttribute {
                     at: Box::new(
                         scene_loc(scene, attribute.at)
@@ -171,18 +165,14 @@ impl<'o> Engine<'o> {
             if tools.binary_search(&tool.name.as_str()).is_ok() {
                 continue;
             }
-            let help = match secc_model::suggest::closest(&tool.name, tools.iter().copied()) {
-                Some(near) => format!("did you mean `{near}`?"),
-                None if tools.is_empty() => "the ontology declares no tools".to_string(),
-                None => format!(
-                    "the ontology's tools are {}",
-                    tools
-                        .iter()
-                        .map(|n| format!("`{n}`"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            };
+            let help = secc_model::suggest::help_or(&tool.name, tools.iter().copied(), || {
+                if tools.is_empty() {
+                    "the ontology declares no tools".to_string()
+                } else {
+                    let list = secc_model::suggest::quoted_list(&tools);
+                    format!("the ontology's tools are {list}")
+                }
+            });
             return Err(AffordError::UnknownTool {
                 at: Box::new(scene_loc(scene, tool.at).with_path(format!("tools[{i}]"))),
                 tool: tool.name.clone(),
@@ -344,10 +334,11 @@ impl<'o> Engine<'o> {
                 scene: scene.name().to_string(),
                 role,
                 id: id.to_string(),
-                help: match scene.suggest(id) {
-                    Some(near) => format!("did you mean `{near}`?"),
-                    None => format!("the scene's objects are listed in `{}`", scene.file()),
-                },
+                help: secc_model::suggest::help_or(
+                    id,
+                    scene.objects().iter().map(|o| o.id.as_str()),
+                    || format!("the scene's objects are listed in `{}`", scene.file()),
+                ),
             })
         };
         let main = find("main", &query.main)?;

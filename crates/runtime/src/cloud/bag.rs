@@ -418,13 +418,12 @@ fn list<'a>(names: impl Iterator<Item = &'a str>) -> String {
 
 /// `did you mean `x`?` (the closest PointCloud2 topic), or the list of them.
 fn did_you_mean(word: &str, topics: &[&str]) -> String {
-    match secc_model::suggest::closest(word, topics.iter().copied()) {
-        Some(t) => format!("did you mean `{t}`?"),
-        None => format!(
+    secc_model::suggest::help_or(word, topics.iter().copied(), || {
+        format!(
             "the PointCloud2 topics are: {} (`--list-topics` lists every topic)",
             list(topics.iter().copied())
-        ),
-    }
+        )
+    })
 }
 
 /// Why a bag, or a PointCloud2 message in it, could not be read: a cause ([`BagErrorKind`]) at

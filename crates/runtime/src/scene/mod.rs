@@ -405,11 +405,6 @@ impl Scene {
         &self.graph
     }
 
-    /// The id closest to `id` (for did-you-mean), if one is close enough.
-    pub fn suggest(&self, id: &str) -> Option<&str> {
-        secc_model::suggest::closest(id, self.objects.iter().map(|o| o.id.as_str()))
-    }
-
     /// The scene in Graphviz DOT, written by us so that it is stable across petgraph releases:
     /// nodes sorted by id, supports as bold arrows from an object to its support, side contacts
     /// as plain edges, all sorted (see `docs/scenes.md`).

@@ -20,7 +20,7 @@ use jsonc_parser::common::Ranged;
 
 use super::{Attribute, Location, Object, ObjectIndex, SceneError, SceneErrorKind};
 use secc_model::loc::{Loc, Located};
-use secc_model::suggest::closest;
+use secc_model::suggest::{closest, help_or};
 
 /// A scene file's content, validated, before the graph is built.
 pub(crate) struct Parts {
@@ -453,13 +453,10 @@ impl<'t> Ctx<'t> {
         ids: &HashMap<&str, ObjectIndex>,
     ) -> Result<ObjectIndex, SceneError> {
         ids.get(id).copied().ok_or_else(|| {
-            // Sorted, so the suggestion does not depend on hash order.
-            let mut known: Vec<&str> = ids.keys().copied().collect();
-            known.sort_unstable();
-            let help = match closest(id, known) {
-                Some(near) => format!("did you mean `{near}`?"),
-                None => format!("declare `{id}` in `objects`, or fix the spelling"),
-            };
+            // The suggestion does not depend on the map's order: ties go by name.
+            let help = help_or(id, ids.keys().copied(), || {
+                format!("declare `{id}` in `objects`, or fix the spelling")
+            });
             self.at(
                 span,
                 path,
