@@ -36,17 +36,22 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+// Inlined, so the documentation of `secc` is the whole library in one place.
+#[doc(inline)]
 pub use secc_model::{Ontology, limits, loc, ontology, suggest};
 pub use secc_tables::shipped;
 /// The shipped ontology's static tables and role constants (`ROLE_MAIN`, ...).
 pub mod tables {
     pub use secc_tables::*;
 }
+#[doc(inline)]
 pub use secc_geometry as geometry;
 pub use secc_runtime::scene::Scene;
+#[doc(inline)]
 pub use secc_runtime::{afford, cloud, plan, report, scene, segment};
 
 #[cfg(feature = "compiler")]
+#[doc(inline)]
 pub use secc_front::{
     BUILTIN, BUILTIN_PREFIX, Compiled, Formatted, Includes, builtin, check, compile_path,
     compile_str, compile_str_with, format_path, format_str, index, syntax,
