@@ -104,7 +104,7 @@ pub fn line_column_of(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Where a code is explained: `docs/errors.md#code` (built into the binary: `secc explain code`).
-pub fn docs_url(code: &str) -> String {
+fn docs_url(code: &str) -> String {
     format!("docs/errors.md#{code}")
 }
 
