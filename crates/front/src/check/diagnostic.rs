@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 /// A problem in an ontology file.
 #[derive(Debug, Clone, thiserror::Error, miette::Diagnostic)]
+#[non_exhaustive]
 pub enum CheckError {
     /// The text does not follow the grammar.
     #[error("syntax error: {message}")]
