@@ -408,6 +408,21 @@ fn changes(row: &[Cell]) -> (Option<Cell>, Vec<(usize, Cell)>) {
     (row.iter().copied().find(|&c| c != Cell::A), out)
 }
 
+/// Every cell of `columns` (one a recorded sample) that differs from the sample before it, with
+/// `positions` of the first sample that shows the new value (not the last that showed the old).
+fn changes_between(columns: &[Vec<Cell>], positions: &[[f64; 3]]) -> Vec<SecChange> {
+    let mut out = Vec::new();
+    for (k, pair) in columns.windows(2).enumerate() {
+        let at = positions.get(k + 1).copied().unwrap_or_default();
+        for (row, (&from, &to)) in pair[0].iter().zip(&pair[1]).enumerate() {
+            if from != to {
+                out.push(SecChange { row, from, to, at });
+            }
+        }
+    }
+    out
+}
+
 /// Compares SECs given as rows of collapsed columns. `A` (absent) cells of the expected SEC are
 /// not observable and match anything.
 fn compare(expected: &[Vec<Cell>], observed: &[Vec<Cell>]) -> Agreement {
@@ -509,16 +524,7 @@ impl<'a> Sim<'a> {
 
     /// Every cell that differs from the column before it, with the TCP position where it did.
     fn changes(&self) -> Vec<SecChange> {
-        let mut out = Vec::new();
-        for (k, pair) in self.columns.windows(2).enumerate() {
-            let at = self.positions.get(k + 1).copied().unwrap_or_default();
-            for (row, (&from, &to)) in pair[0].iter().zip(&pair[1]).enumerate() {
-                if from != to {
-                    out.push(SecChange { row, from, to, at });
-                }
-            }
-        }
-        out
+        changes_between(&self.columns, &self.positions)
     }
 
     fn placed(&self, e: End) -> Option<Placed<'_>> {
@@ -777,6 +783,26 @@ impl<'a> Sim<'a> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_change_is_placed_at_the_first_sample_that_shows_it() {
+        use Cell::{N, T};
+        // Three samples of two rows, the hand coming down: row 0 touches at the second sample,
+        // row 1 lets go at the third.
+        let columns = vec![vec![N, T], vec![T, T], vec![T, N]];
+        let positions = [[0.0, 0.0, 0.3], [0.0, 0.0, 0.2], [0.0, 0.0, 0.1]];
+        let changes = changes_between(&columns, &positions);
+        let seen: Vec<_> = changes
+            .iter()
+            .map(|c| (c.row, c.from, c.to, c.at))
+            .collect();
+        assert_eq!(
+            seen,
+            [(0, N, T, [0.0, 0.0, 0.2]), (1, T, N, [0.0, 0.0, 0.1])],
+            "each change where it is first seen, rows in order within a sample"
+        );
+        assert!(changes_between(&columns[..1], &positions[..1]).is_empty());
+    }
+
     use super::*;
 
     /// A SEC from rows written as the DSL writes them: `"N T T"`.
