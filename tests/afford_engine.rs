@@ -1022,3 +1022,49 @@ fn a_fixed_main_failing_its_rule_is_reported_though_another_rule_comes_first() {
     assert!(v.reason().contains("`m` (main)"), "{}", v.reason());
     assert_eq!(v.binding().get(SECONDARY).map(|o| scene.id(o)), Some("s2"));
 }
+
+#[test]
+fn candidates_stating_a_need_are_listed_up_to_1024_then_walked() {
+    // The secondary needs `hollow`. Once a binding has failed that need, the search lists only
+    // the objects that state it (and are candidates), instead of walking every object near
+    // the main: while there are at most 1024 of them (`only_promising`'s cap). Above that,
+    // listing would cost more than walking, and it walks. The verdict is the same either way;
+    // only the work differs, which a verdict cannot show.
+    let o = ontology(vec![
+        set_beside()
+            .topology(r(MAIN), "S")
+            .need("hollow", r(SECONDARY)),
+    ]);
+    let tried = |hollow: usize| {
+        let n = 1100;
+        let mut objects = vec![
+            r#"{"id": "table"}"#.to_string(),
+            r#"{"id": "m", "on": "table"}"#.to_string(),
+        ];
+        // The first objects of the neighbourhood state nothing; the last `hollow` state it.
+        objects.extend((0..n).map(|i| {
+            let attributes = if i >= n - hollow {
+                r#", "attributes": ["hollow"]"#
+            } else {
+                ""
+            };
+            format!(r#"{{"id": "o{i:04}", "on": "table"{attributes}}}"#)
+        }));
+        let s = scene(&format!(
+            r#"{{"name": "cap", "objects": [{}]}}"#,
+            objects.join(", ")
+        ));
+        let v = afford_one(&o, &s, &Query::main("m"), ActionId(0)).expect("valid");
+        assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+        v.bindings_tried()
+    };
+    let (at_cap, over_cap) = (tried(1024), tried(1025));
+    assert!(
+        at_cap <= 5,
+        "1024 stated: listed, so few tried; tried {at_cap}"
+    );
+    assert!(
+        over_cap >= 50,
+        "1025 stated: walked, so the unstated are tried; tried {over_cap}"
+    );
+}
