@@ -539,6 +539,108 @@ mod tests {
         insta::assert_snapshot!("binding_search_work", work);
     }
 
+    /// User actions with three free roles tied by constraints among themselves: where the
+    /// search backjumps (a subtree that did not depend on a slot's object is not retried for
+    /// its other candidates). The shipped actions have at most two free roles.
+    fn free_role_actions() -> secc_model::Ontology {
+        let shipped = include_str!("../../../../ontology.sec");
+        let mut src = shipped.to_string();
+        for r in ["r1", "r2", "r3"] {
+            src += &format!("\nrole {r} {{\n    main {r} : always N\n}}\n");
+        }
+        let rows = "        main r1 : N N N\n        main r2 : N N N\n        main r3 : N N N\n";
+        for (name, require) in [
+            // Rarely all hold in a sparse scene: the search explores, and backjumps.
+            (
+                "triangle",
+                "touching(r1, r2), touching(r2, r3), touching(r1, r3)",
+            ),
+            ("chain", "touching(r1, r2), touching(r2, r3), r1 != r3"),
+            // Fails on roles bound last: nothing about r1 decides it.
+            ("late", "touching(r2, r3), not same_support(r2, r3)"),
+            (
+                "apart",
+                "not touching(r1, r2), same_support(r1, r3), touching(r2, r3)",
+            ),
+        ] {
+            src += &format!(
+                "\naction {name} \"{name}\" {{\n    category with_main_support / hand_main_support\n    \
+                 roles hand main r1 r2 r3\n    sec {{\n        hand main : N T N\n{rows}    }}\n    \
+                 require {require}\n    primitives {{ move(main, approach) move(main, retreat) \
+                 move(home) }}\n}}\n"
+            );
+        }
+        match secc_front::compile_str(&src, "free_roles.sec") {
+            Ok(c) => c.ontology,
+            Err(report) => panic!("{report}"),
+        }
+    }
+
+    /// A table with the main and 12 objects on it, a third of the pairs touching (seeded).
+    fn crowded_touching(seed: u64) -> String {
+        let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+        let mut objects = vec![r#"{"id": "table"}"#.to_string()];
+        objects.push(r#"{"id": "m", "on": "table"}"#.to_string());
+        objects.extend((0..12).map(|i| format!(r#"{{"id": "o{i}", "on": "table"}}"#)));
+        let mut touches = Vec::new();
+        for i in 0..12 {
+            for j in i + 1..12 {
+                if rng.below(3) == 0 {
+                    touches.push(format!(r#"["o{i}", "o{j}"]"#));
+                }
+            }
+        }
+        format!(
+            r#"{{"name": "crowded", "objects": [{}], "touches": [{}]}}"#,
+            objects.join(", "),
+            touches.join(", ")
+        )
+    }
+
+    #[test]
+    fn backjumping_over_free_roles_changes_no_verdict_and_its_work_is_pinned() {
+        use secc_model::ontology::ActionId;
+        let ontology = free_role_actions();
+        let pruned = Engine::new(&ontology).expect("prepares");
+        let mut full = Engine::new(&ontology).expect("prepares");
+        full.prune = false;
+        let first = ontology.actions.len() - 4;
+        let mut work = String::new();
+        for seed in 0..40 {
+            // The random corpus, and a crowded table whose objects touch at random: there the
+            // free roles have a dozen candidates each, and backjumping saves most of the work.
+            let json = if seed % 2 == 0 {
+                random_scene(seed)
+            } else {
+                crowded_touching(seed)
+            };
+            let scene = Scene::from_json_str(&json, "random.json").expect("valid");
+            let (mut pruned_tried, mut full_tried) = (0, 0);
+            for m in scene.indices() {
+                let q = Query::main(scene.id(m));
+                for action in (first..ontology.actions.len()).map(|a| ActionId(a as u32)) {
+                    let a = pruned.afford_one(&scene, &q, action).expect("valid query");
+                    let b = full.afford_one(&scene, &q, action).expect("valid query");
+                    pruned_tried += a.bindings_tried();
+                    full_tried += b.bindings_tried();
+                    assert_eq!(
+                        serde_json::to_string(&a).expect("json"),
+                        serde_json::to_string(&b).expect("json"),
+                        "seed {seed}, main {}, {}",
+                        scene.id(m),
+                        a.action().name
+                    );
+                }
+            }
+            assert!(pruned_tried <= full_tried, "seed {seed}");
+            let _ = writeln!(
+                work,
+                "seed {seed:2}: {pruned_tried:6} pruned, {full_tried:7} full"
+            );
+        }
+        insta::assert_snapshot!("free_role_search_work", work);
+    }
+
     /// A table of `n` objects beside the main, which carries a cup (a tower).
     fn crowded_tower(n: usize) -> Scene {
         let mut objects = vec![
