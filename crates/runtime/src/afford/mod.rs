@@ -576,7 +576,8 @@ mod tests {
         }
     }
 
-    /// A table with the main and 12 objects on it, a third of the pairs touching (seeded).
+    /// A table with the main and 12 objects on it, a third of the pairs touching (seeded); for
+    /// every other seed none touch, so every action above fails on its last roles.
     fn crowded_touching(seed: u64) -> String {
         let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
         let mut objects = vec![r#"{"id": "table"}"#.to_string()];
@@ -585,7 +586,7 @@ mod tests {
         let mut touches = Vec::new();
         for i in 0..12 {
             for j in i + 1..12 {
-                if rng.below(3) == 0 {
+                if seed % 4 == 1 && rng.below(3) == 0 {
                     touches.push(format!(r#"["o{i}", "o{j}"]"#));
                 }
             }
