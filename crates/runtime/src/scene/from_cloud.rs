@@ -253,8 +253,9 @@ fn supports(
     let mut best: Vec<Option<Rest>> = vec![None; segments.len()];
     // Pairs are in (upper, lower) order, so of equals the lower label, met first, stays.
     for (upper, lower, rest) in evidence {
-        let enough =
-            rest.rests > 0 && rest.rests as f64 >= options.support_share * rest.base as f64;
+        // No rest without a base voxel on it: `base` counts at least the voxel that found the
+        // lower segment and `support_share` is > 0 (checked), so no rests is never enough.
+        let enough = rest.rests as f64 >= options.support_share * rest.base as f64;
         if enough && best[upper].as_ref().is_none_or(|b| rest.beats(b)) {
             best[upper] = Some(rest);
             supports[upper] = Some(ObjectIndex(lower as u32));
