@@ -24,17 +24,10 @@ pub fn human(report: &Report, style: Style) -> String {
     out
 }
 
-/// One diagnostic as a JSON object for editors and CI.
+/// One diagnostic as a JSON object for editors and CI: `secc_model::render::json`, the shape
+/// of every error of secc, placed at the diagnostic's line and column.
 pub fn json(d: &Diagnostic) -> serde_json::Value {
     let (line, column) = d.line_column();
-    serde_json::json!({
-        "file": d.file.name,
-        "line": line,
-        "column": column,
-        "severity": if d.is_warning() { "warning" } else { "error" },
-        "code": d.code(),
-        "message": d.to_string(),
-        "help": d.help(),
-        "docs": d.docs(),
-    })
+    let at = secc_model::loc::Loc::line_column(d.file.name.to_string(), line, column);
+    secc_model::render::json(d, Some(&at))
 }
