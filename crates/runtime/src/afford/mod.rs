@@ -135,15 +135,7 @@ impl<'o> Engine<'o> {
                 if names.binary_search(&attribute.name.as_str()).is_ok() {
                     continue;
                 }
-                let help =
-                    secc_model::suggest::help_or(&attribute.name, names.iter().copied(), || {
-                        if names.is_empty() {
-                            "the ontology declares no properties".to_string()
-                        } else {
-                            let list = secc_model::suggest::quoted_list(&names);
-                            format!("the ontology's properties are {list}")
-                        }
-                    });
+                let help = unknown_help(&attribute.name, &names, "properties");
                 return Err(AffordError::UnknownAttribute {
                     at: Box::new(
                         scene_loc(scene, attribute.at)
@@ -165,14 +157,7 @@ impl<'o> Engine<'o> {
             if tools.binary_search(&tool.name.as_str()).is_ok() {
                 continue;
             }
-            let help = secc_model::suggest::help_or(&tool.name, tools.iter().copied(), || {
-                if tools.is_empty() {
-                    "the ontology declares no tools".to_string()
-                } else {
-                    let list = secc_model::suggest::quoted_list(&tools);
-                    format!("the ontology's tools are {list}")
-                }
-            });
+            let help = unknown_help(&tool.name, &tools, "tools");
             return Err(AffordError::UnknownTool {
                 at: Box::new(scene_loc(scene, tool.at).with_path(format!("tools[{i}]"))),
                 tool: tool.name.clone(),
@@ -387,6 +372,19 @@ fn scene_loc(scene: &Scene, at: crate::scene::Location) -> Loc {
     } else {
         Loc::line_column(scene.file(), at.line, at.column)
     }
+}
+
+/// The help for a word of the scene the ontology does not declare: did you mean, or what the
+/// ontology's `what` (`properties`, `tools`) are.
+fn unknown_help(word: &str, declared: &[&str], what: &str) -> String {
+    secc_model::suggest::help_or(word, declared.iter().copied(), || {
+        if declared.is_empty() {
+            format!("the ontology declares no {what}")
+        } else {
+            let list = secc_model::suggest::quoted_list(declared);
+            format!("the ontology's {what} are {list}")
+        }
+    })
 }
 
 /// Every action's verdict for a query (prepares the ontology first; keep an [`Engine`] to run
