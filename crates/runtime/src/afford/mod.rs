@@ -537,9 +537,9 @@ mod tests {
         insta::assert_snapshot!("binding_search_work", work);
     }
 
-    /// User actions with three free roles tied by constraints among themselves: where the
-    /// search backjumps (a subtree that did not depend on a slot's object is not retried for
-    /// its other candidates). The shipped actions have at most two free roles.
+    /// User actions with three free roles tied by constraints among themselves: the search
+    /// binds them last, from one shared neighbourhood. The shipped actions have at most two
+    /// free roles.
     fn free_role_actions() -> secc_model::Ontology {
         let shipped = include_str!("../../../../ontology.sec");
         let mut src = shipped.to_string();
@@ -548,7 +548,7 @@ mod tests {
         }
         let rows = "        main r1 : N N N\n        main r2 : N N N\n        main r3 : N N N\n";
         for (name, require) in [
-            // Rarely all hold in a sparse scene: the search explores, and backjumps.
+            // Rarely all hold in a sparse scene: the search explores.
             (
                 "triangle",
                 "touching(r1, r2), touching(r2, r3), touching(r1, r3)",
@@ -597,7 +597,7 @@ mod tests {
     }
 
     #[test]
-    fn backjumping_over_free_roles_changes_no_verdict_and_its_work_is_pinned() {
+    fn pruning_free_roles_changes_no_verdict_and_its_work_is_pinned() {
         use secc_model::ontology::ActionId;
         let ontology = free_role_actions();
         let pruned = Engine::new(&ontology).expect("prepares");
@@ -607,7 +607,7 @@ mod tests {
         let mut work = String::new();
         for seed in 0..40 {
             // The random corpus, and a crowded table whose objects touch at random: there the
-            // free roles have a dozen candidates each, and backjumping saves most of the work.
+            // free roles have a dozen candidates each.
             let json = if seed % 2 == 0 {
                 random_scene(seed)
             } else {

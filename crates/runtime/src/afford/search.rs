@@ -537,27 +537,14 @@ impl<'a> Search<'a> {
     }
 
     /// Binds step `depth` and below. Returns whether the search can stop (see
-    /// [`Search::finish`]) and the slots whose objects decided what the subtree recorded (its
-    /// conflict set): when a candidate's subtree does not depend on the step's own slot, every
-    /// other candidate would record the same, so the step backjumps. This keeps a user action
-    /// failing on its last `require` from trying every combination of the roles before it.
-    fn step(&mut self, depth: usize, progress: u32) -> (bool, u16) {
+    /// [`Search::finish`]).
+    fn step(&mut self, depth: usize, progress: u32) -> bool {
         let Some(step) = self.steps.get(depth) else {
-            return (self.finish(progress), self.all_slots());
+            return self.finish(progress);
         };
         let all = self.candidates(step.source);
-        let own = 1u16 << step.slot;
-        // The candidates depend on the slot they are drawn from (the main for the neighbourhood).
-        let mut conflict = match (step.source, &all) {
-            (_, Candidates::Near(_)) => self.main_slot(),
-            (Source::Same(a) | Source::Touching(a) | Source::RestingOn(a), _) => 1 << a.index,
-            _ => 0,
-        };
         let first = self.only_promising(step, &all);
         let mut listed = first.is_some();
-        if listed {
-            conflict |= self.bound_slots();
-        }
         let mut candidates = match first {
             Some(list) => Walk::Listed(list),
             None => Walk::All(all.clone()),
@@ -570,26 +557,15 @@ impl<'a> Search<'a> {
         while let Some((next, c)) = candidates.next(at) {
             at = next;
             // The world is what roots stand on, never a role's object.
-            if c.is_world() {
-                continue;
-            }
-            if let Some(holder) = self.holder(step.slot, c) {
-                conflict |= 1 << holder;
+            if c.is_world() || self.held_elsewhere(step.slot, c) {
                 continue;
             }
             tried = true;
             if self.cannot_beat() {
-                conflict |= self.bound_slots();
                 break;
             }
-            let (stop, below) = self.try_candidate(step, c, depth, progress);
-            if stop {
-                return (true, 0);
-            }
-            conflict |= below & !own;
-            if self.prune && below & own == 0 {
-                // Nothing recorded below depended on this slot's object.
-                break;
+            if self.try_candidate(step, c, depth, progress) {
+                return true;
             }
             // A new best may leave only a few candidates able to beat it: list those that
             // come after `c` (a few times at most, so listing never dominates).
@@ -606,7 +582,6 @@ impl<'a> Search<'a> {
                     candidates = Walk::Listed(rest);
                     at = (0, 0);
                     listed = true;
-                    conflict |= self.bound_slots();
                 }
             }
         }
@@ -616,63 +591,17 @@ impl<'a> Search<'a> {
                 near: self.main(),
             };
             self.fail(progress, denial);
-            conflict |= self.class_slots(progress);
         }
-        (false, conflict)
+        false
     }
 
-    /// Every slot of the action.
-    fn all_slots(&self) -> u16 {
-        ((1u32 << self.prepared.roles.len()) - 1) as u16
-    }
-
-    /// The slots bound now.
-    fn bound_slots(&self) -> u16 {
-        (0..self.prepared.roles.len() as u8)
-            .filter(|&t| self.binding.slot(t).is_some())
-            .fold(0, |m, t| m | (1 << t))
-    }
-
-    /// The slots a failure recorded at `progress` depends on through its class (unknown or
-    /// denied): none once the best so far is an unknown at least that far, which another
-    /// class could not beat.
-    fn class_slots(&self, progress: u32) -> u16 {
-        match &self.best {
-            Some(b) if (b.class, b.progress) >= (UNKNOWN, progress) => 0,
-            _ => self.bound_need_slots(),
-        }
-    }
-
-    /// The bound slots that carry a need or a veto: what is unknown or stated about them sets a
-    /// failure's class.
-    fn bound_need_slots(&self) -> u16 {
-        let needs = self.prepared.needs.iter().map(|n| n.slot.index);
-        let forbids = self.prepared.forbids.iter().map(|f| f.slot.index);
-        needs.chain(forbids).fold(0, |m, slot| m | (1u16 << slot)) & self.bound_slots()
-    }
-
-    /// The main's slot (what the neighbourhood is around).
-    fn main_slot(&self) -> u16 {
-        self.steps
-            .iter()
-            .find(|s| s.source == Source::Given(0))
-            .map_or(0, |s| 1 << s.slot)
-    }
-
-    fn try_candidate(
-        &mut self,
-        step: &Step,
-        c: ObjectIndex,
-        depth: usize,
-        progress: u32,
-    ) -> (bool, u16) {
+    fn try_candidate(&mut self, step: &Step, c: ObjectIndex, depth: usize, progress: u32) -> bool {
         self.tried += 1;
         if self.tried > SEARCH_LIMIT {
             // Stop everything: the verdict is undecided (see `run`).
-            return (true, 0);
+            return true;
         }
         self.binding.set(step.slot, c);
-        let own = 1u16 << step.slot;
         let mut progress = progress + 1;
         let found = 'check: {
             // Every object stands on something (a root on the world), but a root is part of the
@@ -685,22 +614,18 @@ impl<'a> Search<'a> {
                 // a denial, never an unknown.
                 let denial = Denial::NoSupport { role, object: c };
                 self.record(DENIED, progress, Some(denial));
-                break 'check (false, own);
+                break 'check false;
             }
             for &test in &step.tests {
                 if let Err(denial) = self.test(test) {
                     self.fail(progress, denial);
-                    // The record's class depends on what is unknown about the bound roles,
-                    // unless the best so far is already an unknown that got at least as far.
-                    let (a, b) = test.slots();
-                    let mask = own | (1 << a.index) | (1 << b.index) | self.class_slots(progress);
-                    break 'check (false, mask);
+                    break 'check false;
                 }
                 progress += 1;
             }
             // With this candidate bound, nothing below may be able to beat the best so far.
             if self.cannot_beat() {
-                break 'check (false, self.bound_slots());
+                break 'check false;
             }
             self.step(depth + 1, progress)
         };
@@ -732,11 +657,11 @@ impl<'a> Search<'a> {
         Candidates::Near(Near::new(self.scene, &self.facts.supports, self.main()))
     }
 
-    /// The other slot whose object `c` already is, unless a `==` lets them share it.
-    fn holder(&self, slot: u8, c: ObjectIndex) -> Option<u8> {
+    /// Whether another slot already holds `c`, and no `==` lets the two share it.
+    fn held_elsewhere(&self, slot: u8, c: ObjectIndex) -> bool {
         let may_equal = self.prepared.may_equal[usize::from(slot)];
         (0..self.prepared.roles.len() as u8)
-            .find(|&t| t != slot && may_equal & (1 << t) == 0 && self.binding.slot(t) == Some(c))
+            .any(|t| t != slot && may_equal & (1 << t) == 0 && self.binding.slot(t) == Some(c))
     }
 
     /// The object of a slot reference: the role's object or what it stands on (the world for a
