@@ -584,3 +584,121 @@ fn sampling_near_the_main_gives_the_full_samples_there() {
         "{table_near} of the table's {table} points"
     );
 }
+
+/// A box: id, half sizes, centre (metres).
+type Block = (&'static str, [f64; 3], [f64; 3]);
+
+/// The relations of the scene of a cloud sampled from `blocks` (label i + 1 for block i), with
+/// the labels in `merge` (label → the label it joins) made one segment.
+fn relations_of_blocks(
+    blocks: &[Block],
+    merge: &[(u32, u32)],
+) -> Vec<(String, String, &'static str)> {
+    let objects: Vec<String> = blocks
+        .iter()
+        .map(|(id, h, c)| {
+            format!(
+                r#"{{"id": "{id}", "shape": {{"box": [{}, {}, {}]}}, "pose": {{"position": [{}, {}, {}]}}}}"#,
+                h[0], h[1], h[2], c[0], c[1], c[2]
+            )
+        })
+        .collect();
+    let mut cloud = sampled(&format!(
+        r#"{{"name": "s", "objects": [{}]}}"#,
+        objects.join(", ")
+    ));
+    for l in &mut cloud.labels {
+        if let Some(&(_, to)) = merge.iter().find(|(from, _)| from == l) {
+            *l = to;
+        }
+    }
+    let entries: Vec<String> = (1..=blocks.len() as u32)
+        .filter(|l| !merge.iter().any(|(from, _)| from == l))
+        .map(|l| format!(r#""{l}": "{}""#, blocks[l as usize - 1].0))
+        .collect();
+    let labels = names(&format!("{{{}}}", entries.join(", ")));
+    let scene = Scene::from_cloud(&cloud, &labels, &CloudOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    relations(&scene)
+}
+
+/// A 1 cm table, its top at z = 0.
+const TABLE: Block = ("table", [0.15, 0.15, 0.005], [0.0, 0.0, -0.005]);
+
+fn on(relations: &[(String, String, &str)], upper: &str) -> Option<String> {
+    relations
+        .iter()
+        .find(|(a, _, r)| a == upper && *r == "on")
+        .map(|(_, b, _)| b.clone())
+}
+
+#[test]
+fn flat_objects_side_by_side_both_stand_on_the_table() {
+    // Two 7.5 mm tiles (one voxel) touching: each is under part of the other's base at its
+    // level, but neither is under the other's centre.
+    let tile = [0.015, 0.015, 0.00375];
+    let r = relations_of_blocks(
+        &[
+            TABLE,
+            ("a", tile, [0.0, 0.0, 0.00375]),
+            ("b", tile, [0.03, 0.0, 0.00375]),
+        ],
+        &[],
+    );
+    assert_eq!(on(&r, "a").as_deref(), Some("table"), "{r:?}");
+    assert_eq!(on(&r, "b").as_deref(), Some("table"), "{r:?}");
+    assert!(r.contains(&("a".into(), "b".into(), "touches")), "{r:?}");
+    // A taller box beside a flat one (1.5 cm, two voxels) stands on the table too.
+    let r = relations_of_blocks(
+        &[
+            TABLE,
+            ("box", [0.02, 0.02, 0.04], [0.0, 0.0, 0.04]),
+            ("book", [0.02, 0.02, 0.0075], [0.04, 0.0, 0.0075]),
+        ],
+        &[],
+    );
+    assert_eq!(on(&r, "box").as_deref(), Some("table"), "{r:?}");
+    assert_eq!(on(&r, "book").as_deref(), Some("table"), "{r:?}");
+}
+
+#[test]
+fn a_cube_in_a_snug_bin_stands_on_the_bin() {
+    // A 3 cm cube in a bin 6 mm wider, walls 8 cm tall: one segment (floor and walls), whose
+    // centroid is above the cube's and whose walls rise beside every voxel of its base.
+    let (inner, wall, h, floor) = (0.018, 0.005, 0.04, 0.005);
+    let o = inner + wall;
+    let r = relations_of_blocks(
+        &[
+            TABLE,
+            ("bin", [o, o, floor], [0.0, 0.0, floor]),
+            (
+                "cube",
+                [0.015, 0.015, 0.015],
+                [0.0, 0.0, 2.0 * floor + 0.015],
+            ),
+            ("east", [wall, o, h], [o, 0.0, 2.0 * floor + h]),
+            ("west", [wall, o, h], [-o, 0.0, 2.0 * floor + h]),
+            ("north", [inner, wall, h], [0.0, o, 2.0 * floor + h]),
+            ("south", [inner, wall, h], [0.0, -o, 2.0 * floor + h]),
+        ],
+        &[(4, 2), (5, 2), (6, 2), (7, 2)],
+    );
+    assert_eq!(on(&r, "cube").as_deref(), Some("bin"), "{r:?}");
+    assert_eq!(on(&r, "bin").as_deref(), Some("table"), "{r:?}");
+}
+
+#[test]
+fn a_board_across_two_bricks_stands_on_one_of_them() {
+    // Neither brick is under the board's centre: it takes the one its base rests on most
+    // (the wider), not the table 4 cm below, nor none.
+    let r = relations_of_blocks(
+        &[
+            TABLE,
+            ("left", [0.02, 0.02, 0.02], [-0.06, 0.0, 0.02]),
+            ("right", [0.01, 0.02, 0.02], [0.06, 0.0, 0.02]),
+            ("board", [0.08, 0.02, 0.005], [0.0, 0.0, 0.045]),
+        ],
+        &[],
+    );
+    assert_eq!(on(&r, "board").as_deref(), Some("left"), "{r:?}");
+}

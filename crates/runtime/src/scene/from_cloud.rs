@@ -12,10 +12,14 @@
 //!    is its voxels within one voxel of its lowest; a base voxel rests on B when B has voxels
 //!    within [`CloudOptions::contact_distance`] of it across (in the plane perpendicular to up)
 //!    whose heights lie between [`CloudOptions::support_drop`] below it and half a voxel above
-//!    it, and more of those than voxels higher up (up to 1.5 × `contact_distance` above it),
-//!    which a neighbour standing *beside* A has. B supports A when at least
-//!    [`CloudOptions::support_share`] of A's base rests on it and A's centroid is higher than
-//!    B's. Of several candidates A takes the one closest under its base (the highest, by more
+//!    it. B can support A when at least [`CloudOptions::support_share`] of A's base rests on it
+//!    and B's lowest voxel is lower than A's (a bin's floor reaches under its contents; the
+//!    supports stay a forest). Of several candidates A takes a support before a flat neighbour
+//!    at the level of its base: B *holds* A when B is clearly lower than the base (its mean
+//!    rise under the base voxels below minus half a voxel) or A's base centre lies within a
+//!    voxel of the convex hull, across up, of B's voxels under the base (statics: an object
+//!    stands on what is under its centre of mass; a second tile beside a tile is under part of
+//!    its base, on one side only). Then the one closest under its base (the highest, by more
 //!    than a millimetre), then the one its base rests on most, then the lower label. An object
 //!    with no support is a root.
 //!
@@ -165,8 +169,6 @@ struct Segment {
     voxels: Vec<Point3<f64>>,
     /// Lowest and highest voxel along up.
     height: (f64, f64),
-    /// The height of the voxels' centroid along up.
-    centroid_height: f64,
 }
 
 /// What the voxels of two segments have in common: the close pairs.
@@ -230,7 +232,7 @@ fn supports(
         across: options.contact_distance,
         below: options.support_drop,
         level: options.voxel / 2.0,
-        beside: 1.5 * options.contact_distance,
+        centred: options.voxel,
     };
     // Cells as wide as the window: its box around a base voxel covers a few dozen of them.
     let grid = PointGrid::new(&all, options.contact_distance);
@@ -242,8 +244,10 @@ fn supports(
         .enumerate()
         .flat_map_iter(|(upper, segment)| {
             window
+                // A support reaches lower than what it holds (a bin's floor under its
+                // contents), which also keeps the supports a forest.
                 .rests(upper, segment, &grid, &owner, up, options, |lower| {
-                    segment.centroid_height > segments[lower].centroid_height
+                    segment.height.0 > segments[lower].height.0
                 })
                 .into_iter()
                 .map(move |(lower, rest)| (upper, lower, rest))
@@ -275,12 +279,21 @@ struct Rest {
     /// them: the closest support under the base is the one it stands on (a plate on a table
     /// holds the apple, not the table a centimetre lower).
     rise: f64,
+    /// Whether the segment is a support rather than a flat neighbour at the level of the base:
+    /// it is clearly lower than the base (its mean rise below minus half a voxel: the bricks
+    /// under a board), or the base's centre lies over it (within [`BaseWindow::centred`] of the
+    /// convex hull, across up, of its voxels under the base: statics, an object stands on what
+    /// is under its centre of mass). A second tile beside a tile is neither.
+    holds: bool,
 }
 
 impl Rest {
-    /// Whether this support is a better one than `other`: higher under the base (by more than
-    /// a millimetre), then more of the base on it.
+    /// Whether this support is a better one than `other`: a support before a neighbour, then
+    /// higher under the base (by more than a millimetre), then more of the base on it.
     fn beats(&self, other: &Rest) -> bool {
+        if self.holds != other.holds {
+            return self.holds;
+        }
         if (self.rise - other.rise).abs() > 1e-3 {
             return self.rise > other.rise;
         }
@@ -289,21 +302,22 @@ impl Rest {
 }
 
 /// Where a support's voxels must lie relative to a base voxel: within `across` of it in the
-/// plane perpendicular to up, from `below` under it to `level` over it; voxels from `level` to
-/// `beside` over it are a neighbour standing beside the base rather than under it.
+/// plane perpendicular to up, from `below` under it to `level` over it.
 struct BaseWindow {
     across: f64,
     below: f64,
     level: f64,
-    beside: f64,
+    /// How far outside the hull of its support's voxels a base's centre may lie (see
+    /// [`Rest::holds`]): in a single view the support is seen only in front of the base.
+    centred: f64,
 }
 
 impl BaseWindow {
     /// The axis-aligned box around the window of base voxel `v`: a cylinder of radius `across`
-    /// about `up` (a unit vector), from `below` under `v` to `beside` over it.
+    /// about `up` (a unit vector), from `below` under `v` to `level` over it.
     fn bounds(&self, v: &Point3<f64>, up: &Vector3<f64>) -> (Point3<f64>, Point3<f64>) {
-        let centre = v + up * ((self.beside - self.below) / 2.0);
-        let half_height = (self.beside + self.below) / 2.0;
+        let centre = v + up * ((self.level - self.below) / 2.0);
+        let half_height = (self.level + self.below) / 2.0;
         // Along axis k the cylinder reaches its half height times |up_k| plus its radius
         // times the axis's share perpendicular to up; a hair more keeps points on its rim.
         let half = up.map(|u| {
@@ -327,18 +341,21 @@ impl BaseWindow {
         may_hold: impl Fn(usize) -> bool,
     ) -> Vec<(usize, Rest)> {
         let base_top = segment.height.0 + options.voxel;
-        // Per lower segment: base voxels resting on it and the sum of their mean rises.
-        let mut found: BTreeMap<usize, (usize, f64)> = BTreeMap::new();
+        // Per lower segment: base voxels resting on it, the sum of their mean rises, and the
+        // voxels (grid index, point) under the base.
+        let mut found: BTreeMap<usize, (usize, f64, Vec<(usize, Point3<f64>)>)> = BTreeMap::new();
         let mut base = 0;
-        // What each voxel of the lower segments near one base voxel says: (lower, rise under
-        // the base voxel, or `None` beside it); kept in the grid's visiting order.
-        let mut seen: Vec<(usize, Option<f64>)> = Vec::new();
+        let mut base_sum = Vector3::zeros();
+        // What the voxels of the lower segments near one base voxel say: (lower, rise, voxel),
+        // kept in the grid's visiting order.
+        let mut seen: Vec<(usize, f64, usize, Point3<f64>)> = Vec::new();
         for v in segment
             .voxels
             .iter()
             .filter(|v| v.coords.dot(up) <= base_top)
         {
             base += 1;
+            base_sum += v.coords;
             seen.clear();
             let (lo, hi) = self.bounds(v, up);
             grid.for_each_in_box(&lo, &hi, |j, q| {
@@ -348,47 +365,126 @@ impl BaseWindow {
                 }
                 let d = q - v;
                 let rise = d.dot(up);
-                if (d - up * rise).norm_squared() > self.across * self.across {
-                    return;
-                }
-                if (-self.below..=self.level).contains(&rise) {
-                    seen.push((lower, Some(rise)));
-                } else if rise > self.level && rise <= self.beside {
-                    seen.push((lower, None));
+                let across = (d - up * rise).norm_squared() <= self.across * self.across;
+                if across && (-self.below..=self.level).contains(&rise) {
+                    seen.push((lower, rise, j, *q));
                 }
             });
             // Stable: each lower's rises are summed in the order the grid gave them.
-            seen.sort_by_key(|&(lower, _)| lower);
+            seen.sort_by_key(|&(lower, ..)| lower);
             for group in seen.chunk_by(|a, b| a.0 == b.0) {
-                let (mut under, mut beside, mut under_rise) = (0usize, 0usize, 0.0);
-                for &(_, rise) in group {
-                    match rise {
-                        Some(rise) => {
-                            under += 1;
-                            under_rise += rise;
-                        }
-                        None => beside += 1,
-                    }
-                }
-                let entry = found.entry(group[0].0).or_insert((0, 0.0));
-                if under > beside {
-                    entry.0 += 1;
-                    entry.1 += under_rise / under as f64;
-                }
+                let entry = found.entry(group[0].0).or_default();
+                entry.0 += 1;
+                entry.1 += group.iter().map(|g| g.1).sum::<f64>() / group.len() as f64;
+                entry.2.extend(group.iter().map(|g| (g.2, g.3)));
             }
         }
+        let centre = Point3::from(base_sum / base.max(1) as f64);
         found
             .into_iter()
-            .map(|(lower, (rests, rise_sum))| {
-                let rise = if rests > 0 {
-                    rise_sum / rests as f64
-                } else {
-                    f64::NEG_INFINITY
-                };
-                (lower, Rest { rests, base, rise })
+            .map(|(lower, (rests, rise_sum, mut under))| {
+                under.sort_unstable_by_key(|&(j, _)| j);
+                under.dedup_by_key(|&mut (j, _)| j);
+                let points: Vec<Point3<f64>> = under.into_iter().map(|(_, q)| q).collect();
+                let rise = rise_sum / rests as f64;
+                let holds = rise < -self.level || over_hull(&centre, &points, up, self.centred);
+                (
+                    lower,
+                    Rest {
+                        rests,
+                        base,
+                        rise,
+                        holds,
+                    },
+                )
             })
             .collect()
     }
+}
+
+/// Whether `centre` lies within `tolerance` of the convex hull of `points`, all projected along
+/// `up` (a unit vector) onto the plane through the origin perpendicular to it.
+fn over_hull(
+    centre: &Point3<f64>,
+    points: &[Point3<f64>],
+    up: &Vector3<f64>,
+    tolerance: f64,
+) -> bool {
+    let e1 = up.cross(&any_perpendicular(up)).normalize();
+    let e2 = up.cross(&e1);
+    let flat = |p: &Point3<f64>| [p.coords.dot(&e1), p.coords.dot(&e2)];
+    let c = flat(centre);
+    let hull = convex_hull_2d(points.iter().map(flat).collect());
+    match hull.len() {
+        0 => false,
+        1 => distance_2d(c, hull[0]) <= tolerance,
+        _ => {
+            let inside = hull.len() > 2
+                && (0..hull.len()).all(|i| cross_2d(hull[i], hull[(i + 1) % hull.len()], c) >= 0.0);
+            inside
+                || (0..hull.len()).any(|i| {
+                    distance_to_segment_2d(c, hull[i], hull[(i + 1) % hull.len()]) <= tolerance
+                })
+        }
+    }
+}
+
+/// A unit vector not parallel to `v` (a unit vector).
+fn any_perpendicular(v: &Vector3<f64>) -> Vector3<f64> {
+    if v.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    }
+}
+
+/// `(b - a) × (c - a)`: positive when `c` lies left of the line from `a` to `b`.
+fn cross_2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+fn distance_2d(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn distance_to_segment_2d(c: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let length2 = dx * dx + dy * dy;
+    let t = if length2 > 0.0 {
+        (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / length2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    distance_2d(c, [a[0] + t * dx, a[1] + t * dy])
+}
+
+/// The convex hull of `points`, counter-clockwise, without collinear points (Andrew's monotone
+/// chain).
+fn convex_hull_2d(mut points: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(points.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let ordered: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(points.iter())
+        } else {
+            Box::new(points.iter().rev())
+        };
+        for &p in ordered {
+            while hull.len() >= start + 2
+                && cross_2d(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
 }
 
 /// The downsampled segments, labels ascending; every named label must have points.
@@ -447,13 +543,10 @@ fn segments(
                     let h = v.coords.dot(up);
                     (lo.min(h), hi.max(h))
                 });
-            let centroid_height =
-                voxels.iter().map(|v| v.coords.dot(up)).sum::<f64>() / voxels.len() as f64;
             Ok(Segment {
                 label,
                 voxels,
                 height,
-                centroid_height,
             })
         })
         .collect()
@@ -636,7 +729,7 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
 
 #[cfg(test)]
 mod tests {
-    use super::{BaseWindow, Rest};
+    use super::{BaseWindow, Rest, convex_hull_2d, over_hull};
     use nalgebra::{Point3, Vector3};
     use secc_geometry::rng::SplitMix64;
 
@@ -646,7 +739,7 @@ mod tests {
             across: 0.015,
             below: 0.04,
             level: 0.004,
-            beside: 0.0225,
+            centred: 0.0075,
         };
         let mut r = SplitMix64::new(9);
         let unit = |r: &mut SplitMix64| {
@@ -660,7 +753,7 @@ mod tests {
             for _ in 0..50 {
                 let side = unit(&mut r);
                 let across = (side - up * side.dot(&up)).normalize() * window.across;
-                for rise in [-window.below, 0.0, window.beside] {
+                for rise in [-window.below, 0.0, window.level] {
                     let q = v + up * rise + across;
                     assert!(
                         (0..3).all(|k| lo[k] <= q[k] && q[k] <= hi[k]),
@@ -676,6 +769,7 @@ mod tests {
             rests,
             base: 100,
             rise,
+            holds: true,
         }
     }
 
@@ -697,5 +791,72 @@ mod tests {
         assert!(right.beats(&lower) && !lower.beats(&right));
         // A tie is not a win: the first candidate met stays.
         assert!(!left.beats(&left));
+        // A support beats a neighbour at the level of the base, however high and wide that is.
+        let neighbour = Rest {
+            holds: false,
+            ..rest(90, 0.0)
+        };
+        assert!(table.beats(&neighbour) && !neighbour.beats(&table));
+    }
+
+    #[test]
+    fn a_centre_is_over_the_hull_of_the_points_or_within_the_tolerance() {
+        let up = Vector3::z();
+        // A square ring of points 4 cm wide, at any height: its hull is the square.
+        let ring: Vec<Point3<f64>> = (0..40)
+            .map(|i| {
+                let t = f64::from(i) * 0.004 - 0.08;
+                let s = t.rem_euclid(0.04) - 0.02;
+                match i / 10 {
+                    0 => Point3::new(s, -0.02, 0.01),
+                    1 => Point3::new(0.02, s, -0.3),
+                    2 => Point3::new(-s, 0.02, 0.0),
+                    _ => Point3::new(-0.02, -s, 0.2),
+                }
+            })
+            .collect();
+        let at = |x: f64, y: f64| Point3::new(x, y, 5.0);
+        assert!(over_hull(&at(0.0, 0.0), &ring, &up, 0.0));
+        assert!(over_hull(&at(0.019, -0.019), &ring, &up, 0.0));
+        assert!(!over_hull(&at(0.0, 0.021), &ring, &up, 0.0));
+        assert!(over_hull(&at(0.0, 0.021), &ring, &up, 0.0015));
+        assert!(!over_hull(&at(0.03, 0.03), &ring, &up, 0.0075));
+        // Past a corner the distance is to the corner: (0.025, 0.025) is 7.07 mm from it.
+        assert!(over_hull(&at(0.025, 0.025), &ring, &up, 0.0075));
+        assert!(!over_hull(&at(0.025, 0.025), &ring, &up, 0.007));
+        // Along a tilted up the plane is the one perpendicular to it.
+        let x_up = Vector3::x();
+        assert!(over_hull(&Point3::new(9.0, 0.0, 0.0), &ring, &x_up, 0.0));
+        assert!(!over_hull(
+            &Point3::new(9.0, 0.0, 0.5),
+            &ring,
+            &x_up,
+            0.0075
+        ));
+        // Degenerate hulls: one point, a segment, nothing.
+        let one = [Point3::new(0.01, 0.0, 0.0)];
+        assert!(over_hull(&at(0.0, 0.0), &one, &up, 0.0101));
+        assert!(!over_hull(&at(0.0, 0.0), &one, &up, 0.0099));
+        let line = [Point3::new(-0.01, 0.0, 0.0), Point3::new(0.01, 0.0, 0.0)];
+        assert!(over_hull(&at(0.0, 0.002), &line, &up, 0.0025));
+        assert!(!over_hull(&at(0.0, 0.002), &line, &up, 0.0015));
+        assert!(!over_hull(&at(0.0, 0.0), &[], &up, 1.0));
+    }
+
+    #[test]
+    fn the_hull_keeps_only_corners_counter_clockwise() {
+        let points = vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [0.5, 0.0],
+            [1.0, 1.0],
+            [0.5, 0.5],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ];
+        assert_eq!(
+            convex_hull_2d(points),
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+        );
     }
 }
