@@ -439,6 +439,10 @@ fn all_mains_answers_every_object() {
         kinds(&single),
         "--all agrees with single queries"
     );
+    // The free function is the same report, built with its own engine.
+    let free = secc::afford::afford_all_mains(&ontology, &scene2).expect("valid");
+    let json = |rs: &[secc::afford::AffordReport<'_>]| serde_json::to_string(rs).expect("json");
+    assert_eq!(json(&free), json(&reports));
 }
 
 #[test]
@@ -1067,4 +1071,91 @@ fn candidates_stating_a_need_are_listed_up_to_1024_then_walked() {
         over_cap >= 50,
         "1025 stated: walked, so the unstated are tried; tried {over_cap}"
     );
+}
+
+/// A table with a box, a lid on the box, and a cup beside the box.
+const LIDDED_BOX: &str = r#"{"name": "lidded box", "objects": [
+    {"id": "table"},
+    {"id": "box", "on": "table"},
+    {"id": "lid", "on": "box"},
+    {"id": "cup", "on": "table"}],
+    "touches": [["cup", "box"]]}"#;
+
+#[test]
+fn a_row_between_a_role_and_another_roles_support_is_tested() {
+    // `primary support(main) : T`: the primary must touch what the main stands on. Only a role
+    // and its own support touch by construction.
+    let o = ontology(vec![spec("lean").roles(&[HAND, MAIN, PRIMARY]).rows(&[
+        (r(HAND), r(MAIN), "N T N"),
+        (r(MAIN), sup(MAIN), "T T T"),
+        (r(PRIMARY), sup(MAIN), "T T T"),
+    ])]);
+    let s = scene(LIDDED_BOX);
+    let (kind, reason) = verdict_of(&o, &s, &Query::main("cup").with_primary("lid"), "lean");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert!(
+        reason.contains("`lid` (primary)") && reason.contains("`table`"),
+        "{reason}"
+    );
+    let (kind, reason) = verdict_of(&o, &s, &Query::main("cup").with_primary("box"), "lean");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+}
+
+#[test]
+fn a_role_that_is_not_moved_may_be_a_root_and_rest_on_the_world() {
+    // `primary support(primary) : T` holds by construction, for the table (on the world) too:
+    // setting something down on the table is not denied because the table stands on nothing.
+    let o = ontology(vec![spec("set down").roles(&[HAND, MAIN, PRIMARY]).rows(
+        &[
+            (r(HAND), r(MAIN), "N T N"),
+            (r(MAIN), sup(MAIN), "T T T"),
+            (r(PRIMARY), sup(PRIMARY), "T T T"),
+            (r(MAIN), r(PRIMARY), "N N T"),
+        ],
+    )]);
+    let s = scene(LIDDED_BOX);
+    let (kind, reason) = verdict_of(
+        &o,
+        &s,
+        &Query::main("lid").with_primary("table"),
+        "set down",
+    );
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+}
+
+#[test]
+fn a_row_starting_absent_makes_no_claim_on_the_first_keyframe() {
+    // Both roles are bound (other rows start present), but their own row starts with `A`: the
+    // precondition says nothing about whether they touch.
+    let o = ontology(vec![spec("appear").roles(&[HAND, MAIN, PRIMARY]).rows(&[
+        (r(HAND), r(MAIN), "N T N"),
+        (r(MAIN), sup(MAIN), "T T T"),
+        (r(PRIMARY), sup(PRIMARY), "T T T"),
+        (r(MAIN), r(PRIMARY), "A N T"),
+    ])]);
+    let s = scene(LIDDED_BOX);
+    for primary in ["box", "table"] {
+        let q = Query::main("cup").with_primary(primary);
+        let (kind, reason) = verdict_of(&o, &s, &q, "appear");
+        assert_eq!(kind, VerdictKind::Permitted, "{primary}: {reason}");
+    }
+}
+
+#[test]
+fn equality_lets_two_roles_share_an_object_whichever_way_it_is_written() {
+    // `secondary == primary`, the primary given: the secondary, bound later, may be it.
+    for (a, b) in [(PRIMARY, SECONDARY), (SECONDARY, PRIMARY)] {
+        let o = ontology(vec![
+            spec("put back")
+                .roles(&[HAND, MAIN, PRIMARY, SECONDARY])
+                .rows(&[
+                    (r(HAND), r(MAIN), "N T T N"),
+                    (r(MAIN), r(PRIMARY), "T N N T"),
+                ])
+                .require(Relation::Same, r(a), r(b), true),
+        ]);
+        let q = Query::main("cup").with_primary("box");
+        let (kind, reason) = verdict_of(&o, &example_scene("scene1"), &q, "put back");
+        assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    }
 }
