@@ -1159,3 +1159,20 @@ fn equality_lets_two_roles_share_an_object_whichever_way_it_is_written() {
         assert_eq!(kind, VerdictKind::Permitted, "{reason}");
     }
 }
+
+#[test]
+fn a_constraint_between_the_main_and_its_own_support_is_tested() {
+    // Both sides are the main's slot, bound at the first step: the test runs there.
+    let o = ontology(vec![spec("hover").roles(&[HAND, MAIN]).require(
+        Relation::Touching,
+        r(MAIN),
+        sup(MAIN),
+        false,
+    )]);
+    let (kind, reason) = verdict_of(&o, &scene(LIDDED_BOX), &Query::main("cup"), "hover");
+    assert_eq!(kind, VerdictKind::Denied, "{reason}");
+    assert!(
+        reason.contains("`cup`") && reason.contains("`table`"),
+        "{reason}"
+    );
+}

@@ -370,7 +370,8 @@ mod tests {
         assert_eq!(err.at.line(), Some(2));
         // Where serde stopped: line 2 column 30, the closing quote of the key.
         assert!(
-            err.one_line().starts_with("c.json:2:30: unknown field `expcet`"),
+            err.one_line()
+                .starts_with("c.json:2:30: unknown field `expcet`"),
             "{}",
             err.one_line()
         );
