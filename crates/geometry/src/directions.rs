@@ -88,7 +88,7 @@ fn unit(v: &Vector3<f64>) -> Option<Vector3<f64>> {
 }
 
 /// A fixed unit vector perpendicular to `a`.
-fn any_perpendicular(a: &Unit<Vector3<f64>>) -> Vector3<f64> {
+pub fn any_perpendicular(a: &Unit<Vector3<f64>>) -> Vector3<f64> {
     let helper = if a.x.abs() < 0.9 {
         Vector3::x()
     } else {

@@ -33,7 +33,7 @@ pub mod svg;
 pub mod synth;
 mod voxel;
 
-pub use directions::{Cones, fibonacci_lattice};
+pub use directions::{Cones, any_perpendicular, fibonacci_lattice};
 pub use error::GeometryError;
 pub use grid::PointGrid;
 /// The all-pairs histogram the exact one is tested and benchmarked against (feature `testkit`).

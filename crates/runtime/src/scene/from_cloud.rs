@@ -410,7 +410,7 @@ fn over_hull(
     up: &Vector3<f64>,
     tolerance: f64,
 ) -> bool {
-    let e1 = up.cross(&any_perpendicular(up)).normalize();
+    let e1 = secc_geometry::any_perpendicular(&nalgebra::Unit::new_normalize(*up));
     let e2 = up.cross(&e1);
     let flat = |p: &Point3<f64>| [p.coords.dot(&e1), p.coords.dot(&e2)];
     let c = flat(centre);
@@ -426,15 +426,6 @@ fn over_hull(
                     distance_to_segment_2d(c, hull[i], hull[(i + 1) % hull.len()]) <= tolerance
                 })
         }
-    }
-}
-
-/// A unit vector not parallel to `v` (a unit vector).
-fn any_perpendicular(v: &Vector3<f64>) -> Vector3<f64> {
-    if v.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
     }
 }
 
