@@ -341,9 +341,7 @@ impl BaseWindow {
         may_hold: impl Fn(usize) -> bool,
     ) -> Vec<(usize, Rest)> {
         let base_top = segment.height.0 + options.voxel;
-        // Per lower segment: base voxels resting on it, the sum of their mean rises, and the
-        // voxels (grid index, point) under the base.
-        let mut found: BTreeMap<usize, (usize, f64, Vec<(usize, Point3<f64>)>)> = BTreeMap::new();
+        let mut found: BTreeMap<usize, Under> = BTreeMap::new();
         let mut base = 0;
         let mut base_sum = Vector3::zeros();
         // What the voxels of the lower segments near one base voxel say: (lower, rise, voxel),
@@ -374,18 +372,21 @@ impl BaseWindow {
             seen.sort_by_key(|&(lower, ..)| lower);
             for group in seen.chunk_by(|a, b| a.0 == b.0) {
                 let entry = found.entry(group[0].0).or_default();
-                entry.0 += 1;
-                entry.1 += group.iter().map(|g| g.1).sum::<f64>() / group.len() as f64;
-                entry.2.extend(group.iter().map(|g| (g.2, g.3)));
+                entry.rests += 1;
+                entry.rise_sum += group.iter().map(|g| g.1).sum::<f64>() / group.len() as f64;
+                entry.voxels.extend(group.iter().map(|g| (g.2, g.3)));
             }
         }
         let centre = Point3::from(base_sum / base.max(1) as f64);
         found
             .into_iter()
-            .map(|(lower, (rests, rise_sum, mut under))| {
-                under.sort_unstable_by_key(|&(j, _)| j);
-                under.dedup_by_key(|&mut (j, _)| j);
-                let points: Vec<Point3<f64>> = under.into_iter().map(|(_, q)| q).collect();
+            .map(|(lower, mut under)| {
+                let Under {
+                    rests, rise_sum, ..
+                } = under;
+                under.voxels.sort_unstable_by_key(|&(j, _)| j);
+                under.voxels.dedup_by_key(|&mut (j, _)| j);
+                let points: Vec<Point3<f64>> = under.voxels.into_iter().map(|(_, q)| q).collect();
                 let rise = rise_sum / rests as f64;
                 let holds = rise < -self.level || over_hull(&centre, &points, up, self.centred);
                 (
@@ -402,6 +403,17 @@ impl BaseWindow {
     }
 }
 
+/// What one lower segment shows under an object's base, per [`BaseWindow::rests`].
+#[derive(Default)]
+struct Under {
+    /// Base voxels resting on it.
+    rests: usize,
+    /// The sum of their mean rises.
+    rise_sum: f64,
+    /// Its voxels under the base: (grid index, point), with repeats.
+    voxels: Vec<(usize, Point3<f64>)>,
+}
+
 /// Whether `centre` lies within `tolerance` of the convex hull of `points`, all projected along
 /// `up` (a unit vector) onto the plane through the origin perpendicular to it.
 fn over_hull(
@@ -415,18 +427,12 @@ fn over_hull(
     let flat = |p: &Point3<f64>| [p.coords.dot(&e1), p.coords.dot(&e2)];
     let c = flat(centre);
     let hull = convex_hull_2d(points.iter().map(flat).collect());
-    match hull.len() {
-        0 => false,
-        1 => distance_2d(c, hull[0]) <= tolerance,
-        _ => {
-            let inside = hull.len() > 2
-                && (0..hull.len()).all(|i| cross_2d(hull[i], hull[(i + 1) % hull.len()], c) >= 0.0);
-            inside
-                || (0..hull.len()).any(|i| {
-                    distance_to_segment_2d(c, hull[i], hull[(i + 1) % hull.len()]) <= tolerance
-                })
-        }
-    }
+    let n = hull.len();
+    let mut edges = (0..n).map(|i| (hull[i], hull[(i + 1) % n]));
+    // Inside a polygon (counter-clockwise: left of every edge), or near its boundary; a point
+    // or a segment has no inside.
+    let inside = n > 2 && edges.clone().all(|(a, b)| cross_2d(a, b, c) >= 0.0);
+    inside || edges.any(|(a, b)| distance_to_segment_2d(c, a, b) <= tolerance)
 }
 
 /// `(b - a) × (c - a)`: positive when `c` lies left of the line from `a` to `b`.
@@ -457,25 +463,27 @@ fn convex_hull_2d(mut points: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     if points.len() < 3 {
         return points;
     }
-    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(points.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let ordered: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(points.iter())
-        } else {
-            Box::new(points.iter().rev())
-        };
-        for &p in ordered {
-            while hull.len() >= start + 2
-                && cross_2d(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
+    // The lower chain left to right, then the upper right to left; each ends where the other
+    // starts, so the last point of each is dropped.
+    let mut hull = half_hull(points.iter());
+    hull.pop();
+    let mut upper = half_hull(points.iter().rev());
+    upper.pop();
+    hull.extend(upper);
     hull
+}
+
+/// One chain of the monotone chain: the points in order, keeping only left turns.
+fn half_hull<'p>(points: impl Iterator<Item = &'p [f64; 2]>) -> Vec<[f64; 2]> {
+    let mut chain: Vec<[f64; 2]> = Vec::new();
+    for &p in points {
+        while chain.len() >= 2 && cross_2d(chain[chain.len() - 2], chain[chain.len() - 1], p) <= 0.0
+        {
+            chain.pop();
+        }
+        chain.push(p);
+    }
+    chain
 }
 
 /// The downsampled segments, labels ascending; every named label must have points.
@@ -831,6 +839,8 @@ mod tests {
         let line = [Point3::new(-0.01, 0.0, 0.0), Point3::new(0.01, 0.0, 0.0)];
         assert!(over_hull(&at(0.0, 0.002), &line, &up, 0.0025));
         assert!(!over_hull(&at(0.0, 0.002), &line, &up, 0.0015));
+        // On the segment's line but past its end is outside it.
+        assert!(!over_hull(&at(0.02, 0.0), &line, &up, 0.005));
         assert!(!over_hull(&at(0.0, 0.0), &[], &up, 1.0));
     }
 
