@@ -1176,3 +1176,21 @@ fn a_constraint_between_the_main_and_its_own_support_is_tested() {
         "{reason}"
     );
 }
+
+#[test]
+fn a_row_on_a_roles_support_does_not_draw_the_role_from_what_it_touches() {
+    // `main support(primary) : T`: what the primary stands on touches the main, not the
+    // primary itself. The plate does not touch the cup, but its table does.
+    let o = ontology(vec![spec("beside").roles(&[HAND, MAIN, PRIMARY]).rows(&[
+        (r(HAND), r(MAIN), "N T N"),
+        (r(MAIN), sup(MAIN), "T T T"),
+        (r(MAIN), sup(PRIMARY), "T T T"),
+    ])]);
+    let s = scene(
+        r#"{"name": "plate", "objects": [{"id": "table"}, {"id": "cup", "on": "table"},
+            {"id": "plate", "on": "table"}]}"#,
+    );
+    let (kind, reason) = verdict_of(&o, &s, &Query::main("cup"), "beside");
+    assert_eq!(kind, VerdictKind::Permitted, "{reason}");
+    assert!(reason.contains("primary `plate`"), "{reason}");
+}

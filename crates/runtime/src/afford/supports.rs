@@ -147,7 +147,9 @@ mod tests {
                     "{s:?} under {o:?}"
                 );
             }
+            // The world is under nothing and has nothing under it.
             assert!(!forest.is_under(ObjectIndex::WORLD, o));
+            assert!(!forest.is_under(o, ObjectIndex::WORLD));
         }
     }
 }
