@@ -566,6 +566,10 @@ fn roles_joined_by_equality_may_share_an_object() {
         v.reason(),
         "put back: permitted with main `cup`, primary `box`, secondary `box`"
     );
+    // The bound roles in the action's role order (the hand is the robot's, never bound).
+    let bound: Vec<(secc::ontology::RoleId, &str)> =
+        v.binding().iter().map(|(r, o)| (r, scene1.id(o))).collect();
+    assert_eq!(bound, [(MAIN, "cup"), (PRIMARY, "box"), (SECONDARY, "box")]);
     // Without the `==`, distinct roles never share an object.
     let distinct = ontology(vec![
         spec("put elsewhere")
