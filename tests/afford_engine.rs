@@ -1198,3 +1198,34 @@ fn a_row_on_a_roles_support_does_not_draw_the_role_from_what_it_touches() {
     assert_eq!(kind, VerdictKind::Permitted, "{reason}");
     assert!(reason.contains("primary `plate`"), "{reason}");
 }
+
+#[test]
+fn compact_json_leaves_out_what_only_people_read() {
+    // A permitted verdict, compact: no name, no reason, no primitives; full: all three.
+    let ontology = secc::shipped().clone();
+    let scene1 = example_scene("scene1");
+    let push = ontology.action_named("push").expect("shipped").id;
+    let v = afford_one(&ontology, &scene1, &Query::main("cup"), push).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    let keys = |detail| {
+        let json = serde_json::to_value(secc::afford::VerdictJson(&v, detail)).expect("json");
+        let object = json.as_object().expect("an object").clone();
+        object.keys().cloned().collect::<Vec<_>>()
+    };
+    // (serde_json's map sorts its keys.)
+    assert_eq!(
+        keys(secc::afford::Detail::Compact),
+        ["action", "binding", "verdict"]
+    );
+    assert_eq!(
+        keys(secc::afford::Detail::Full),
+        [
+            "action",
+            "binding",
+            "name",
+            "primitives",
+            "reason",
+            "verdict"
+        ]
+    );
+}
