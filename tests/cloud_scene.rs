@@ -702,3 +702,15 @@ fn a_board_across_two_bricks_stands_on_one_of_them() {
     );
     assert_eq!(on(&r, "board").as_deref(), Some("left"), "{r:?}");
 }
+
+#[test]
+fn two_tiles_at_one_height_with_nothing_under_them_are_two_roots() {
+    // Their lowest voxels are at the same height: neither reaches lower, so neither holds the
+    // other (a support must reach strictly lower, or the two would rest on each other).
+    let tile = [0.015, 0.015, 0.00375];
+    let r = relations_of_blocks(
+        &[("a", tile, [0.0, 0.0, 0.1]), ("b", tile, [0.03, 0.0, 0.1])],
+        &[],
+    );
+    assert_eq!(r, [("a".to_string(), "b".to_string(), "touches")]);
+}

@@ -228,12 +228,7 @@ fn supports(
         all.extend_from_slice(&s.voxels);
         owner.resize(all.len(), i);
     }
-    let window = BaseWindow {
-        across: options.contact_distance,
-        below: options.support_drop,
-        level: options.voxel / 2.0,
-        centred: options.voxel,
-    };
+    let window = BaseWindow::of(options);
     // Cells as wide as the window: its box around a base voxel covers a few dozen of them.
     let grid = PointGrid::new(&all, options.contact_distance);
     // One grid query per base voxel finds every segment near it and how it lies there, so
@@ -313,6 +308,17 @@ struct BaseWindow {
 }
 
 impl BaseWindow {
+    /// The window the options give: `contact_distance` across, `support_drop` below, half a
+    /// voxel above; a base's centre may lie a voxel outside its support's hull.
+    fn of(options: &CloudOptions) -> BaseWindow {
+        BaseWindow {
+            across: options.contact_distance,
+            below: options.support_drop,
+            level: options.voxel / 2.0,
+            centred: options.voxel,
+        }
+    }
+
     /// The axis-aligned box around the window of base voxel `v`: a cylinder of radius `across`
     /// about `up` (a unit vector), from `below` under `v` to `level` over it.
     fn bounds(&self, v: &Point3<f64>, up: &Vector3<f64>) -> (Point3<f64>, Point3<f64>) {
@@ -728,8 +734,9 @@ fn closeness(segments: &[Segment], distance: f64) -> BTreeMap<(usize, usize), Cl
 
 #[cfg(test)]
 mod tests {
-    use super::{BaseWindow, Rest, convex_hull_2d, over_hull};
+    use super::{BaseWindow, CloudOptions, Rest, Segment, convex_hull_2d, over_hull};
     use nalgebra::{Point3, Vector3};
+    use secc_geometry::PointGrid;
     use secc_geometry::rng::SplitMix64;
 
     #[test]
@@ -761,6 +768,54 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// How a one-voxel object at the origin rests on one segment whose voxels are at
+    /// `(x, 0, rise)`, in the default options' window (7.5 mm voxels).
+    fn rest_on(voxels: &[(f64, f64)]) -> Option<Rest> {
+        let options = CloudOptions::default();
+        let upper = Segment {
+            label: 1,
+            voxels: vec![Point3::origin()],
+            height: (0.0, 0.0),
+        };
+        let mut all = upper.voxels.clone();
+        all.extend(voxels.iter().map(|&(x, rise)| Point3::new(x, 0.0, rise)));
+        let owner: Vec<usize> = (0..all.len()).map(|i| usize::from(i > 0)).collect();
+        let grid = PointGrid::new(&all, options.contact_distance);
+        let window = BaseWindow::of(&options);
+        let found = window.rests(0, &upper, &grid, &owner, &Vector3::z(), &options, |_| true);
+        found
+            .into_iter()
+            .find(|&(lower, _)| lower == 1)
+            .map(|(_, r)| r)
+    }
+
+    #[test]
+    fn a_base_voxel_rests_on_voxels_from_the_drop_below_to_half_a_voxel_above() {
+        let v = 0.0075;
+        // Beside the base voxel (1 cm across, inside the 15 mm window).
+        assert!(rest_on(&[(0.01, 0.4 * v)]).is_some());
+        assert!(
+            rest_on(&[(0.01, 0.6 * v)]).is_none(),
+            "over half a voxel above"
+        );
+        assert!(rest_on(&[(0.01, -0.039)]).is_some());
+        assert!(rest_on(&[(0.01, -0.041)]).is_none(), "past the 4 cm drop");
+        assert!(rest_on(&[(0.016, 0.0)]).is_none(), "past 15 mm across");
+        // Clearly lower (more than half a voxel under the base) holds from one side; at the
+        // base's level only under its centre (within a voxel of the hull).
+        let holds = |voxels: &[(f64, f64)]| rest_on(voxels).expect("rests").holds;
+        assert!(holds(&[(0.01, -0.6 * v)]));
+        assert!(!holds(&[(0.01, -0.4 * v)]));
+        assert!(holds(&[(0.007, -0.4 * v)]), "7 mm from the centre");
+        assert!(
+            holds(&[(0.01, -0.4 * v), (-0.01, -0.4 * v)]),
+            "on both sides"
+        );
+        // The mean rise is over the voxels under the base voxel.
+        let rise = rest_on(&[(0.01, -0.02), (0.0, 0.0)]).expect("rests").rise;
+        assert!((rise + 0.01).abs() < 1e-12, "{rise}");
     }
 
     fn rest(rests: usize, rise: f64) -> Rest {
