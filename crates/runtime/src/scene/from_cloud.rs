@@ -770,18 +770,21 @@ mod tests {
         }
     }
 
-    /// How a one-voxel object at the origin rests on one segment whose voxels are at
-    /// `(x, 0, rise)`, in the default options' window (7.5 mm voxels).
-    fn rest_on(voxels: &[(f64, f64)]) -> Option<Rest> {
+    /// How an object whose base voxels are `base` rests on one segment whose voxels are
+    /// `lower`, in the default options' window (7.5 mm voxels, up +z).
+    fn rest_of(base: &[[f64; 3]], lower: &[[f64; 3]]) -> Option<Rest> {
         let options = CloudOptions::default();
+        let point = |p: &[f64; 3]| Point3::new(p[0], p[1], p[2]);
         let upper = Segment {
             label: 1,
-            voxels: vec![Point3::origin()],
+            voxels: base.iter().map(point).collect(),
             height: (0.0, 0.0),
         };
         let mut all = upper.voxels.clone();
-        all.extend(voxels.iter().map(|&(x, rise)| Point3::new(x, 0.0, rise)));
-        let owner: Vec<usize> = (0..all.len()).map(|i| usize::from(i > 0)).collect();
+        all.extend(lower.iter().map(point));
+        let owner: Vec<usize> = (0..all.len())
+            .map(|i| usize::from(i >= base.len()))
+            .collect();
         let grid = PointGrid::new(&all, options.contact_distance);
         let window = BaseWindow::of(&options);
         let found = window.rests(0, &upper, &grid, &owner, &Vector3::z(), &options, |_| true);
@@ -789,6 +792,12 @@ mod tests {
             .into_iter()
             .find(|&(lower, _)| lower == 1)
             .map(|(_, r)| r)
+    }
+
+    /// [`rest_of`] for one base voxel at the origin and lower voxels at `(x, 0, rise)`.
+    fn rest_on(voxels: &[(f64, f64)]) -> Option<Rest> {
+        let lower: Vec<[f64; 3]> = voxels.iter().map(|&(x, rise)| [x, 0.0, rise]).collect();
+        rest_of(&[[0.0; 3]], &lower)
     }
 
     #[test]
@@ -803,6 +812,11 @@ mod tests {
         assert!(rest_on(&[(0.01, -0.039)]).is_some());
         assert!(rest_on(&[(0.01, -0.041)]).is_none(), "past the 4 cm drop");
         assert!(rest_on(&[(0.016, 0.0)]).is_none(), "past 15 mm across");
+        // Across is a radius: 11 mm along x and y is 15.6 mm away, though inside the box the
+        // grid is asked for.
+        let origin = [[0.0; 3]];
+        assert!(rest_of(&origin, &[[0.011, 0.011, 0.0]]).is_none());
+        assert!(rest_of(&origin, &[[0.01, 0.011, 0.0]]).is_some(), "14.9 mm");
         // Clearly lower (more than half a voxel under the base) holds from one side; at the
         // base's level only under its centre (within a voxel of the hull).
         let holds = |voxels: &[(f64, f64)]| rest_on(voxels).expect("rests").holds;
@@ -813,9 +827,28 @@ mod tests {
             holds(&[(0.01, -0.4 * v), (-0.01, -0.4 * v)]),
             "on both sides"
         );
+        // The centre is the mean of the base voxels, wherever they are.
+        let base = [[0.05, 0.02, 0.0], [0.062, 0.02, 0.0]];
+        let under = |x: f64| rest_of(&base, &[[x, 0.02, -0.4 * v]]).expect("rests").holds;
+        assert!(under(0.056), "under the centre");
+        assert!(!under(0.066), "1 cm off it");
         // The mean rise is over the voxels under the base voxel.
         let rise = rest_on(&[(0.01, -0.02), (0.0, 0.0)]).expect("rests").rise;
         assert!((rise + 0.01).abs() < 1e-12, "{rise}");
+        // What may not hold the object is not seen at all.
+        let options = CloudOptions::default();
+        let upper = Segment {
+            label: 1,
+            voxels: vec![Point3::origin()],
+            height: (0.0, 0.0),
+        };
+        let all = [Point3::origin(), Point3::new(0.01, 0.0, -0.01)];
+        let grid = PointGrid::new(&all, options.contact_distance);
+        let window = BaseWindow::of(&options);
+        let found = window.rests(0, &upper, &grid, &[0, 1], &Vector3::z(), &options, |_| {
+            false
+        });
+        assert!(found.is_empty());
     }
 
     fn rest(rests: usize, rise: f64) -> Rest {
