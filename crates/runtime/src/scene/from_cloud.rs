@@ -927,6 +927,10 @@ mod tests {
         let line = [Point3::new(-0.01, 0.0, 0.0), Point3::new(0.01, 0.0, 0.0)];
         assert!(over_hull(&at(0.0, 0.002), &line, &up, 0.0025));
         assert!(!over_hull(&at(0.0, 0.002), &line, &up, 0.0015));
+        // A slanted segment: the distance is to its line, 2.83 mm here, not to an end.
+        let slant = [Point3::new(-0.01, -0.01, 0.0), Point3::new(0.01, 0.01, 0.0)];
+        assert!(over_hull(&at(0.002, -0.002), &slant, &up, 0.003));
+        assert!(!over_hull(&at(0.002, -0.002), &slant, &up, 0.0028));
         // On the segment's line but past its end is outside it.
         assert!(!over_hull(&at(0.02, 0.0), &line, &up, 0.005));
         assert!(!over_hull(&at(0.0, 0.0), &[], &up, 1.0));
