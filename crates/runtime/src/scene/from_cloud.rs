@@ -951,5 +951,13 @@ mod tests {
             convex_hull_2d(points),
             vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
         );
+        // Three points are a hull too: counter-clockwise, and without a middle point.
+        let clockwise = vec![[0.0, 0.0], [0.5, 1.0], [1.0, 0.0]];
+        assert_eq!(
+            convex_hull_2d(clockwise),
+            vec![[0.0, 0.0], [1.0, 0.0], [0.5, 1.0]]
+        );
+        let collinear = vec![[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]];
+        assert_eq!(convex_hull_2d(collinear), vec![[0.0, 0.0], [1.0, 0.0]]);
     }
 }
