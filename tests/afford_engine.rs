@@ -1229,3 +1229,39 @@ fn compact_json_leaves_out_what_only_people_read() {
         ]
     );
 }
+
+#[test]
+fn a_steps_candidates_are_listed_once_and_that_work_is_pinned() {
+    // `r` must be single and hollow. The table (first near the main) fails layer 2: only
+    // single candidates can beat that, so they are listed once. `o2`, the first of them, is
+    // not stated hollow: a better best. From there the walk goes on through the listed
+    // candidates in order, o3 .. o9 cut short by the bound, to `o10`, the one stated hollow.
+    let o = ontology(vec![
+        spec("fill")
+            .roles(&[HAND, MAIN, PRIMARY])
+            .topology(r(PRIMARY), "S")
+            .need("hollow", r(PRIMARY)),
+    ]);
+    let mut objects = vec![
+        r#"{"id": "table"}"#.to_string(),
+        r#"{"id": "m", "on": "table"}"#.to_string(),
+        r#"{"id": "o1", "on": "table"}"#.to_string(),
+        r#"{"id": "o1b", "on": "table"}"#.to_string(),
+    ];
+    objects.extend((2..10).map(|i| format!(r#"{{"id": "o{i}", "on": "table"}}"#)));
+    objects.push(r#"{"id": "o10", "on": "table", "attributes": ["hollow"]}"#.to_string());
+    // A wall beside the table: the table is not single.
+    objects.push(r#"{"id": "wall"}"#.to_string());
+    let json = format!(
+        r#"{{"name": "fill", "objects": [{}], "touches": [["o1", "o1b"], ["table", "wall"]]}}"#,
+        objects.join(", ")
+    );
+    let s = scene(&json);
+    let v = afford_one(&o, &s, &Query::main("m"), ActionId(0)).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Permitted, "{}", v.reason());
+    assert!(v.reason().contains("primary `o10`"), "{}", v.reason());
+    // m, the table, o2, o3 .. o9 and o10. The work is pinned: listing again after `o2` would
+    // go straight to `o10` (4), and a change either way should be a decision, not a slip.
+    assert_eq!(v.bindings_tried(), 11);
+} {:?} {}", v2.bindings_tried(), v2.kind(), v2.reason());
+}
