@@ -1263,5 +1263,4 @@ fn a_steps_candidates_are_listed_once_and_that_work_is_pinned() {
     // m, the table, o2, o3 .. o9 and o10. The work is pinned: listing again after `o2` would
     // go straight to `o10` (4), and a change either way should be a decision, not a slip.
     assert_eq!(v.bindings_tried(), 11);
-} {:?} {}", v2.bindings_tried(), v2.kind(), v2.reason());
 }
