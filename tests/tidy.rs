@@ -165,8 +165,14 @@ fn library_code_never_prints_or_reads_the_terminal() {
         files.len()
     );
     for path in files {
+        // Tests may print: a crate's integration tests (its `tests/`) and its unit tests.
+        if path
+            .strip_prefix(&crates)
+            .is_ok_and(|p| p.iter().nth(1) == Some("tests".as_ref()))
+        {
+            continue;
+        }
         let text = std::fs::read_to_string(&path).unwrap_or_default();
-        // Unit tests may print.
         let code = text.split("#[cfg(test)]").next().unwrap_or_default();
         for (n, line) in code.lines().enumerate() {
             let line = line.split("//").next().unwrap_or("");

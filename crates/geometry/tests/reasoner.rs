@@ -2,9 +2,9 @@
 //! are known, plus the exactness, determinism and edge-case guarantees of the API.
 
 use nalgebra::{Point3, Rotation3, Vector3};
-use secc::geometry::svg::UpFrame;
-use secc::geometry::synth::{Sampling, Shape, sample};
-use secc::geometry::{
+use secc_geometry::svg::UpFrame;
+use secc_geometry::synth::{Sampling, Shape, sample};
+use secc_geometry::{
     NeighbourReasoning, ReasonerConfig, Reasoning, histogram, histogram_naive, kmeans, reason,
     render_svg, rng::SplitMix64, voxel_downsample,
 };
@@ -657,7 +657,7 @@ fn reasoning_about_each_object_is_reasoning_about_it_alone() {
     let mut objects: Vec<&[Point3<f64>]> = vec![a.as_slice()];
     objects.extend(walls.iter().map(|w| w.as_slice()));
     let config = ReasonerConfig::default();
-    let each = secc::geometry::reason_each(&objects, &config).expect("reasons");
+    let each = secc_geometry::reason_each(&objects, &config).expect("reasons");
     assert_eq!(each.len(), objects.len());
     for (m, got) in each.iter().enumerate() {
         let others: Vec<&[Point3<f64>]> = (0..objects.len())
