@@ -1264,3 +1264,62 @@ fn a_steps_candidates_are_listed_once_and_that_work_is_pinned() {
     // go straight to `o10` (4), and a change either way should be a decision, not a slip.
     assert_eq!(v.bindings_tried(), 11);
 }
+
+#[test]
+fn a_walk_narrows_its_candidates_at_most_four_times_and_that_work_is_pinned() {
+    // With `s` the secondary, the primary's candidates (what touches the table) fail one test
+    // later each: c1 touches the main, c2 the secondary, c3 shares the main's support, c4 the
+    // secondary's. Each is a new best, and none can narrow the walk (nothing has reached the
+    // topology rule). c5 reaches it and fails it (a tower, not single): a fifth new best, which
+    // the cap of four lets go, so the walk tries c6 .. c9 and `b` as well. Narrowing a fifth
+    // time would list the single candidates after c5 (none) and save those five bindings; the
+    // cap bounds how often a walk is listed again, and its work is pinned here.
+    let o = ontology(vec![
+        spec("lean")
+            .roles(&[HAND, MAIN, SECONDARY, PRIMARY])
+            .rows(&[
+                (r(HAND), r(MAIN), "N T N"),
+                (r(MAIN), sup(MAIN), "T T T"),
+                (r(MAIN), r(SECONDARY), "T T T"),
+                (r(PRIMARY), sup(MAIN), "T T T"),
+                (r(MAIN), r(PRIMARY), "N N N"),
+                (r(SECONDARY), r(PRIMARY), "N N N"),
+            ])
+            .require(Relation::Touching, r(SECONDARY), sup(MAIN), false)
+            .require(Relation::SameSupport, r(PRIMARY), r(MAIN), false)
+            .require(Relation::SameSupport, r(PRIMARY), r(SECONDARY), false)
+            .topology(r(PRIMARY), "S"),
+    ]);
+    // Objects in the order the walks meet them: `s` is the main's first neighbour, the table
+    // comes after the candidates, `b` (under `s`) last.
+    let mut objects = vec![
+        r#"{"id": "shelf"}"#.to_string(),
+        r#"{"id": "s", "on": "b"}"#.to_string(),
+        r#"{"id": "m", "on": "table"}"#.to_string(),
+        r#"{"id": "c1", "on": "table"}"#.to_string(),
+        r#"{"id": "c2", "on": "table"}"#.to_string(),
+        r#"{"id": "c3", "on": "table"}"#.to_string(),
+        r#"{"id": "c4", "on": "b"}"#.to_string(),
+    ];
+    objects.extend((5..10).map(|i| format!(r#"{{"id": "c{i}", "on": "shelf"}}"#)));
+    objects.push(r#"{"id": "table"}"#.to_string());
+    objects.push(r#"{"id": "b", "on": "table"}"#.to_string());
+    let mut touches = vec![
+        r#"["s", "m"]"#.to_string(),
+        r#"["c1", "m"]"#.to_string(),
+        r#"["c2", "s"]"#.to_string(),
+        r#"["c4", "table"]"#.to_string(),
+    ];
+    touches.extend((5..10).map(|i| format!(r#"["c{i}", "table"]"#)));
+    let json = format!(
+        r#"{{"name": "lean", "objects": [{}], "touches": [{}]}}"#,
+        objects.join(", "),
+        touches.join(", ")
+    );
+    let s = scene(&json);
+    let v = afford_one(&o, &s, &Query::main("m"), ActionId(0)).expect("valid");
+    assert_eq!(v.kind(), VerdictKind::Denied, "{}", v.reason());
+    assert!(v.reason().contains("`c5`"), "{}", v.reason());
+    // A fifth narrowing (or no cap at all) tries 10.
+    assert_eq!(v.bindings_tried(), 15, "{}", v.reason());
+}
