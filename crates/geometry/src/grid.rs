@@ -259,6 +259,66 @@ mod tests {
         assert!(grid.nearest(&far, f64::INFINITY).is_some());
     }
 
+    /// The brute-force nearest: smallest distance, ties to the smaller index.
+    fn brute_nearest(pts: &[Point3<f64>], q: &Point3<f64>) -> Option<(usize, f64)> {
+        (0..pts.len())
+            .map(|i| (i, (pts[i] - q).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+    }
+
+    #[test]
+    fn nearest_matches_brute_force_far_from_a_sparse_cloud() {
+        // Small cells over a wide region: many occupied cells, so the shell walk (not the full
+        // scan it falls back to) answers queries several cells away, in every direction.
+        let mut r = SplitMix64::new(5);
+        let mut pts: Vec<Point3<f64>> = (0..3000)
+            .map(|_| Point3::new(r.next_f64(), r.next_f64(), r.next_f64()))
+            .collect();
+        // Exact duplicates after their originals: equally near, so the smaller index wins.
+        let dups: Vec<Point3<f64>> = pts[..200].to_vec();
+        pts.extend(dups);
+        let grid = PointGrid::new(&pts, 0.004);
+        assert_eq!(grid.len(), pts.len());
+        assert!(!grid.is_empty());
+        for i in 0..300 {
+            // Queries inside and outside the cloud, some a few cells off every face.
+            let q = Point3::new(
+                r.next_f64() * 1.2 - 0.1,
+                r.next_f64() * 1.2 - 0.1,
+                r.next_f64() * 1.2 - 0.1,
+            );
+            let want = brute_nearest(&pts, &q);
+            assert_eq!(grid.nearest(&q, f64::INFINITY), want, "query {i} at {q}");
+            let (_, d) = want.unwrap();
+            // A limit just above, and just below, the distance of the nearest point.
+            assert_eq!(grid.nearest(&q, d * 1.0001), want, "query {i}");
+            assert_eq!(grid.nearest(&q, d * 0.9999), None, "query {i}");
+        }
+        // On a point that has a duplicate: distance 0, the original's index.
+        assert_eq!(grid.nearest(&pts[3], 0.0), Some((3, 0.0)));
+    }
+
+    #[test]
+    fn radius_queries_include_the_radius_and_reject_bad_ones() {
+        let pts = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(0.5, 0.0, 0.0),
+            Point3::new(0.5, 0.0, 0.0),
+        ];
+        let grid = PointGrid::new(&pts, 0.1);
+        // Zero radius: the coincident points, both of them.
+        assert_eq!(grid.within(&pts[1], 0.0), vec![1, 2]);
+        // The radius is inclusive: exactly 0.5 away counts.
+        assert_eq!(grid.within(&pts[0], 0.5), vec![0, 1, 2]);
+        assert_eq!(grid.within(&pts[0], 0.49), vec![0]);
+        assert!(grid.within(&pts[0], -0.1).is_empty());
+        assert!(grid.within(&pts[0], f64::NAN).is_empty());
+        let empty = PointGrid::new(&[], 0.1);
+        assert!(empty.is_empty());
+        assert_eq!(empty.len(), 0);
+        assert_eq!(empty.nearest(&pts[0], f64::INFINITY), None);
+    }
+
     #[test]
     fn box_queries_match_brute_force() {
         let pts = cloud(500, 3);
