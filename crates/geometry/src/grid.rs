@@ -299,6 +299,31 @@ mod tests {
     }
 
     #[test]
+    fn nearest_walks_every_cell_of_a_shell() {
+        // Unit cells, the query at the centre of cell (0, 0, 0). Far filler makes the shell
+        // walk cheaper than a full scan.
+        let mut pts: Vec<Point3<f64>> = (0..100)
+            .map(|i| Point3::new(50.0 + i as f64, 50.0, 50.0))
+            .collect();
+        let q = Point3::new(0.5, 0.5, 0.5);
+        // Shell 1: the nearest in the edge column (1, 1, 0), a farther one in the face cell
+        // (1, 0, 0) that would end the walk if the column were skipped.
+        pts.push(Point3::new(1.05, 1.05, 0.5));
+        pts.push(Point3::new(1.4, 0.5, 0.5));
+        let grid = PointGrid::new(&pts, 1.0);
+        assert_eq!(grid.nearest(&q, f64::INFINITY).map(|(i, _)| i), Some(100));
+        // Equally near, in cells (0, 0, 1) and (0, 0, -1): the smaller index wins, though its
+        // cell is walked second.
+        let mut pts: Vec<Point3<f64>> = (0..100)
+            .map(|i| Point3::new(50.0 + i as f64, 50.0, 50.0))
+            .collect();
+        pts.insert(0, Point3::new(0.5, 0.5, 1.75));
+        pts.insert(1, Point3::new(0.5, 0.5, -0.75));
+        let grid = PointGrid::new(&pts, 1.0);
+        assert_eq!(grid.nearest(&q, f64::INFINITY), Some((0, 1.25)));
+    }
+
+    #[test]
     fn radius_queries_include_the_radius_and_reject_bad_ones() {
         let pts = vec![
             Point3::new(0.0, 0.0, 0.0),

@@ -49,9 +49,8 @@ impl Histogram {
         if c.iter().all(|&n| n == 0) {
             return None;
         }
-        let mut top = (0..c.len())
-            .find(|&i| i + 1 == c.len() || c[i + 1] < c[i])
-            .unwrap_or(c.len() - 1);
+        // Always found: the last bin qualifies.
+        let mut top = (0..c.len()).find(|&i| i + 1 == c.len() || c[i + 1] < c[i])?;
         // A plateau counts as one maximum; its first bin is where it starts.
         while top > 0 && c[top - 1] == c[top] {
             top -= 1;
@@ -415,6 +414,29 @@ mod tests {
         assert_eq!(h(&[0, 0]).first_maximum(), None);
         assert_eq!(h(&[1, 3, 5, 4, 9]).close_threshold(), Some(2.0));
         assert_eq!(h(&[7, 3, 1]).close_threshold(), Some(1.0));
+    }
+
+    #[test]
+    fn edges_and_threshold_in_metres() {
+        // Distances from 1 m to 3 m in 5 bins of 0.4 m; the first maximum is the plateau at
+        // bins 1-2, so the close pairs are those below bin 1's lower edge.
+        let hist = Histogram {
+            min: 1.0,
+            max: 3.0,
+            counts: vec![2, 5, 5, 3, 7],
+            counted_bins: 5,
+        };
+        assert!((hist.bin_width() - 0.4).abs() < 1e-12);
+        assert!((hist.lower_edge(3) - 2.2).abs() < 1e-12);
+        assert_eq!(hist.first_maximum(), Some(1));
+        assert!((hist.close_threshold().unwrap() - 1.4).abs() < 1e-12);
+        let empty = Histogram {
+            counts: Vec::new(),
+            counted_bins: 0,
+            ..hist
+        };
+        assert_eq!(empty.bin_width(), 0.0);
+        assert_eq!(empty.close_threshold(), None);
     }
 
     #[test]
