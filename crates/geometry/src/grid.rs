@@ -200,9 +200,10 @@ impl PointGrid {
             }
             for x in -k..=k {
                 for y in -k..=k {
-                    // Inside the shell's x–y square only the z = ±k caps belong to the shell.
+                    // Inside the shell's x–y square only the z = ±k caps belong to the shell
+                    // (at k = 0 the one cell is on the face).
                     let on_face = x.abs() == k || y.abs() == k;
-                    let step = if on_face || k == 0 { 1 } else { 2 * k as usize };
+                    let step = if on_face { 1 } else { 2 * k as usize };
                     for z in (-k..=k).step_by(step) {
                         let key = [c[0] + x, c[1] + y, c[2] + z];
                         if let Some(&(s, e)) = self.cells.get(&key) {
