@@ -439,6 +439,46 @@ mod tests {
         assert_eq!(empty.close_threshold(), None);
     }
 
+    /// `n` points in a box of edge `size` at `offset` along x.
+    fn cloud(n: usize, seed: u64, size: f64, offset: f64) -> Vec<Point3<f64>> {
+        let mut r = crate::rng::SplitMix64::new(seed);
+        (0..n)
+            .map(|_| {
+                let p = Point3::new(r.next_f64(), r.next_f64(), r.next_f64() * 0.5);
+                Point3::new(p.x * size + offset, p.y * size, p.z * size)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn pruned_histograms_equal_the_naive_one_apart_and_at_any_scale() {
+        // B in many groups of GROUP points, A beside it or far from it, in centimetres and in
+        // metres (where a squared distance exceeds the distance): the group bounds decide what
+        // is skipped and what is counted at once, so they must bound every distance.
+        for (na, nb, size, offset, bins, band, seed) in [
+            (200, 700, 0.1, 0.12, 20, 0.01, 1),
+            (300, 900, 3.0, 5.0, 16, 0.4, 2),
+            (150, 640, 2.0, 0.5, 9, 0.7, 3),
+            (90, 500, 0.05, 0.0, 12, 0.003, 4),
+        ] {
+            let a = cloud(na, seed, size, 0.0);
+            let b = cloud(nb, seed + 10, size, offset);
+            let naive = histogram_naive(&a, &b, bins).unwrap();
+            assert_eq!(histogram(&a, &b, bins).unwrap(), naive, "case {seed}");
+            let part = histogram_below(&a, &b, bins, band).unwrap();
+            assert_eq!((part.min, part.max), (naive.min, naive.max), "case {seed}");
+            // Counted: up to the first bin whose lower edge reaches min + band, included.
+            let width = (naive.max - naive.min) / bins as f64;
+            let counted = (0..bins)
+                .find(|&i| naive.min + i as f64 * width >= naive.min + band)
+                .map_or(bins, |i| i + 1);
+            assert!(counted < bins, "case {seed}: the band should cut");
+            assert_eq!(part.counted_bins, counted, "case {seed}");
+            assert_eq!(part.counts[..counted], naive.counts[..counted], "case {seed}");
+            assert!(part.counts[counted..].iter().all(|&n| n == 0), "case {seed}");
+        }
+    }
+
     #[test]
     fn bins_cover_the_range() {
         let b = Binner::new(0.0, 1.0, 4);
