@@ -439,13 +439,13 @@ mod tests {
         assert_eq!(empty.close_threshold(), None);
     }
 
-    /// `n` points in a box of edge `size` at `offset` along x.
-    fn cloud(n: usize, seed: u64, size: f64, offset: f64) -> Vec<Point3<f64>> {
+    /// `n` points in a box of `size` x `size` x `size / 2` with its corner at `offset`.
+    fn cloud(n: usize, seed: u64, size: f64, offset: [f64; 3]) -> Vec<Point3<f64>> {
         let mut r = crate::rng::SplitMix64::new(seed);
         (0..n)
             .map(|_| {
                 let p = Point3::new(r.next_f64(), r.next_f64(), r.next_f64() * 0.5);
-                Point3::new(p.x * size + offset, p.y * size, p.z * size)
+                Point3::from(p.coords * size + nalgebra::Vector3::from(offset))
             })
             .collect()
     }
@@ -456,12 +456,16 @@ mod tests {
         // metres (where a squared distance exceeds the distance): the group bounds decide what
         // is skipped and what is counted at once, so they must bound every distance.
         for (na, nb, size, offset, bins, band, seed) in [
-            (200, 700, 0.1, 0.12, 20, 0.01, 1),
-            (300, 900, 3.0, 5.0, 16, 0.4, 2),
-            (150, 640, 2.0, 0.5, 9, 0.7, 3),
-            (90, 500, 0.05, 0.0, 12, 0.003, 4),
+            (200, 700, 0.1, [0.12, 0.0, 0.0], 20, 0.01, 1),
+            (300, 900, 3.0, [5.0, 0.0, 0.0], 16, 0.4, 2),
+            (150, 640, 2.0, [0.5, 0.0, 0.0], 9, 0.7, 3),
+            (90, 500, 0.05, [0.0, 0.0, 0.0], 12, 0.003, 4),
+            // Apart along each axis, and across two, by many metres.
+            (200, 800, 10.0, [0.0, 20.0, 0.0], 16, 2.0, 5),
+            (200, 800, 10.0, [0.0, 0.0, 20.0], 16, 2.0, 6),
+            (200, 800, 4.0, [6.0, 0.0, 6.0], 16, 1.0, 7),
         ] {
-            let a = cloud(na, seed, size, 0.0);
+            let a = cloud(na, seed, size, [0.0; 3]);
             let b = cloud(nb, seed + 10, size, offset);
             let naive = histogram_naive(&a, &b, bins).unwrap();
             assert_eq!(histogram(&a, &b, bins).unwrap(), naive, "case {seed}");

@@ -136,6 +136,49 @@ mod tests {
     }
 
     #[test]
+    fn a_tie_goes_to_the_lower_centroid() {
+        let (x, y) = (u(1.0, 0.0, 0.0), u(0.0, 1.0, 0.0));
+        let between = Vector3::new(1.0, 1.0, 0.0);
+        assert_eq!(nearest(&between, &[x, y]), 0);
+        assert_eq!(nearest(&between, &[y, x]), 0);
+        assert_eq!(nearest(&Vector3::new(0.0, 1.0, 0.1), &[x, y]), 1);
+    }
+
+    #[test]
+    fn each_seed_is_drawn_in_proportion_to_its_squared_distance() {
+        // The k-means++ rule, written out: the second centre is the first point whose running
+        // sum of squared distances (to the first centre) exceeds a uniform draw below their
+        // total, never a point on the first centre.
+        let pts = vec![
+            u(1.0, 0.0, 0.0),
+            u(1.0, 0.0, 0.0),
+            u(1.0, 0.2, 0.0),
+            u(0.0, 1.0, 0.0),
+            u(0.0, 0.0, 1.0),
+            u(-1.0, 0.1, 0.0),
+            u(0.3, 0.3, 1.0),
+        ];
+        let mut seen = vec![0; pts.len()];
+        for seed in 0..400 {
+            let mut rng = SplitMix64::new(seed);
+            let first = (rng.next_u64() % pts.len() as u64) as usize;
+            let d2: Vec<f64> = pts
+                .iter()
+                .map(|p| (p.into_inner() - pts[first].into_inner()).norm_squared())
+                .collect();
+            let target = rng.next_f64() * d2.iter().sum::<f64>();
+            let second = (0..pts.len())
+                .find(|&i| d2[i] > 0.0 && d2[..=i].iter().sum::<f64>() > target)
+                .expect("a point off the first centre");
+            let seeded = seed_centroids(&pts, 2, &mut SplitMix64::new(seed));
+            assert_eq!(seeded, vec![pts[first], pts[second]], "seed {seed}");
+            seen[second] += 1;
+        }
+        // Every point off some first centre is drawn at some seed.
+        assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
+    }
+
+    #[test]
     fn k_larger_than_points_and_duplicates() {
         let pts = vec![u(0.0, 0.0, 1.0), u(0.0, 0.0, 1.0)];
         let c = spherical_kmeans(&pts, 8, 1);
