@@ -216,10 +216,12 @@ fn box_bounds2(a: &Point3<f64>, lo: &Point3<f64>, hi: &Point3<f64>) -> (f64, f64
         };
         far[k] = to_lo.max(to_hi);
     }
-    (
-        near[0] * near[0] + near[1] * near[1] + near[2] * near[2],
-        far[0] * far[0] + far[1] * far[1] + far[2] * far[2],
-    )
+    (squared_norm(near), squared_norm(far))
+}
+
+/// `x² + y² + z²`, summed in [`dist2`]'s order.
+fn squared_norm(v: [f64; 3]) -> f64 {
+    v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
 }
 
 /// Whether there is at least one distance and one bin.
@@ -478,8 +480,15 @@ mod tests {
                 .map_or(bins, |i| i + 1);
             assert!(counted < bins, "case {seed}: the band should cut");
             assert_eq!(part.counted_bins, counted, "case {seed}");
-            assert_eq!(part.counts[..counted], naive.counts[..counted], "case {seed}");
-            assert!(part.counts[counted..].iter().all(|&n| n == 0), "case {seed}");
+            assert_eq!(
+                part.counts[..counted],
+                naive.counts[..counted],
+                "case {seed}"
+            );
+            assert!(
+                part.counts[counted..].iter().all(|&n| n == 0),
+                "case {seed}"
+            );
         }
     }
 

@@ -48,15 +48,17 @@ fn seed_centroids(
             break;
         }
         let target = rng.next_f64() * total;
+        // The first point whose running sum exceeds the draw (it has d > 0: the sum just grew
+        // past `target >= 0`); the last with d > 0 if rounding put the draw at the total.
         let mut acc = 0.0;
-        let mut pick = d2.iter().rposition(|&d| d > 0.0).unwrap_or(0);
-        for (i, &d) in d2.iter().enumerate() {
-            acc += d;
-            if acc > target && d > 0.0 {
-                pick = i;
-                break;
-            }
-        }
+        let pick = d2
+            .iter()
+            .position(|&d| {
+                acc += d;
+                acc > target
+            })
+            .or_else(|| d2.iter().rposition(|&d| d > 0.0))
+            .unwrap_or(0);
         let c = points[pick];
         centroids.push(c);
         for (p, d) in points.iter().zip(d2.iter_mut()) {
@@ -170,12 +172,51 @@ mod tests {
             let second = (0..pts.len())
                 .find(|&i| d2[i] > 0.0 && d2[..=i].iter().sum::<f64>() > target)
                 .expect("a point off the first centre");
-            let seeded = seed_centroids(&pts, 2, &mut SplitMix64::new(seed));
-            assert_eq!(seeded, vec![pts[first], pts[second]], "seed {seed}");
+            // The third: in proportion to the squared distance to the nearer of the two.
+            let d2: Vec<f64> = pts
+                .iter()
+                .zip(&d2)
+                .map(|(p, &d)| d.min((p.into_inner() - pts[second].into_inner()).norm_squared()))
+                .collect();
+            let target = rng.next_f64() * d2.iter().sum::<f64>();
+            let third = (0..pts.len())
+                .find(|&i| d2[i] > 0.0 && d2[..=i].iter().sum::<f64>() > target)
+                .expect("a point off both centres");
+            let seeded = seed_centroids(&pts, 3, &mut SplitMix64::new(seed));
+            assert_eq!(
+                seeded,
+                vec![pts[first], pts[second], pts[third]],
+                "seed {seed}"
+            );
             seen[second] += 1;
         }
         // Every point off some first centre is drawn at some seed.
         assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
+    }
+
+    #[test]
+    fn the_clusters_are_a_fixed_point_of_the_iteration() {
+        // What k-means converges to: each direction is the unit mean of its members, and each
+        // point is a member of the cluster whose direction is nearest (ties to the lower).
+        let mut r = SplitMix64::new(9);
+        let pts: Vec<Unit<Vector3<f64>>> = (0..150)
+            .map(|_| u(r.next_gaussian(), r.next_gaussian(), r.next_gaussian()))
+            .collect();
+        for seed in 0..20 {
+            let clusters = spherical_kmeans(&pts, 5, seed);
+            let directions: Vec<_> = clusters.iter().map(|c| c.direction).collect();
+            let mut all: Vec<usize> = Vec::new();
+            for (j, c) in clusters.iter().enumerate() {
+                let sum: Vector3<f64> = c.members.iter().map(|&i| pts[i].into_inner()).sum();
+                assert!((sum.normalize() - c.direction.into_inner()).norm() < 1e-9);
+                for &i in &c.members {
+                    assert_eq!(nearest(&pts[i], &directions), j, "seed {seed}, point {i}");
+                }
+                all.extend(&c.members);
+            }
+            all.sort_unstable();
+            assert_eq!(all, (0..pts.len()).collect::<Vec<_>>());
+        }
     }
 
     #[test]
