@@ -88,7 +88,8 @@ fn fit_plane(
         let d = *q - mean;
         cov += d * d.transpose();
     }
-    cov /= chosen.len() as f64;
+    // The scatter matrix: the covariance times the count, which changes no eigenvector and
+    // no ratio of eigenvalues below.
     let eig = SymmetricEigen::new(cov);
     let mut order = [0usize, 1, 2];
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
@@ -139,6 +140,91 @@ mod tests {
         let n = pca_normal(&g, &Point3::origin(), &FIT).unwrap();
         let want = Vector3::new(-1.0, 0.0, 1.0).normalize();
         assert!(n.dot(&want).abs() > 0.999, "{n:?}");
+    }
+
+    #[test]
+    fn the_normal_points_along_its_largest_component() {
+        // Planes through the origin facing many ways, each way and its opposite: the normal
+        // is the same line both times, signed so that its largest component is positive.
+        let mut r = crate::rng::SplitMix64::new(3);
+        for case in 0..40 {
+            let n =
+                Vector3::new(r.next_gaussian(), r.next_gaussian(), r.next_gaussian()).normalize();
+            let n = if case % 2 == 0 { n } else { -n };
+            let e1 = n.cross(&Vector3::new(0.3, -0.5, 0.8)).normalize();
+            let e2 = n.cross(&e1);
+            let pts: Vec<Point3<f64>> = (-4..=4)
+                .flat_map(|i| (-4..=4).map(move |j| (i, j)))
+                .map(|(i, j)| Point3::from((e1 * i as f64 + e2 * j as f64) * 0.004))
+                .collect();
+            let g = PointGrid::new(&pts, 0.015);
+            let got = pca_normal(&g, &Point3::origin(), &FIT).unwrap();
+            let (imax, _) = n.iamax_full();
+            let want = if n[imax] < 0.0 { -n } else { n };
+            assert!(
+                got.dot(&want) > 1.0 - 1e-9,
+                "case {case}: {got:?} for {want:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn three_points_make_a_plane_and_a_blob_makes_none() {
+        let three = [
+            Point3::origin(),
+            Point3::new(0.005, 0.0, 0.0),
+            Point3::new(0.0, 0.005, 0.0),
+        ];
+        let g = PointGrid::new(&three, 0.015);
+        let n = pca_normal(&g, &Point3::origin(), &FIT).unwrap();
+        assert!((n.z - 1.0).abs() < 1e-9, "{n:?}");
+        // A solid block of voxels: every direction alike, no normal.
+        let blob: Vec<Point3<f64>> = (-2..=2)
+            .flat_map(|i| (-2..=2).flat_map(move |j| (-2..=2).map(move |k| (i, j, k))))
+            .map(|(i, j, k)| Point3::new(i as f64, j as f64, k as f64) * 0.004)
+            .collect();
+        let g = PointGrid::new(&blob, 0.015);
+        assert_eq!(
+            pca_normal(&g, &Point3::origin(), &FIT),
+            Err(NormalRejection::Ambiguous)
+        );
+    }
+
+    #[test]
+    fn exactly_the_required_share_on_the_plane_is_enough() {
+        // 7 of 10 voxels on z = 0, 3 of them 12 mm above: a share of exactly 0.7.
+        let mut pts: Vec<Point3<f64>> = [
+            (0.0, 0.0),
+            (0.02, 0.0),
+            (-0.02, 0.0),
+            (0.0, 0.02),
+            (0.0, -0.02),
+            (0.02, 0.02),
+            (-0.02, -0.02),
+        ]
+        .iter()
+        .map(|&(x, y)| Point3::new(x, y, 0.0))
+        .collect();
+        pts.extend([
+            Point3::new(0.01, -0.01, 0.012),
+            Point3::new(-0.01, 0.01, 0.012),
+            Point3::new(0.0, 0.0, 0.012),
+        ]);
+        let fit = PlaneFit {
+            radius: 0.05,
+            ..FIT
+        };
+        let g = PointGrid::new(&pts, 0.05);
+        let n = pca_normal(&g, &Point3::origin(), &fit).unwrap();
+        assert!((n.z - 1.0).abs() < 1e-9, "{n:?}");
+        let stricter = PlaneFit {
+            min_inlier_share: 0.71,
+            ..fit
+        };
+        assert_eq!(
+            pca_normal(&g, &Point3::origin(), &stricter),
+            Err(NormalRejection::NotFlat)
+        );
     }
 
     #[test]
