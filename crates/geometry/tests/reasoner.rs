@@ -535,6 +535,63 @@ fn far_objects_are_not_neighbours() {
 }
 
 #[test]
+fn each_config_field_is_checked_against_its_range() {
+    type Set = fn(&mut ReasonerConfig, f64);
+    let lengths: [(&str, Set); 6] = [
+        ("voxel", |c, v| c.voxel = v),
+        ("normal_radius", |c, v| c.normal_radius = v),
+        ("contact_band", |c, v| c.contact_band = v),
+        ("reference_radius", |c, v| c.reference_radius = v),
+        ("plane_tolerance", |c, v| c.plane_tolerance = v),
+        ("min_plane_share", |c, v| c.min_plane_share = v),
+    ];
+    let angles: [(&str, Set); 3] = [
+        ("blocked_half_angle_deg", |c, v| {
+            c.blocked_half_angle_deg = v
+        }),
+        ("facing_angle_deg", |c, v| c.facing_angle_deg = v),
+        ("merge_angle_deg", |c, v| c.merge_angle_deg = v),
+    ];
+    let radius: [(&str, Set); 1] = [("radius", |c, v| c.radius = v)];
+    let share: [(&str, Set); 1] = [("min_cluster_share", |c, v| c.min_cluster_share = v)];
+    let inf = f64::INFINITY;
+    let nan = f64::NAN;
+    let cases: [(&[(&str, Set)], &[f64], &[f64]); 4] = [
+        (&lengths, &[0.0, -0.01, inf, -inf, nan], &[1e-9, 0.5]),
+        (&angles, &[0.0, -10.0, 180.5, inf, nan], &[0.1, 180.0]),
+        (&radius, &[-0.01, inf, nan], &[0.0, 2.0]),
+        (&share, &[-0.1, 1.0, nan], &[0.0, 0.99]),
+    ];
+    for (fields, bad, good) in cases {
+        for (name, set) in fields {
+            for &value in bad {
+                let mut config = ReasonerConfig::default();
+                set(&mut config, value);
+                match config.validate() {
+                    Err(secc_geometry::GeometryError::BadConfig { field, .. }) => {
+                        assert_eq!(field, *name, "{name} = {value}")
+                    }
+                    other => panic!("{name} = {value}: {other:?}"),
+                }
+            }
+            for &value in good {
+                let mut config = ReasonerConfig::default();
+                set(&mut config, value);
+                assert_eq!(config.validate(), Ok(()), "{name} = {value}");
+            }
+        }
+    }
+    for (bins, k) in [(0, 8), (20, 0)] {
+        let config = ReasonerConfig {
+            bins,
+            k,
+            ..ReasonerConfig::default()
+        };
+        assert!(config.validate().is_err(), "bins {bins}, k {k}");
+    }
+}
+
+#[test]
 fn bad_input_is_an_error_not_a_panic() {
     let (a, b, _) = fig6_scene();
     for config in [
