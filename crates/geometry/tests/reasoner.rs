@@ -537,6 +537,8 @@ fn far_objects_are_not_neighbours() {
 #[test]
 fn each_config_field_is_checked_against_its_range() {
     type Set = fn(&mut ReasonerConfig, f64);
+    /// Fields that share a range, values out of it, values in it.
+    type Case<'a> = (&'a [(&'a str, Set)], &'a [f64], &'a [f64]);
     let lengths: [(&str, Set); 6] = [
         ("voxel", |c, v| c.voxel = v),
         ("normal_radius", |c, v| c.normal_radius = v),
@@ -556,7 +558,7 @@ fn each_config_field_is_checked_against_its_range() {
     let share: [(&str, Set); 1] = [("min_cluster_share", |c, v| c.min_cluster_share = v)];
     let inf = f64::INFINITY;
     let nan = f64::NAN;
-    let cases: [(&[(&str, Set)], &[f64], &[f64]); 4] = [
+    let cases: [Case; 4] = [
         (&lengths, &[0.0, -0.01, inf, -inf, nan], &[1e-9, 0.5]),
         (&angles, &[0.0, -10.0, 180.5, inf, nan], &[0.1, 180.0]),
         (&radius, &[-0.01, inf, nan], &[0.0, 2.0]),
