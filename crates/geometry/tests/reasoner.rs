@@ -5,8 +5,8 @@ use nalgebra::{Point3, Rotation3, Vector3};
 use secc_geometry::svg::UpFrame;
 use secc_geometry::synth::{Sampling, Shape, sample};
 use secc_geometry::{
-    NeighbourReasoning, ReasonerConfig, Reasoning, histogram, histogram_naive, kmeans, reason,
-    render_svg, rng::SplitMix64, voxel_downsample,
+    NeighbourReasoning, NormalStats, ReasonerConfig, Reasoning, histogram, histogram_naive, kmeans,
+    reason, render_svg, rng::SplitMix64, voxel_downsample,
 };
 
 /// Surface points per object: about 3 per voxel on a 6 cm cube, like a Kinect at ~1 m.
@@ -730,4 +730,149 @@ fn reasoning_about_each_object_is_reasoning_about_it_alone() {
         }
         assert_eq!(got, &alone, "main {m}");
     }
+}
+
+/// Distance from `p` to the axis-aligned box of `points` (0 inside).
+fn distance_to_box(p: &Point3<f64>, points: &[Point3<f64>]) -> f64 {
+    let lo = points
+        .iter()
+        .fold(Vector3::repeat(f64::INFINITY), |m, q| m.inf(&q.coords));
+    let hi = points
+        .iter()
+        .fold(Vector3::repeat(-f64::INFINITY), |m, q| m.sup(&q.coords));
+    (lo - p.coords)
+        .sup(&(p.coords - hi))
+        .sup(&Vector3::zeros())
+        .norm()
+}
+
+/// Scenes with every kind of contact: beside, on, in a pit (noisy), seen from one side.
+fn contact_scenes() -> Vec<(Cloud, Vec<Cloud>)> {
+    let (a, b, table) = fig6_scene();
+    let camera = [0.0, -1.0, 1.0];
+    let one_sided = |shape, seed| seen_from(shape, seed, camera);
+    let sphere = Shape::Sphere {
+        center: Point3::new(0.0, 0.0, 0.05),
+        radius: 0.05,
+    };
+    let slab = Shape::Box {
+        center: Point3::new(0.0, 0.0, -0.005),
+        half_extents: Vector3::new(0.2, 0.15, 0.005),
+    };
+    // Over a plate, 5 mm up: a rod one voxel thick (its normals: a line), lone points 4 cm
+    // apart (too few), and a solid bar two voxels square (across it, every direction alike).
+    let mut odd: Cloud = (0..50)
+        .map(|i| Point3::new(-0.05 + 0.002 * i as f64, 0.0, 0.005))
+        .collect();
+    odd.extend((0..4).map(|i| Point3::new(-0.06 + 0.04 * i as f64, -0.05, 0.005)));
+    let v = 0.0075;
+    for i in -6..=6 {
+        for (j, k) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let centre = |n: i32| (n as f64 + 0.5) * v;
+            odd.push(Point3::new(centre(i), centre(8 + j), centre(k)));
+        }
+    }
+    let plate = cube([0.0, 0.0, -0.005], [0.15, 0.15, 0.005], 64);
+    vec![
+        (a, vec![b, table]),
+        boxed_in_clouds(0.002),
+        (one_sided(sphere, 61), vec![one_sided(slab, 62)]),
+        (odd, vec![plate]),
+    ]
+}
+
+#[test]
+fn each_neighbours_numbers_follow_from_its_voxels() {
+    // What `reason` reports about a neighbour, recomputed from the voxels: the part of B within
+    // the radius of A, the part of A within radius + band of that, the whole histogram of
+    // their distances, its threshold capped at min + band, the close voxels below it, and the
+    // normal statistics that account for every close voxel.
+    let config = ReasonerConfig::default();
+    let mut kinds = NormalStats::default();
+    for (s, (a, others)) in contact_scenes().into_iter().enumerate() {
+        let refs: Vec<&[Point3<f64>]> = others.iter().map(|o| o.as_slice()).collect();
+        let r = reason(&a, &refs, &config).unwrap();
+        assert_eq!(r.neighbours.len(), others.len(), "scene {s}");
+        let a_vox = voxel_downsample(&a, config.voxel).unwrap();
+        for n in &r.neighbours {
+            let b: Vec<Point3<f64>> = voxel_downsample(&others[n.index], config.voxel)
+                .unwrap()
+                .into_iter()
+                .filter(|q| distance_to_box(q, &a_vox) <= config.radius)
+                .collect();
+            let a_near: Vec<Point3<f64>> = a_vox
+                .iter()
+                .filter(|p| distance_to_box(p, &b) <= config.radius + config.contact_band)
+                .copied()
+                .collect();
+            let whole = histogram(&a_near, &b, config.bins).unwrap();
+            let what = format!("scene {s}, neighbour {}", n.index);
+            assert_eq!(
+                (n.distance, n.histogram.max),
+                (whole.min, whole.max),
+                "{what}"
+            );
+            let threshold = whole
+                .close_threshold()
+                .unwrap()
+                .min(whole.min + config.contact_band);
+            assert_eq!(n.close_threshold, threshold, "{what}");
+            let nearest =
+                |p: &Point3<f64>| b.iter().map(|q| (q - p).norm()).fold(f64::MAX, f64::min);
+            let close: Vec<Point3<f64>> = a_near
+                .iter()
+                .filter(|p| {
+                    let d = nearest(p);
+                    d < threshold || d == whole.min
+                })
+                .copied()
+                .collect();
+            assert_eq!(n.close_voxels, close, "{what}");
+            let st = n.normals;
+            let refused = st.too_few_points + st.linear + st.ambiguous + st.not_flat;
+            assert_eq!(
+                st.clustered - st.from_neighbour + st.not_facing + refused,
+                close.len(),
+                "{what}: {st:?}"
+            );
+            kinds.too_few_points += st.too_few_points;
+            kinds.linear += st.linear;
+            kinds.ambiguous += st.ambiguous;
+            kinds.not_flat += st.not_flat;
+            kinds.not_facing += st.not_facing;
+            kinds.from_neighbour += st.from_neighbour;
+        }
+    }
+    // Every count was exercised.
+    for (name, count) in [
+        ("too_few_points", kinds.too_few_points),
+        ("linear", kinds.linear),
+        ("ambiguous", kinds.ambiguous),
+        ("not_flat", kinds.not_flat),
+        ("not_facing", kinds.not_facing),
+        ("from_neighbour", kinds.from_neighbour),
+    ] {
+        assert!(count > 0, "no {name} in {kinds:?}");
+    }
+}
+
+#[test]
+fn a_neighbour_within_the_radius_by_its_box_but_not_by_its_points_is_none() {
+    // Two balls on a diagonal 16 cm apart: their boxes are 11.6 cm apart, within the 15 cm
+    // radius, their nearest points are not.
+    let ball = |center: [f64; 3], seed| {
+        sample(
+            &Shape::Sphere {
+                center: Point3::from(center),
+                radius: 0.03,
+            },
+            &Sampling::new(POINTS, seed),
+        )
+    };
+    let d = 0.22 / 3f64.sqrt();
+    let a = ball([0.0; 3], 71);
+    let b = ball([d, d, d], 72);
+    assert!(run(&a, &[&b]).neighbours.is_empty());
+    let nearer = ball([d * 0.9, d * 0.9, d * 0.9], 73);
+    assert_eq!(run(&a, &[&nearer]).neighbours.len(), 1);
 }
