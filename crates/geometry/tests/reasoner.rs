@@ -113,6 +113,15 @@ fn cube_with_another_on_top() {
     assert!(angle_deg(&n.clusters[0].direction, &Vector3::z()) < 10.0);
     assert!(!n.is_free(&Vector3::z()));
     assert!(n.is_free(&-Vector3::z()));
+    // One cone of 80° about (nearly) +z blocks (1 - cos 80°) / 2 of all directions.
+    assert_eq!(n.clusters.len(), 1, "{}", describe(n));
+    let blocked = (1.0 - 80f64.to_radians().cos()) / 2.0;
+    assert!((n.free_fraction() - (1.0 - blocked)).abs() < 0.005, "{}", n.free_fraction());
+    // The free direction nearest to up is on the cone's rim, 80° from its axis.
+    let best = n.best_free(&Vector3::z()).unwrap();
+    assert!(n.is_free(&best));
+    let rim = angle_deg(&best, &n.clusters[0].direction);
+    assert!((rim - 80.0).abs() < 0.5, "{rim}");
 }
 
 /// The main cube in a pit: four walls 5 mm away and the table 5 mm below (main, others).
