@@ -783,6 +783,8 @@ fn contact_scenes() -> Vec<(Cloud, Vec<Cloud>)> {
     }
     let plate = cube([0.0, 0.0, -0.005], [0.15, 0.15, 0.005], 64);
     vec![
+        // The table as the main: most of it beyond the radius of the cube on it.
+        (table.clone(), vec![a.clone()]),
         (a, vec![b, table]),
         boxed_in_clouds(0.002),
         (one_sided(sphere, 61), vec![one_sided(slab, 62)]),
