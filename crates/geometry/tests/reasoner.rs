@@ -789,6 +789,11 @@ fn contact_scenes() -> Vec<(Cloud, Vec<Cloud>)> {
         boxed_in_clouds(0.002),
         (one_sided(sphere, 61), vec![one_sided(slab, 62)]),
         (odd, vec![plate]),
+        // One voxel each: every distance is the nearest, and the threshold is that distance.
+        (
+            vec![Point3::new(0.001, 0.001, 0.001)],
+            vec![vec![Point3::new(0.011, 0.001, 0.001)]],
+        ),
     ]
 }
 
