@@ -794,6 +794,18 @@ fn contact_scenes() -> Vec<(Cloud, Vec<Cloud>)> {
             vec![Point3::new(0.001, 0.001, 0.001)],
             vec![vec![Point3::new(0.011, 0.001, 0.001)]],
         ),
+        // One voxel and four at 10, 19, 25 and 130 mm: 20 bins of 6 mm, one distance in each
+        // of the first three, which are all the band lets be counted. Their plateau may go
+        // on, so the whole histogram decides.
+        (
+            vec![Point3::new(0.001, 0.001, 0.001)],
+            vec![vec![
+                Point3::new(0.011, 0.001, 0.001),
+                Point3::new(0.001, 0.020, 0.001),
+                Point3::new(0.001, 0.001, 0.026),
+                Point3::new(0.131, 0.001, 0.001),
+            ]],
+        ),
     ]
 }
 
