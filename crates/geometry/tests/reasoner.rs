@@ -716,6 +716,12 @@ fn one_sided_views_hide_the_contacts_but_the_neighbours_surfaces_still_block() {
     eprintln!("{}", describe(n));
     assert!(!n.is_free(&-Vector3::z()) && n.is_free(&Vector3::z()));
     assert!(n.normals.from_neighbour > 0);
+    // The borrowed normals already block moving into the table's top: the surface found
+    // under the sphere adds no cluster.
+    let surface = n.surface.as_ref().expect("the table's top is a surface");
+    assert!(angle_deg(&surface.normal, &Vector3::z()) < 2.0, "{surface:?}");
+    assert!(!surface.blocks);
+    assert_eq!(n.clusters.len(), 1, "{}", describe(n));
 }
 
 #[test]
@@ -903,4 +909,34 @@ fn a_neighbour_within_the_radius_by_its_box_but_not_by_its_points_is_none() {
     assert!(run(&a, &[&b]).neighbours.is_empty());
     let nearer = ball([d * 0.9, d * 0.9, d * 0.9], 73);
     assert_eq!(run(&a, &[&nearer]).neighbours.len(), 1);
+}
+
+#[test]
+fn a_flat_support_blocks_by_itself_where_no_normal_does() {
+    // Lone points 5 mm over a slab seen from above (its top only), and one high above: no
+    // close voxel has a normal of its own (too few neighbours) or one to borrow (B's nearest
+    // voxel is under a voxel's width away), so only the surface can block moving down.
+    let slab = seen_from(
+        Shape::Box {
+            center: Point3::new(0.0, 0.0, -0.005),
+            half_extents: Vector3::new(0.2, 0.15, 0.005),
+        },
+        81,
+        [0.0, 0.0, 1.0],
+    );
+    let mut lone: Cloud = (0..3)
+        .flat_map(|i| (0..3).map(move |j| (i, j)))
+        .map(|(i, j)| Point3::new(-0.04 + 0.04 * i as f64, -0.04 + 0.04 * j as f64, 0.005))
+        .collect();
+    lone.push(Point3::new(0.0, 0.0, 0.08));
+    let r = run(&lone, &[&slab]);
+    let n = only(&r);
+    assert_eq!(n.normals.clustered, 0, "{}", describe(n));
+    let surface = n.surface.as_ref().expect("the slab's top is a surface");
+    assert!(angle_deg(&surface.normal, &Vector3::z()) < 2.0, "{surface:?}");
+    assert!(surface.blocks);
+    assert_eq!(n.clusters.len(), 1);
+    assert_eq!(n.clusters[0].direction, -surface.normal);
+    assert_eq!(n.clusters[0].weight, surface.share);
+    assert!(!n.is_free(&-Vector3::z()) && n.is_free(&Vector3::z()));
 }
