@@ -119,7 +119,24 @@ mod tests {
         assert_eq!(keyed, plain);
         let mut far = vec![([1i64 << 40, 0, 0], 1), ([0, 0, 0], 0)];
         sort_keyed(&mut far);
-        assert_eq!(far[0].1, 0);
+        assert_eq!(far, vec![([0, 0, 0], 0), ([1i64 << 40, 0, 0], 1)]);
+        // Keys at the packing's limits (±2^20, the upper one excluded) and beyond them, each
+        // set sorted as the plain sort does, keys intact.
+        let half = 1i64 << 20;
+        let edges = [-half, -half + 1, -1, 0, half - 2, half - 1];
+        let beyond = [-half - 1, half, 1 << 40, -(1 << 40), i64::MAX, i64::MIN];
+        for values in [&edges[..], &[&edges[..], &beyond[..]].concat()] {
+            let mut keyed: Vec<([i64; 3], usize)> = (0..300)
+                .map(|i| {
+                    let mut c = || values[(r.next_u64() % values.len() as u64) as usize];
+                    ([c(), c(), c()], i)
+                })
+                .collect();
+            let mut plain = keyed.clone();
+            plain.sort_unstable();
+            sort_keyed(&mut keyed);
+            assert_eq!(keyed, plain);
+        }
     }
 
     #[test]
