@@ -840,6 +840,123 @@ mod tests {
             .collect()
     }
 
+    const V: f64 = 0.0075;
+
+    /// Voxel centres `(i, j)` of a lattice of pitch V at height `z`.
+    fn layer(cells: impl IntoIterator<Item = (i32, i32)>, z: f64) -> Vec<Point3<f64>> {
+        cells
+            .into_iter()
+            .map(|(i, j)| Point3::new(i as f64 * V, j as f64 * V, z))
+            .collect()
+    }
+
+    fn square(half: i32) -> Vec<(i32, i32)> {
+        (-half..=half)
+            .flat_map(|i| (-half..=half).map(move |j| (i, j)))
+            .collect()
+    }
+
+    /// `surface_under` for main voxels `a` (their close voxels: `close`) and B's voxels `b`.
+    fn surface(a: &[Point3<f64>], close: &[Point3<f64>], b: &[Point3<f64>]) -> Option<Surface> {
+        let config = ReasonerConfig::default();
+        let a_grid = PointGrid::new(a, config.normal_radius);
+        let main = MainContext {
+            voxels: a,
+            grid: &a_grid,
+            centroid: a.iter().map(|p| p.coords).sum::<Vector3<f64>>() / a.len() as f64,
+        };
+        let b_grid = PointGrid::new(b, config.normal_radius);
+        surface_under(&main, b, &b_grid, close, &config)
+    }
+
+    /// A block two voxels high standing on B's plate, its bottom layer one voxel up.
+    fn block(cells: &[(i32, i32)]) -> (Vec<Point3<f64>>, Vec<Point3<f64>>) {
+        let bottom = layer(cells.iter().copied(), V);
+        let mut a = bottom.clone();
+        a.extend(layer(cells.iter().copied(), 2.0 * V));
+        (a, bottom)
+    }
+
+    #[test]
+    fn a_plate_under_a_block_is_its_surface() {
+        let plate = layer(square(8), 0.0);
+        let (a, bottom) = block(&square(1));
+        let s = surface(&a, &bottom, &plate).expect("a surface");
+        assert!(
+            (s.normal.into_inner() - Vector3::z()).norm() < 1e-9,
+            "{s:?}"
+        );
+        // The patch: the plate's voxels within the reference radius (3 cm) of a close voxel.
+        let patch = plate
+            .iter()
+            .filter(|q| bottom.iter().any(|a| (*q - a).norm() <= 0.03))
+            .count();
+        assert_eq!(s.voxels, patch);
+        assert_eq!(s.share, 1.0);
+        assert!(s.blocks);
+        // Hanging under the plate instead: the normal points down, towards A.
+        let under: Vec<Point3<f64>> = a.iter().map(|p| Point3::new(p.x, p.y, -p.z)).collect();
+        let close: Vec<Point3<f64>> = bottom.iter().map(|p| Point3::new(p.x, p.y, -p.z)).collect();
+        let s = surface(&under, &close, &plate).expect("a surface");
+        assert!(
+            (s.normal.into_inner() + Vector3::z()).norm() < 1e-9,
+            "{s:?}"
+        );
+    }
+
+    #[test]
+    fn a_surface_needs_eight_voxels_in_a_patch_wider_than_a_line() {
+        let (a, bottom) = block(&[(0, 0)]);
+        // Eight voxels around the block, seven with one left out.
+        let eight: Vec<(i32, i32)> = square(1).into_iter().filter(|&c| c != (0, 0)).collect();
+        assert!(surface(&a, &bottom, &layer(eight.clone(), 0.0)).is_some());
+        assert!(surface(&a, &bottom, &layer(eight[1..].to_vec(), 0.0)).is_none());
+        // A row of voxels (a table's edge seen edge-on) against three rows.
+        let row: Vec<(i32, i32)> = (-4..=4).map(|i| (i, 0)).collect();
+        assert!(surface(&a, &bottom, &layer(row, 0.0)).is_none());
+        let rows: Vec<(i32, i32)> = (-4..=4).flat_map(|i| [(i, -1), (i, 0), (i, 1)]).collect();
+        assert!(surface(&a, &bottom, &layer(rows, 0.0)).is_some());
+    }
+
+    #[test]
+    fn a_surface_is_flat_for_exactly_its_share_of_voxels() {
+        // 14 of 20 voxels on z = 0 and pairs 1 cm above and below three of them: the plane is
+        // z = 0 and exactly 0.7 of the patch lies on it. With a fourth pair, too little does.
+        let (a, bottom) = block(&[(0, 0)]);
+        let off = [(-1, 0), (1, 0), (0, 1), (0, -1)];
+        let with_pairs = |inliers: usize, pairs: usize| {
+            let mut b = layer(square(2).into_iter().take(inliers), 0.0);
+            b.extend(layer(off[..pairs].iter().copied(), 0.01));
+            b.extend(layer(off[..pairs].iter().copied(), -0.01));
+            b
+        };
+        let s = surface(&a, &bottom, &with_pairs(14, 3)).expect("flat enough");
+        assert!(
+            (s.normal.into_inner() - Vector3::z()).norm() < 1e-9,
+            "{s:?}"
+        );
+        assert_eq!(s.voxels, 20);
+        assert!(surface(&a, &bottom, &with_pairs(12, 4)).is_none());
+    }
+
+    #[test]
+    fn a_surface_has_the_main_above_it_and_a_third_of_its_close_voxels_against_it() {
+        let plate = layer(square(6), 0.0);
+        // A's centroid under a voxel above the plate: lying in it, not on it.
+        let flat = layer(square(1), 0.5 * V);
+        assert!(surface(&flat, &flat, &plate).is_none());
+        // Close voxels 15 mm (within twice the contact band) and 25 mm above the plate.
+        let (a, _) = block(&square(1));
+        let near = Point3::new(0.0, 0.0, 0.015);
+        let far = Point3::new(V, 0.0, 0.025);
+        let s = surface(&a, &[near, far], &plate).expect("half against it");
+        assert_eq!(s.share, 0.5);
+        // One of three against it is enough; one of four is not.
+        let s = surface(&a, &[near, far, far], &plate).expect("a third against it");
+        assert_eq!(s.share, 1.0 / 3.0);
+        assert!(surface(&a, &[near, far, far, far], &plate).is_none());
+    }
+
     /// Every histogram of 5 bins with counts 0..=3 (bin 0 at least 1: it holds the minimum),
     /// cut where `histogram_below` cuts it for each band: the capped threshold is the whole
     /// histogram's, or `None` exactly where the cut hides what decides it.

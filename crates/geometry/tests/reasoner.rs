@@ -116,7 +116,11 @@ fn cube_with_another_on_top() {
     // One cone of 80° about (nearly) +z blocks (1 - cos 80°) / 2 of all directions.
     assert_eq!(n.clusters.len(), 1, "{}", describe(n));
     let blocked = (1.0 - 80f64.to_radians().cos()) / 2.0;
-    assert!((n.free_fraction() - (1.0 - blocked)).abs() < 0.005, "{}", n.free_fraction());
+    assert!(
+        (n.free_fraction() - (1.0 - blocked)).abs() < 0.005,
+        "{}",
+        n.free_fraction()
+    );
     // The free direction nearest to up is on the cone's rim, 80° from its axis.
     let best = n.best_free(&Vector3::z()).unwrap();
     assert!(n.is_free(&best));
@@ -719,7 +723,10 @@ fn one_sided_views_hide_the_contacts_but_the_neighbours_surfaces_still_block() {
     // The borrowed normals already block moving into the table's top: the surface found
     // under the sphere adds no cluster.
     let surface = n.surface.as_ref().expect("the table's top is a surface");
-    assert!(angle_deg(&surface.normal, &Vector3::z()) < 2.0, "{surface:?}");
+    assert!(
+        angle_deg(&surface.normal, &Vector3::z()) < 2.0,
+        "{surface:?}"
+    );
     assert!(!surface.blocks);
     assert_eq!(n.clusters.len(), 1, "{}", describe(n));
 }
@@ -933,7 +940,10 @@ fn a_flat_support_blocks_by_itself_where_no_normal_does() {
     let n = only(&r);
     assert_eq!(n.normals.clustered, 0, "{}", describe(n));
     let surface = n.surface.as_ref().expect("the slab's top is a surface");
-    assert!(angle_deg(&surface.normal, &Vector3::z()) < 2.0, "{surface:?}");
+    assert!(
+        angle_deg(&surface.normal, &Vector3::z()) < 2.0,
+        "{surface:?}"
+    );
     assert!(surface.blocks);
     assert_eq!(n.clusters.len(), 1);
     assert_eq!(n.clusters[0].direction, -surface.normal);
