@@ -841,12 +841,15 @@ mod tests {
     }
 
     const V: f64 = 0.0075;
+    /// Where the lattices' origin is: away from the frame's, so that a centroid computed wrong
+    /// is wrong.
+    const O: Vector3<f64> = Vector3::new(0.31, -0.17, 0.23);
 
-    /// Voxel centres `(i, j)` of a lattice of pitch V at height `z`.
+    /// Voxel centres `(i, j)` of a lattice of pitch V at height `z` (above O).
     fn layer(cells: impl IntoIterator<Item = (i32, i32)>, z: f64) -> Vec<Point3<f64>> {
         cells
             .into_iter()
-            .map(|(i, j)| Point3::new(i as f64 * V, j as f64 * V, z))
+            .map(|(i, j)| Point3::new(i as f64 * V, j as f64 * V, z) + O)
             .collect()
     }
 
@@ -895,8 +898,9 @@ mod tests {
         assert_eq!(s.share, 1.0);
         assert!(s.blocks);
         // Hanging under the plate instead: the normal points down, towards A.
-        let under: Vec<Point3<f64>> = a.iter().map(|p| Point3::new(p.x, p.y, -p.z)).collect();
-        let close: Vec<Point3<f64>> = bottom.iter().map(|p| Point3::new(p.x, p.y, -p.z)).collect();
+        let mirror = |p: &Point3<f64>| Point3::new(p.x, p.y, 2.0 * O.z - p.z);
+        let under: Vec<Point3<f64>> = a.iter().map(mirror).collect();
+        let close: Vec<Point3<f64>> = bottom.iter().map(mirror).collect();
         let s = surface(&under, &close, &plate).expect("a surface");
         assert!(
             (s.normal.into_inner() + Vector3::z()).norm() < 1e-9,
@@ -916,6 +920,10 @@ mod tests {
         assert!(surface(&a, &bottom, &layer(row, 0.0)).is_none());
         let rows: Vec<(i32, i32)> = (-4..=4).flat_map(|i| [(i, -1), (i, 0), (i, 1)]).collect();
         assert!(surface(&a, &bottom, &layer(rows, 0.0)).is_some());
+        // A row and one voxel beside it: a standard deviation across of 0.3 voxels.
+        let mut row: Vec<(i32, i32)> = (-4..=4).map(|i| (i, 0)).collect();
+        row.push((0, 1));
+        assert!(surface(&a, &bottom, &layer(row, 0.0)).is_none());
     }
 
     #[test]
@@ -947,8 +955,8 @@ mod tests {
         assert!(surface(&flat, &flat, &plate).is_none());
         // Close voxels 15 mm (within twice the contact band) and 25 mm above the plate.
         let (a, _) = block(&square(1));
-        let near = Point3::new(0.0, 0.0, 0.015);
-        let far = Point3::new(V, 0.0, 0.025);
+        let near = Point3::new(0.0, 0.0, 0.015) + O;
+        let far = Point3::new(V, 0.0, 0.025) + O;
         let s = surface(&a, &[near, far], &plate).expect("half against it");
         assert_eq!(s.share, 0.5);
         // One of three against it is enough; one of four is not.
