@@ -965,6 +965,74 @@ mod tests {
         assert!(surface(&a, &[near, far, far, far], &plate).is_none());
     }
 
+    /// `n` unit normals within half a degree of the direction `deg` degrees from +x towards
+    /// +z.
+    fn group(n: usize, deg: f64) -> Vec<Unit<Vector3<f64>>> {
+        (0..n)
+            .map(|i| {
+                let t = (deg + 0.5 * (i as f64 / n as f64 - 0.5)).to_radians();
+                let wobble = 0.004 * (i as f64 - n as f64 / 2.0) / n as f64;
+                Unit::new_normalize(Vector3::new(t.cos(), wobble, t.sin()))
+            })
+            .collect()
+    }
+
+    fn angle(u: &Unit<Vector3<f64>>, deg: f64) -> f64 {
+        let t = deg.to_radians();
+        u.dot(&Vector3::new(t.cos(), 0.0, t.sin()))
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+    }
+
+    #[test]
+    fn clusters_are_merged_counted_dropped_and_sorted() {
+        let config = ReasonerConfig::default();
+        for (heavy, light) in [(0.0, 90.0), (90.0, 0.0)] {
+            // 10 normals one way, 6 another, 2 a third (fewer than min_cluster_voxels).
+            let mut normals = group(10, heavy);
+            normals.extend(group(6, light));
+            normals.extend(group(2, 200.0));
+            let from_kmeans = spherical_kmeans(&normals, config.k, config.seed).len();
+            let out = cluster_normals(&normals, &config);
+            assert_eq!(out.clusters.len(), 2);
+            assert!(angle(&out.clusters[0].direction, heavy) < 1.0);
+            assert_eq!(out.clusters[0].weight, 10.0 / 18.0);
+            assert!(angle(&out.clusters[1].direction, light) < 1.0);
+            assert_eq!(out.clusters[1].weight, 6.0 / 18.0);
+            assert_eq!(out.dropped, 1);
+            assert_eq!(out.merged, from_kmeans - 3);
+        }
+        // Equally heavy: by direction, x first (the +z cluster has the smaller x).
+        let mut normals = group(5, 0.0);
+        normals.extend(group(5, 90.0));
+        let out = cluster_normals(&normals, &config);
+        assert_eq!(out.clusters.len(), 2);
+        assert!(angle(&out.clusters[0].direction, 90.0) < 1.0);
+    }
+
+    #[test]
+    fn the_most_similar_groups_merge_first() {
+        // Three groups 12° and 17° apart, merged below 20°: the 12° pair merges first, and its
+        // mean is then over 20° from the third. The other way round, the 12° pair is the
+        // other one.
+        let config = ReasonerConfig::default();
+        for (angles, together, alone) in [
+            ([0.0, 12.0, 29.0], 6.0, 29.0),
+            ([0.0, 17.0, 29.0], 23.0, 0.0),
+        ] {
+            let normals: Vec<_> = angles.iter().flat_map(|&a| group(4, a)).collect();
+            let out = cluster_normals(&normals, &config);
+            assert_eq!(out.clusters.len(), 2, "{angles:?}");
+            assert_eq!(out.clusters[0].weight, 8.0 / 12.0, "{angles:?}");
+            assert!(
+                angle(&out.clusters[0].direction, together) < 1.0,
+                "{angles:?}"
+            );
+            assert!(angle(&out.clusters[1].direction, alone) < 1.0, "{angles:?}");
+        }
+    }
+
     /// Every histogram of 5 bins with counts 0..=3 (bin 0 at least 1: it holds the minimum),
     /// cut where `histogram_below` cuts it for each band: the capped threshold is the whole
     /// histogram's, or `None` exactly where the cut hides what decides it.

@@ -950,3 +950,24 @@ fn a_flat_support_blocks_by_itself_where_no_normal_does() {
     assert_eq!(n.clusters[0].weight, surface.share);
     assert!(!n.is_free(&-Vector3::z()) && n.is_free(&Vector3::z()));
 }
+
+#[test]
+fn a_plank_end_on_to_a_face_blocks_it() {
+    // A plank one voxel thick, its end 8 mm in front of the cube's +x face and its flat side
+    // facing ±y: its own normal is at right angles to the face's, so only where it lies,
+    // straight ahead of the middle of the face, says the face is blocked.
+    let a = cube([0.0, 0.0, 0.03], [0.03; 3], 91);
+    let plank: Cloud = (0..30)
+        .flat_map(|i| (0..60).map(move |k| (i, k)))
+        .map(|(i, k)| Point3::new(0.038 + 0.001 * i as f64, 0.001, 0.001 * k as f64))
+        .collect();
+    let r = run(&a, &[&plank]);
+    let n = only(&r);
+    assert!(!n.clusters.is_empty(), "{}", describe(n));
+    assert!(
+        angle_deg(&n.clusters[0].direction, &Vector3::x()) < 10.0,
+        "{}",
+        describe(n)
+    );
+    assert!(!n.is_free(&Vector3::x()) && n.is_free(&-Vector3::x()));
+}
