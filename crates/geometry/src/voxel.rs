@@ -104,39 +104,44 @@ mod tests {
         assert_eq!(v[1], Point3::new(0.15, 0.0, 0.0));
     }
 
-    #[test]
-    fn packed_sort_is_the_plain_sort() {
-        let mut r = crate::rng::SplitMix64::new(9);
-        let mut keyed: Vec<([i64; 3], usize)> = (0..500)
+    /// `n` keys with coordinates drawn from `values`, each with its index.
+    fn random_keys(
+        r: &mut crate::rng::SplitMix64,
+        values: &[i64],
+        n: usize,
+    ) -> Vec<([i64; 3], usize)> {
+        (0..n)
             .map(|i| {
-                let mut c = || (r.next_u64() % 11) as i64 - 5;
+                let mut c = || values[(r.next_u64() % values.len() as u64) as usize];
                 ([c(), c(), c()], i)
             })
-            .collect();
+            .collect()
+    }
+
+    fn assert_sorts_as_plain(mut keyed: Vec<([i64; 3], usize)>) {
         let mut plain = keyed.clone();
         plain.sort_unstable();
         sort_keyed(&mut keyed);
         assert_eq!(keyed, plain);
-        let mut far = vec![([1i64 << 40, 0, 0], 1), ([0, 0, 0], 0)];
-        sort_keyed(&mut far);
-        assert_eq!(far, vec![([0, 0, 0], 0), ([1i64 << 40, 0, 0], 1)]);
-        // Keys at the packing's limits (±2^20, the upper one excluded) and beyond them, each
-        // set sorted as the plain sort does, keys intact.
+    }
+
+    #[test]
+    fn packed_sort_is_the_plain_sort() {
+        let mut r = crate::rng::SplitMix64::new(9);
+        let small: Vec<i64> = (-5..=5).collect();
+        assert_sorts_as_plain(random_keys(&mut r, &small, 500));
+        assert_sorts_as_plain(vec![([1i64 << 40, 0, 0], 1), ([0, 0, 0], 0)]);
+        // Keys at the packing's limits (±2^20, the upper one excluded), and beyond them, sort
+        // as the plain sort does, keys intact.
         let half = 1i64 << 20;
         let edges = [-half, -half + 1, -1, 0, half - 2, half - 1];
         let beyond = [-half - 1, half, 1 << 40, -(1 << 40), i64::MAX, i64::MIN];
-        for values in [&edges[..], &[&edges[..], &beyond[..]].concat()] {
-            let mut keyed: Vec<([i64; 3], usize)> = (0..300)
-                .map(|i| {
-                    let mut c = || values[(r.next_u64() % values.len() as u64) as usize];
-                    ([c(), c(), c()], i)
-                })
-                .collect();
-            let mut plain = keyed.clone();
-            plain.sort_unstable();
-            sort_keyed(&mut keyed);
-            assert_eq!(keyed, plain);
-        }
+        assert_sorts_as_plain(random_keys(&mut r, &edges, 300));
+        assert_sorts_as_plain(random_keys(
+            &mut r,
+            &[&edges[..], &beyond[..]].concat(),
+            300,
+        ));
     }
 
     #[test]
